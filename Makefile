@@ -1,0 +1,31 @@
+# scc-sph: every target sets itself up on a fresh machine with Python 3.11 and make.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+export NUMBA_CACHE_DIR := $(CURDIR)/$(VENV)/numba-cache
+
+.PHONY: demo test bench docs clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+	$(BIN)/pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+demo: $(STAMP)  ## run the default scene and say where its output is
+	$(BIN)/scc-sph run validation/scenes/column_collapse.toml --out runs/demo
+	@echo "output: runs/demo/particles.vtkhdf (open in ParaView), runs/demo/summary.json"
+
+test: $(STAMP)  ## the test suite (fast: CI runs this)
+	$(BIN)/python -m pytest -q
+
+bench: $(STAMP)  ## per-step benchmark, saved under benchmarks/results/
+	$(BIN)/python -m pytest benchmarks -q --benchmark-only \
+	  --benchmark-storage=file://benchmarks/results --benchmark-save=step
+
+docs: $(STAMP)  ## regenerate the scene-key reference from its one source
+	$(BIN)/scc-sph keys > docs/scene-keys.md
+
+clean:
+	rm -rf runs .pytest_cache

@@ -1,0 +1,38 @@
+"""Physics effects: the registry from which a scene's ``effects`` list is composed.
+
+An effect is one class with one job. The step calls, for each declared effect
+and in the declared order, ``accelerate(ctx, vstar, dt)`` in the predictor
+(Eq. (6)) and ``dt_limit(ctx)`` when choosing the time step; ``body_acceleration``
+is the uniform acceleration it applies everywhere (gravity), which the wall
+condition of the pressure equation needs. Undeclared effects are never
+constructed, so they cost nothing; an effect owns the scene keys of its table.
+Adding an effect means writing one class and one ``register`` line.
+"""
+import numpy as np
+
+REGISTRY = {}
+
+
+def register(cls):
+    """Class decorator: make an effect available to scenes under ``cls.name``."""
+    REGISTRY[cls.name] = cls
+    return cls
+
+
+class Effect:
+    """Base class: an effect that does nothing (subclasses override what they use)."""
+
+    name = ""
+    keys = ()  # scene keys (solver.scene.Key) of the effect's own table
+
+    def __init__(self, scene, context):
+        self.scene = scene
+
+    body_acceleration = np.zeros(3)
+
+    def accelerate(self, ctx, vstar, dt):
+        """Add this effect's velocity increment over dt to the fluid rows of vstar (m/s)."""
+
+    def dt_limit(self, ctx):
+        """Largest stable time step this effect allows (s)."""
+        return np.inf

@@ -1,0 +1,200 @@
+"""Neighbour search: a cell-linked list in Numba, O(N), with spatial sorting.
+
+Particles are binned into cubic cells at least one kernel support (2 h) wide and
+sorted by cell with a stable counting sort. The caller re-orders every particle
+array with the returned permutation, so that particles close in space are close
+in memory and the pair loops stream through memory. Pairs are stored in
+compressed-row form: the neighbours of particle i are nbr[start[i]:start[i+1]],
+with the separation dx = x_i - x_j (minimum image in periodic directions) and
+the distance r. A particle is not its own neighbour.
+
+Units: positions, h, box bounds in m.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit, prange
+
+from .kernels import SUPPORT
+
+
+@dataclass
+class Pairs:
+    """Neighbour pairs within the kernel support, for particles in sorted order."""
+
+    start: np.ndarray  # (N+1,) int64
+    nbr: np.ndarray  # (M,) int32
+    dx: np.ndarray  # (M, 3) float64, x_i - x_j, m
+    r: np.ndarray  # (M,) float64, m
+
+    @property
+    def counts(self):
+        return np.diff(self.start)
+
+
+def _grid(x, cell_size, lo, hi, periodic):
+    """Origin, cell widths and counts per direction."""
+    origin = np.empty(3)
+    width = np.empty(3)
+    ncell = np.empty(3, dtype=np.int64)
+    for d in range(3):
+        if periodic[d]:
+            length = hi[d] - lo[d]
+            n = int(length // cell_size)
+            if n < 3:
+                raise ValueError(
+                    f"periodic direction {'xyz'[d]} is {length:g} m long; at least "
+                    f"3 kernel supports ({3 * cell_size:g} m) are needed"
+                )
+            origin[d], width[d], ncell[d] = lo[d], length / n, n
+        else:
+            xmin, xmax = x[:, d].min(), x[:, d].max()
+            origin[d] = xmin
+            width[d] = cell_size
+            ncell[d] = int((xmax - xmin) // cell_size) + 1
+    return origin, width, ncell
+
+
+@njit(cache=True)
+def _cell_ids(x, origin, width, ncell, periodic):
+    n = x.shape[0]
+    cid = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        c = np.empty(3, dtype=np.int64)
+        for d in range(3):
+            k = int(np.floor((x[i, d] - origin[d]) / width[d]))
+            if periodic[d]:
+                k = k % ncell[d]
+            else:
+                k = min(max(k, 0), ncell[d] - 1)
+            c[d] = k
+        cid[i] = (c[0] * ncell[1] + c[1]) * ncell[2] + c[2]
+    return cid
+
+
+@njit(cache=True)
+def _counting_sort(cid, ncells):
+    """Stable counting sort: permutation and start index of each cell."""
+    n = cid.shape[0]
+    cell_start = np.zeros(ncells + 1, dtype=np.int64)
+    for i in range(n):
+        cell_start[cid[i] + 1] += 1
+    for c in range(ncells):
+        cell_start[c + 1] += cell_start[c]
+    fill = cell_start[:-1].copy()
+    perm = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        c = cid[i]
+        perm[fill[c]] = i
+        fill[c] += 1
+    return perm, cell_start
+
+
+@njit(cache=True, inline="always")
+def _min_image(dx, length, periodic):
+    for d in range(3):
+        if periodic[d]:
+            dx[d] -= length[d] * np.round(dx[d] / length[d])
+
+
+@njit(cache=True, inline="always")
+def _visit(i, x, cid, cell_start, ncell, periodic, length, rmax2, k, nbr, sep, dist, store):
+    """Scan the 27 cells around particle i; store pairs from slot k when asked."""
+    c = cid[i]
+    cz = c % ncell[2]
+    cy = (c // ncell[2]) % ncell[1]
+    cx = c // (ncell[2] * ncell[1])
+    dx = np.empty(3)
+    for ox in range(-1, 2):
+        ix = cx + ox
+        if periodic[0]:
+            ix = ix % ncell[0]
+        elif ix < 0 or ix >= ncell[0]:
+            continue
+        for oy in range(-1, 2):
+            iy = cy + oy
+            if periodic[1]:
+                iy = iy % ncell[1]
+            elif iy < 0 or iy >= ncell[1]:
+                continue
+            for oz in range(-1, 2):
+                iz = cz + oz
+                if periodic[2]:
+                    iz = iz % ncell[2]
+                elif iz < 0 or iz >= ncell[2]:
+                    continue
+                cc = (ix * ncell[1] + iy) * ncell[2] + iz
+                for j in range(cell_start[cc], cell_start[cc + 1]):
+                    if j == i:
+                        continue
+                    for d in range(3):
+                        dx[d] = x[i, d] - x[j, d]
+                    _min_image(dx, length, periodic)
+                    r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]
+                    if r2 < rmax2:
+                        if store:
+                            nbr[k] = j
+                            for d in range(3):
+                                sep[k, d] = dx[d]
+                            dist[k] = np.sqrt(r2)
+                        k += 1
+    return k
+
+
+@njit(cache=True, parallel=True)
+def _pairs(x, cid, cell_start, ncell, periodic, length, rmax):
+    n = x.shape[0]
+    rmax2 = rmax * rmax
+    start = np.zeros(n + 1, dtype=np.int64)
+    nbr = np.empty(0, dtype=np.int32)
+    sep = np.empty((0, 3))
+    dist = np.empty(0)
+    # First pass counts, second pass fills: no lock and no over-allocation.
+    for i in prange(n):
+        start[i + 1] = _visit(i, x, cid, cell_start, ncell, periodic, length, rmax2, 0, nbr, sep, dist, False)
+    for i in range(n):
+        start[i + 1] += start[i]
+    m = start[n]
+    nbr = np.empty(m, dtype=np.int32)
+    sep = np.empty((m, 3))
+    dist = np.empty(m)
+    for i in prange(n):
+        _visit(i, x, cid, cell_start, ncell, periodic, length, rmax2, start[i], nbr, sep, dist, True)
+    return start, nbr, sep, dist
+
+
+def sort_order(x, h, lo, hi, periodic):
+    """Permutation that sorts particles by cell (apply it to every particle array)."""
+    periodic = np.asarray(periodic, dtype=np.bool_)
+    origin, width, ncell = _grid(x, SUPPORT * h, lo, hi, periodic)
+    cid = _cell_ids(x, origin, width, ncell, periodic)
+    perm, _ = _counting_sort(cid, int(np.prod(ncell)))
+    return perm
+
+
+def find_pairs(x, h, lo, hi, periodic):
+    """All pairs closer than the kernel support 2 h, as a :class:`Pairs`.
+
+    ``x`` (N, 3) in m; ``lo``, ``hi`` bound the periodic directions. Works for
+    any order of ``x``; memory access is local when ``x`` is sorted by
+    :func:`sort_order` first.
+    """
+    periodic = np.asarray(periodic, dtype=np.bool_)
+    lo = np.asarray(lo, dtype=np.float64)
+    hi = np.asarray(hi, dtype=np.float64)
+    origin, width, ncell = _grid(x, SUPPORT * h, lo, hi, periodic)
+    cid = _cell_ids(x, origin, width, ncell, periodic)
+    # The pair loop needs particles grouped by cell: use the sorted copy and map back.
+    perm, cell_start = _counting_sort(cid, int(np.prod(ncell)))
+    xs = np.ascontiguousarray(x[perm])
+    count, nbr, sep, dist = _pairs(xs, cid[perm], cell_start, ncell, periodic, hi - lo, SUPPORT * h)
+    if np.all(perm == np.arange(len(perm))):
+        return Pairs(count, nbr, sep, dist)
+    # Rows back in the caller's order (only when x was not sorted).
+    inv = np.empty_like(perm)
+    inv[perm] = np.arange(len(perm))
+    counts = np.diff(count)[inv]
+    start = np.zeros(len(perm) + 1, dtype=np.int64)
+    np.cumsum(counts, out=start[1:])
+    rows = np.concatenate([np.arange(count[k], count[k + 1]) for k in inv]) if len(perm) else np.zeros(0, np.int64)
+    return Pairs(start, perm[nbr[rows]].astype(np.int32), sep[rows], dist[rows])

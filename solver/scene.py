@@ -1,0 +1,344 @@
+"""Scene files: the one documented source of every key, loading, overrides, checks.
+
+A scene is a TOML file. Each key is declared once below (or by the effect that
+owns it) as a :class:`Key` with its type, default, unit, allowed range and
+meaning; ``scc-sph keys`` prints the reference table generated from these
+declarations (docs/scene-keys.md). Loading checks every value and raises
+:class:`SceneError` with one line naming the key, the value and what is allowed.
+"""
+import importlib
+import math
+import tomllib
+from dataclasses import dataclass
+
+REQUIRED = object()
+EFFECT_MODULES = ("gravity", "viscosity")  # modules whose effects register themselves
+
+
+class SceneError(ValueError):
+    """A scene value that is not allowed; the message names key, value and rule."""
+
+
+def _show(value):
+    return repr(value) if isinstance(value, str) else str(value).replace("True", "true").replace("False", "false")
+
+
+class Number:
+    def __init__(self, lo=None, hi=None, lo_open=False, integer=False):
+        self.lo, self.hi, self.lo_open, self.integer = lo, hi, lo_open, integer
+
+    def allowed(self):
+        what = "an integer" if self.integer else "a number"
+        if self.lo is not None:
+            what += f" {'>' if self.lo_open else '>='} {self.lo:g}"
+        if self.hi is not None:
+            what += f"{',' if self.lo is not None else ''} <= {self.hi:g}"
+        return what
+
+    def parse(self, key, value):
+        ok_type = isinstance(value, int) if self.integer else isinstance(value, (int, float))
+        if isinstance(value, bool) or not ok_type or not math.isfinite(value):
+            raise SceneError(f"{key} = {_show(value)}: expected {self.allowed()}")
+        low_bad = self.lo is not None and (value <= self.lo if self.lo_open else value < self.lo)
+        if low_bad or (self.hi is not None and value > self.hi):
+            raise SceneError(f"{key} = {_show(value)}: must be {self.allowed()}")
+        return int(value) if self.integer else float(value)
+
+
+class Vector:
+    def __init__(self, item, size=3, name="3 numbers"):
+        self.item, self.size, self.name = item, size, name
+
+    def allowed(self):
+        return f"a list of {self.name}"
+
+    def parse(self, key, value):
+        if not isinstance(value, list) or len(value) != self.size:
+            raise SceneError(f"{key} = {_show(value)}: expected {self.allowed()}")
+        return [self.item.parse(f"{key}[{i}]", v) for i, v in enumerate(value)]
+
+
+class Boolean:
+    def allowed(self):
+        return "true or false"
+
+    def parse(self, key, value):
+        if not isinstance(value, bool):
+            raise SceneError(f"{key} = {_show(value)}: expected {self.allowed()}")
+        return value
+
+
+class OneOf:
+    def __init__(self, *choices):
+        self.choices = choices
+
+    def allowed(self):
+        return "one of " + ", ".join(f'"{c}"' for c in self.choices)
+
+    def parse(self, key, value):
+        if value not in self.choices:
+            raise SceneError(f"{key} = {_show(value)}: must be {self.allowed()}")
+        return value
+
+
+class ListOf:
+    def __init__(self, item):
+        self.item = item
+
+    def allowed(self):
+        return f"a list, each {self.item.allowed()}"
+
+    def parse(self, key, value):
+        if not isinstance(value, list):
+            raise SceneError(f"{key} = {_show(value)}: expected {self.allowed()}")
+        return [self.item.parse(f"{key}[{i}]", v) for i, v in enumerate(value)]
+
+
+class Text:
+    def allowed(self):
+        return "a string"
+
+    def parse(self, key, value):
+        if not isinstance(value, str):
+            raise SceneError(f"{key} = {_show(value)}: expected {self.allowed()}")
+        return value
+
+
+positive = Number(0.0, lo_open=True)
+nonnegative = Number(0.0)
+number = Number()
+vec3 = Vector(number)
+bool3 = Vector(Boolean(), name="3 booleans")
+text = Text()
+
+
+def one_of(*choices):
+    return OneOf(*choices)
+
+
+@dataclass(frozen=True)
+class Key:
+    section: str  # table name, or "" for a top-level key
+    name: str
+    kind: object  # a type above: parses and checks a value
+    default: object  # REQUIRED, None (optional, meaning in the text) or a value
+    unit: str
+    doc: str
+
+    @property
+    def path(self):
+        return f"{self.section}.{self.name}" if self.section else self.name
+
+
+CORE_KEYS = (
+    Key("", "effects", ListOf(Text()), [], "-", "physics effects the step composes, in order (see the effect tables)"),
+    Key("scene", "name", text, "", "-", "short name of the scene"),
+    Key("scene", "description", text, "", "-", "what the scene is for"),
+    Key("domain", "lo", vec3, REQUIRED, "m", "lower corner of the domain; the particle lattice starts here"),
+    Key("domain", "hi", vec3, REQUIRED, "m", "upper corner; a fluid particle leaving the domain stops the run"),
+    Key("domain", "periodic", bool3, [False, False, False], "-", "periodic directions x, y, z (domain length >= 3 supports)"),
+    Key("resolution", "spacing", positive, None, "m", "initial particle spacing r0 (give this or resolution.particles)"),
+    Key("resolution", "particles", Number(1, integer=True), None, "-", "target number of fluid particles; sets the spacing"),
+    Key("resolution", "smoothing_ratio", Number(1.0, 2.0), 1.3, "-", "smoothing length h over spacing r0 (h = 1.3 r0: about 70 neighbours)"),
+    Key("material", "density", positive, REQUIRED, "kg/m^3", "density rho of the continuum"),
+    Key("material", "plastic_viscosity", nonnegative, 0.0, "Pa s", "plastic (Newtonian) viscosity eta"),
+    Key("timestep", "cfl", positive, 0.1, "-", "alpha_1 of Eq. (13): dt <= alpha_1 r0 / V_max"),
+    Key("timestep", "viscous", positive, 0.1, "-", "alpha_2 of Eq. (13): dt <= alpha_2 r0^2 rho / eta (explicit viscosity)"),
+    Key("timestep", "force", positive, 0.25, "-", "force criterion: dt <= force sqrt(h / |a|_max)"),
+    Key("timestep", "max", positive, 0.01, "s", "largest time step"),
+    Key("kernel", "correction", Boolean(), True, "-", "gradient correction of Bonet & Lok (kernel correction always on)"),
+    Key("kernel", "max_condition", Number(1.0), 100.0, "-", "condition number of the correction matrix above which it is dropped"),
+    Key("projection", "tolerance", positive, 1e-8, "-", "relative residual at which the pressure PCG stops"),
+    Key("projection", "max_iterations", Number(1, integer=True), 2000, "-", "PCG iteration limit; exceeding it stops the run"),
+    Key("projection", "surface_threshold", Number(0.0, 1.0, lo_open=True), 0.8, "-", "free surface where div r < threshold x its full-support value"),
+    Key("run", "end_time", positive, REQUIRED, "s", "simulated time at which the run ends"),
+    Key("run", "max_steps", Number(1, integer=True), 10_000_000, "-", "step limit (a safety cap)"),
+    Key("output", "every", positive, None, "s", "simulated time between frames and checkpoints (default run.end_time / 20)"),
+    Key("output", "progress_every", positive, 5.0, "s", "wall time between progress lines"),
+)
+
+SHAPE_KEYS = {
+    "box": {"lo": vec3, "hi": vec3},
+    "cylinder": {"base": vec3, "radius": positive, "height": positive},
+    "cone": {"base": vec3, "radius_bottom": positive, "radius_top": positive, "height": positive},
+}
+SHAPE_DOCS = {
+    "shape": ("-", '"box" (lo, hi), "cylinder" (base, radius, height) or "cone" (base, radius_bottom, radius_top, height); axes along z'),
+    "lo": ("m", "box: lower corner"),
+    "hi": ("m", "box: upper corner"),
+    "base": ("m", "cylinder, cone: centre of the base"),
+    "radius": ("m", "cylinder: radius"),
+    "radius_bottom": ("m", "cone: radius at the base"),
+    "radius_top": ("m", "cone: radius at the top"),
+    "height": ("m", "cylinder, cone: height"),
+}
+WALL_KEYS = (
+    Key("wall", "mode", one_of("solid", "container"), REQUIRED, "-", "dummy layers inside the shape (a plate) or outside it with the fluid inside (a tank)"),
+    Key("wall", "open", ListOf(one_of("top", "bottom")), [], "-", "container: faces left open"),
+    Key("wall", "layers", Number(1, integer=True), 4, "-", "dummy particle layers, r0 apart (paper section 6: four)"),
+    Key("wall", "condition", one_of("no-slip", "free-slip"), "no-slip", "-", "velocity condition of the viscous term"),
+)
+
+
+def effect_registry():
+    """Name -> effect class for every available effect."""
+    from .effects import REGISTRY
+
+    for module in EFFECT_MODULES:
+        importlib.import_module(f"solver.{module}")
+    return REGISTRY
+
+
+def all_keys():
+    keys = list(CORE_KEYS)
+    for cls in effect_registry().values():
+        keys.extend(cls.keys)
+    return keys
+
+
+def _parse_shape(where, table, extra_keys):
+    table = dict(table)
+    shape = table.pop("shape", None)
+    if shape is None:
+        raise SceneError(f"{where}.shape is missing: must be one of " + ", ".join(f'"{s}"' for s in SHAPE_KEYS))
+    OneOf(*SHAPE_KEYS).parse(f"{where}.shape", shape)
+    out = {"shape": shape}
+    allowed = dict(SHAPE_KEYS[shape])
+    for name, kind in allowed.items():
+        if name not in table:
+            raise SceneError(f"{where}.{name} is missing: a {shape} needs " + ", ".join(allowed))
+        out[name] = kind.parse(f"{where}.{name}", table.pop(name))
+    for key in extra_keys:
+        if key.name in table:
+            out[key.name] = key.kind.parse(f"{where}.{key.name}", table.pop(key.name))
+        elif key.default is REQUIRED:
+            raise SceneError(f"{where}.{key.name} is missing: must be {key.kind.allowed()}")
+        else:
+            out[key.name] = key.default
+    if table:
+        name = sorted(table)[0]
+        ok = ", ".join(["shape", *allowed, *(k.name for k in extra_keys)])
+        raise SceneError(f"unknown key {where}.{name} for a {shape}: allowed keys are {ok}")
+    if shape == "box" and any(h <= l for l, h in zip(out["lo"], out["hi"])):
+        raise SceneError(f"{where}.hi = {_show(out['hi'])}: must exceed {where}.lo = {_show(out['lo'])} in every direction")
+    return out
+
+
+def resolve(raw):
+    """Checked scene with defaults filled in, from a parsed TOML document."""
+    keys = all_keys()
+    by_section = {}
+    for k in keys:
+        by_section.setdefault(k.section, {})[k.name] = k
+    scene = {s: {} for s in by_section if s}
+    raw = dict(raw)
+    fluids = raw.pop("fluid", [])
+    walls = raw.pop("wall", [])
+    for name, value in raw.items():
+        if isinstance(value, dict):
+            if name not in by_section or not name:
+                raise SceneError(f"unknown table [{name}]: allowed tables are " + ", ".join(sorted(s for s in by_section if s) + ["fluid", "wall"]))
+            for kname, kval in value.items():
+                if kname not in by_section[name]:
+                    raise SceneError(f"unknown key {name}.{kname}: allowed keys in [{name}] are " + ", ".join(by_section[name]))
+                scene[name][kname] = by_section[name][kname].kind.parse(f"{name}.{kname}", kval)
+        elif name in by_section[""]:
+            scene[name] = by_section[""][name].kind.parse(name, value)
+        else:
+            raise SceneError(f"unknown key {name}: allowed top-level keys are " + ", ".join(by_section[""]))
+    for k in keys:
+        target = scene if not k.section else scene[k.section]
+        if k.name not in target:
+            if k.default is REQUIRED:
+                raise SceneError(f"{k.path} is missing: must be {k.kind.allowed()} ({k.unit})")
+            target[k.name] = k.default
+    registry = effect_registry()
+    for i, e in enumerate(scene["effects"]):
+        if e not in registry:
+            raise SceneError(f"effects[{i}] = {_show(e)}: must be one of " + ", ".join(f'"{n}"' for n in registry))
+    if not isinstance(fluids, list) or not isinstance(walls, list):
+        raise SceneError("fluid and wall must be arrays of tables: write [[fluid]] and [[wall]]")
+    scene["fluid"] = [_parse_shape(f"fluid[{i}]", t, ()) for i, t in enumerate(fluids)]
+    scene["wall"] = [_parse_shape(f"wall[{i}]", t, WALL_KEYS) for i, t in enumerate(walls)]
+    if not scene["fluid"]:
+        raise SceneError("fluid: the scene declares no [[fluid]] region; at least one is needed")
+    res = scene["resolution"]
+    if (res["spacing"] is None) == (res["particles"] is None):
+        raise SceneError(
+            f"resolution.spacing = {_show(res['spacing'])}, resolution.particles = {_show(res['particles'])}: give exactly one of them"
+        )
+    dom = scene["domain"]
+    if any(h <= l for l, h in zip(dom["lo"], dom["hi"])):
+        raise SceneError(f"domain.hi = {_show(dom['hi'])}: must exceed domain.lo = {_show(dom['lo'])} in every direction")
+    if scene["output"]["every"] is None:
+        scene["output"]["every"] = scene["run"]["end_time"] / 20.0
+    return scene
+
+
+def _set(raw, assignment):
+    """Apply one ``section.key=value`` (or ``wall.1.condition=...``) override."""
+    if "=" not in assignment:
+        raise SceneError(f"--set {assignment!r}: expected section.key=value")
+    path, text_value = assignment.split("=", 1)
+    try:
+        value = tomllib.loads(f"v = {text_value}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = text_value  # a bare word is a string: --set walls.base=no-slip
+    parts = path.strip().split(".")
+    node = raw
+    for i, part in enumerate(parts[:-1]):
+        if isinstance(node, list):
+            if not part.isdigit() or int(part) >= len(node):
+                raise SceneError(f"--set {path}: index {part} is not one of 0..{len(node) - 1}")
+            node = node[int(part)]
+        else:
+            node = node.setdefault(part, [] if part in ("fluid", "wall") else {})
+    if isinstance(node, list):
+        raise SceneError(f"--set {path}: name a key inside the table, e.g. {path}.0.<key>")
+    node[parts[-1]] = value
+
+
+def load(path, overrides=()):
+    """Read, override and check a scene file; returns the resolved scene dict."""
+    try:
+        with open(path, "rb") as fh:
+            raw = tomllib.load(fh)
+    except FileNotFoundError:
+        raise SceneError(f"scene file {str(path)!r} does not exist") from None
+    except tomllib.TOMLDecodeError as err:
+        raise SceneError(f"scene file {str(path)!r} is not valid TOML: {err}") from None
+    for assignment in overrides:
+        _set(raw, assignment)
+    return resolve(raw)
+
+
+def keys_markdown():
+    """The reference table of every scene key, generated from the declarations."""
+    lines = [
+        "# Scene keys",
+        "",
+        "Generated by `scc-sph keys` from the declarations in `solver/` (do not edit by hand).",
+        "SI units throughout. *required* keys have no default.",
+        "",
+        "| key | unit | default | allowed | meaning |",
+        "|---|---|---|---|---|",
+    ]
+
+    def row(path, kind, default, unit, doc):
+        shown = "*required*" if default is REQUIRED else ("—" if default is None else f"`{_show(default)}`")
+        lines.append(f"| `{path}` | {unit} | {shown} | {kind.allowed()} | {doc} |")
+
+    for k in all_keys():
+        row(k.path, k.kind, k.default, k.unit, k.doc)
+    lines += ["", "## Regions: `[[fluid]]` and `[[wall]]` tables", "", "| key | unit | allowed | meaning |", "|---|---|---|---|"]
+    kinds = {"shape": OneOf(*SHAPE_KEYS)}
+    for shape_keys in SHAPE_KEYS.values():
+        kinds.update(shape_keys)
+    for name, (unit, doc) in SHAPE_DOCS.items():
+        lines.append(f"| `{name}` | {unit} | {kinds[name].allowed()} | {doc} |")
+    lines += ["", "`[[wall]]` tables take these keys as well:", "", "| key | unit | default | allowed | meaning |", "|---|---|---|---|---|"]
+    for k in WALL_KEYS:
+        row(k.path, k.kind, k.default, k.unit, k.doc)
+    lines.append("")
+    lines.append("Effects: " + ", ".join(f"`{n}`" for n in effect_registry()) + ".")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,218 @@
+"""One simulation: the particles of a scene and the projection step that advances them.
+
+The step (paper section 4), with the effects composed once from the scene:
+  1. sort particles by cell and find neighbours;
+  2. kernel values, corrected kernel and corrected gradients (Eqs. (17)-(19));
+  3. time step from Eq. (13), the force criterion and each effect's limit;
+  4. predictor (Eq. (6)): v* = v + dt sum(effects);
+  5. free surface, pressure Poisson equation (Eq. (10)) by PCG, corrector (Eq. (11));
+  6. positions (Eq. (12)): x += v dt (walls move with their prescribed velocity).
+"""
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import correction, geometry, kernels, neighbours, particles
+from .projection import Projection
+from .scene import SceneError, effect_registry
+
+
+class BlowUp(RuntimeError):
+    """The state stopped being physical; the message is the diagnosis."""
+
+
+@dataclass
+class Context:
+    """What the effects see during one step (rebuilt every step)."""
+
+    state: particles.Particles
+    nb: neighbours.Pairs = None
+    wv: np.ndarray = None  # W_ab per pair, 1/m^3
+    fv: np.ndarray = None  # F_ab per pair, 1/m^5
+    wt: np.ndarray = None  # corrected kernel per pair, 1/m^3
+    gw: np.ndarray = None  # corrected gradient per pair, 1/m^4
+    shepard: np.ndarray = None  # kernel sum per particle
+    fluid: np.ndarray = None  # mask of fluid particles
+    dx: float = 0.0  # initial spacing r0, m
+    h: float = 0.0  # smoothing length, m
+    kappa: float = 1.0  # lattice renormalisation of the Laplacian
+
+
+@dataclass
+class StepInfo:
+    dt: float
+    pcg_iterations: int
+    pcg_residual: float
+    surface: int
+    fallback: int  # particles whose gradient correction was dropped
+    timings: dict = field(default_factory=dict)  # wall seconds per part of the step
+
+
+def spacing(scene):
+    """Initial particle spacing r0 (m) from resolution.spacing or resolution.particles."""
+    res, dom = scene["resolution"], scene["domain"]
+    if res["spacing"] is not None:
+        return res["spacing"]
+    return geometry.spacing_for_count(scene["fluid"], scene["wall"], dom["lo"], dom["hi"], res["particles"])
+
+
+def minimum_fluid_particles(smoothing_ratio):
+    """Lattice points in one kernel support: fewer fluid particles than this cannot form one."""
+    n = math.ceil(kernels.SUPPORT * smoothing_ratio)
+    idx = np.arange(-n, n + 1)
+    X, Y, Z = np.meshgrid(idx, idx, idx, indexing="ij")
+    return int(np.count_nonzero(X * X + Y * Y + Z * Z < (kernels.SUPPORT * smoothing_ratio) ** 2))
+
+
+class Simulation:
+    def __init__(self, scene, state=None, time_=0.0, step=0):
+        self.scene = scene
+        dom = scene["domain"]
+        self.lo = np.asarray(dom["lo"], float)
+        self.hi = np.asarray(dom["hi"], float)
+        self.periodic = np.asarray(dom["periodic"], dtype=np.bool_)
+        self.dx = spacing(scene)
+        self.h = scene["resolution"]["smoothing_ratio"] * self.dx
+        self.rho = scene["material"]["density"]
+        if state is None:
+            state = self._initial_state()
+        self.state = state
+        self.t = time_
+        self.steps = step
+        proj = scene["projection"]
+        self.projection = Projection(self.rho, scene["resolution"]["smoothing_ratio"], proj["tolerance"], proj["max_iterations"], proj["surface_threshold"])
+        self.ctx = Context(state=state, dx=self.dx, h=self.h, kappa=self.projection.kappa)
+        registry = effect_registry()
+        self.effects = [registry[name](scene, self.ctx) for name in scene["effects"]]
+        self.body_acceleration = sum((e.body_acceleration for e in self.effects), np.zeros(3))
+        ts = scene["timestep"]
+        self.alpha_cfl, self.alpha_force, self.dt_max = ts["cfl"], ts["force"], ts["max"]
+        self.max_acceleration = float(np.linalg.norm(self.body_acceleration))
+        kc = scene["kernel"]
+        self.correct, self.max_condition = kc["correction"], kc["max_condition"]
+        self.w0 = kernels.w(0.0, self.h)
+
+    def _initial_state(self):
+        sc, dom = self.scene, self.scene["domain"]
+        gen = geometry.generate(sc["fluid"], sc["wall"], dom["lo"], dom["hi"], self.dx)
+        need = minimum_fluid_particles(sc["resolution"]["smoothing_ratio"])
+        if len(gen.fluid) < need:
+            res = sc["resolution"]
+            given = f"resolution.particles = {res['particles']}" if res["particles"] is not None else f"resolution.spacing = {res['spacing']:g}"
+            raise SceneError(
+                f"{given} gives {len(gen.fluid)} fluid particles: at least {need} are needed to fill one kernel support "
+                f"(h = {sc['resolution']['smoothing_ratio']:g} r0)"
+            )
+        noslip = [1.0 if w["condition"] == "no-slip" else 0.0 for w in sc["wall"]]
+        state = particles.build(gen, self.dx, noslip)
+        outside = np.any((state.x < self.lo) | (state.x > self.hi), axis=1)
+        if outside.any():
+            i = int(np.argmax(outside))
+            raise SceneError(f"domain.lo = {self.lo.tolist()}, domain.hi = {self.hi.tolist()}: particle at {state.x[i].tolist()} lies outside; enlarge the domain")
+        return state
+
+    # --- the step -------------------------------------------------------------
+    def prepare(self):
+        """Sort, neighbours and corrected kernels for the current positions."""
+        st, ctx = self.state, self.ctx
+        st.permute(neighbours.sort_order(st.x, self.h, self.lo, self.hi, self.periodic))
+        ctx.nb = neighbours.find_pairs(st.x, self.h, self.lo, self.hi, self.periodic)
+        ctx.wv, ctx.fv = correction.kernel_values(ctx.nb.r, self.h)
+        ctx.shepard, ctx.wt, ctx.gw, fallback = correction.corrected_gradients(
+            ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.wv, ctx.fv, st.vol, self.w0, self.max_condition, self.correct
+        )
+        ctx.fluid = st.kind == particles.FLUID
+        ctx.state = st
+        return int(fallback.sum())
+
+    def time_step(self):
+        """Eq. (13) with a force criterion and the effects' limits (s)."""
+        v = self.state.v[self.ctx.fluid]
+        vmax = float(np.sqrt((v * v).sum(axis=1).max())) if len(v) else 0.0
+        limits = [self.dt_max]
+        if vmax > 0.0:
+            limits.append(self.alpha_cfl * self.dx / vmax)  # Eq. (13), first criterion
+        if self.max_acceleration > 0.0:
+            limits.append(self.alpha_force * math.sqrt(self.h / self.max_acceleration))
+        limits.extend(e.dt_limit(self.ctx) for e in self.effects)
+        return min(limits)
+
+    def step(self, dt_cap=np.inf):
+        """Advance one step of at most ``dt_cap`` seconds; returns :class:`StepInfo`."""
+        timings = {}
+        t0 = time.perf_counter()
+        fallback = self.prepare()
+        t1 = time.perf_counter()
+        timings["neighbours+kernels"] = t1 - t0
+        st, ctx = self.state, self.ctx
+        dt = min(self.time_step(), dt_cap)
+        vstar = st.v.copy()
+        for e in self.effects:
+            e.accelerate(ctx, vstar, dt)
+        t2 = time.perf_counter()
+        timings["effects"] = t2 - t1
+        surface = self.projection.free_surface(st, ctx.nb, ctx.fv, ctx.shepard, self.dx)
+        div = correction.divergence(ctx.nb.start, ctx.nb.nbr, ctx.gw, st.vol, vstar, ctx.fluid)
+        v, info = self.projection.solve(st, ctx.nb, ctx.fv, ctx.gw, div, vstar, dt, self.body_acceleration, surface)
+        t3 = time.perf_counter()
+        timings["pressure"] = t3 - t2
+        fl = ctx.fluid
+        dv = np.linalg.norm(v[fl] - st.v[fl], axis=1)
+        self.max_acceleration = max(float(dv.max()) / dt if len(dv) else 0.0, float(np.linalg.norm(self.body_acceleration)))
+        st.v = v
+        st.x += v * dt  # Eq. (12)
+        for d in np.nonzero(self.periodic)[0]:
+            length = self.hi[d] - self.lo[d]
+            st.x[:, d] = self.lo[d] + np.mod(st.x[:, d] - self.lo[d], length)
+        self.t += dt
+        self.steps += 1
+        timings["update"] = time.perf_counter() - t3
+        self._check()
+        return StepInfo(dt, info.iterations, info.residual, info.surface, fallback, timings)
+
+    def _check(self):
+        st = self.state
+        fl = st.kind == particles.FLUID
+        bad = ~np.isfinite(st.v).all(axis=1) | ~np.isfinite(st.x).all(axis=1) | ~np.isfinite(st.p)
+        if bad.any():
+            i = int(np.argmax(bad))
+            raise BlowUp(f"non-finite state at t = {self.t:.6g} s, step {self.steps}: particle {st.pid[i]} has x = {st.x[i].tolist()}, v = {st.v[i].tolist()}, p = {st.p[i]:g}")
+        free = ~self.periodic
+        out = fl & np.any(((st.x < self.lo) | (st.x > self.hi)) & free, axis=1)
+        if out.any():
+            i = int(np.argmax(out))
+            raise BlowUp(
+                f"fluid particle {st.pid[i]} left the domain at t = {self.t:.6g} s, step {self.steps}: x = {st.x[i].tolist()}, "
+                f"v = {st.v[i].tolist()} m/s (domain {self.lo.tolist()} to {self.hi.tolist()})"
+            )
+
+    # --- diagnostics ----------------------------------------------------------
+    def diagnostics(self):
+        """Scalar diagnostics of the current state (SI units)."""
+        st = self.state
+        fl = st.kind == particles.FLUID
+        v2 = (st.v[fl] ** 2).sum(axis=1)
+        self.prepare()
+        surface = self.projection.free_surface(st, self.ctx.nb, self.ctx.fv, self.ctx.shepard, self.dx)
+        # Interior: fluid whose whole support holds no free-surface particle.
+        nb = self.ctx.nb
+        rows = np.repeat(np.arange(len(st)), nb.counts)
+        near_surface = np.zeros(len(st), dtype=bool)
+        near_surface[rows[surface[nb.nbr]]] = True
+        interior = fl & ~surface & ~near_surface
+        ratio = self.ctx.shepard[interior] / kernels.lattice_sum(self.scene["resolution"]["smoothing_ratio"])
+        return {
+            "time_s": self.t,
+            "kinetic_energy_J": float(0.5 * self.rho * (st.vol[fl] * v2).sum()),
+            "max_speed_m_s": float(np.sqrt(v2.max())) if len(v2) else 0.0,
+            "density_error_mean": float(np.abs(ratio - 1.0).mean()) if len(ratio) else 0.0,
+            "density_error_max": float(np.abs(ratio - 1.0).max()) if len(ratio) else 0.0,
+            "max_pressure_Pa": float(st.p[fl].max()) if fl.any() else 0.0,
+        }
+
+    def estimate_dt(self):
+        """Time step at the current state without stepping (s)."""
+        self.prepare()
+        return self.time_step()
