@@ -67,8 +67,9 @@ def corrected_gradients(start, nbr, dx, wv, fv, vol, w0, max_condition, correct)
     """Corrected gradient of the corrected kernel for every pair.
 
     Returns ``shepard`` (N,) the kernel sum S_a (dimensionless, 1 in a full
-    support), ``wt`` (M,) the corrected kernel W~_ab (1/m^3), ``gw`` (M, 3) the
-    gradient grad~ W~_ab (1/m^4) and ``fallback`` (N,) True where the gradient
+    support), ``wt`` (M,) the corrected kernel W~_ab (1/m^3), ``gs`` (M, 3) the
+    kernel-corrected gradient grad W~_ab and ``gw`` (M, 3) the fully corrected
+    grad~ W~_ab (1/m^4), and ``fallback`` (N,) True where the gradient
     correction was dropped. ``w0`` is W(0); ``correct`` False skips the gradient
     correction everywhere (plain Shepard-corrected gradient).
     """
@@ -77,6 +78,7 @@ def corrected_gradients(start, nbr, dx, wv, fv, vol, w0, max_condition, correct)
     shepard = np.empty(n)
     wt = np.empty(m)
     gw = np.empty((m, 3))
+    gs = np.empty((m, 3))
     fallback = np.zeros(n, dtype=np.bool_)
     for a in prange(n):
         s = vol[a] * w0
@@ -92,7 +94,8 @@ def corrected_gradients(start, nbr, dx, wv, fv, vol, w0, max_condition, correct)
             b = nbr[k]
             wt[k] = wv[k] / s
             for d in range(3):
-                gw[k, d] = (-fv[k] * dx[k, d] - wt[k] * g[d]) / s
+                gs[k, d] = (-fv[k] * dx[k, d] - wt[k] * g[d]) / s
+                gw[k, d] = gs[k, d]
             for i in range(3):
                 for j in range(3):
                     # x_b - x_a = -dx
@@ -116,7 +119,7 @@ def corrected_gradients(start, nbr, dx, wv, fv, vol, w0, max_condition, correct)
                 tmp[i] = inv[i, 0] * gw[k, 0] + inv[i, 1] * gw[k, 1] + inv[i, 2] * gw[k, 2]
             for i in range(3):
                 gw[k, i] = tmp[i]
-    return shepard, wt, gw, fallback
+    return shepard, wt, gs, gw, fallback
 
 
 @njit(cache=True, parallel=True)
@@ -134,22 +137,49 @@ def gradient(start, nbr, gw, vol, phi):
 
 
 @njit(cache=True, parallel=True)
-def divergence(start, nbr, gw, vol, v, include):
-    """Corrected divergence of a vector field, Eq. (18) in difference form (1/s for v in m/s).
+def fluid_divergence(start, nbr, dx, gs, vol, kind, v, max_condition):
+    """Corrected divergence of a vector field over fluid neighbours only (1/s for v in m/s).
 
-    Only neighbours with ``include[b]`` contribute; the others are taken to carry
-    the value of particle a (used for walls, whose effect enters the pressure
-    equation as a boundary flux instead).
+    Eq. (18) in difference form, with the gradient correction M^-1 rebuilt from
+    the fluid neighbours alone, so that linear fields are reproduced next to
+    walls and the free surface as well. Walls do not enter: their effect on the
+    normal velocity reaches the pressure equation as a boundary flux. (Letting
+    wall neighbours carry v_a instead underestimates tangential derivatives next
+    to a wall, and fluid sliding along it compresses unseen.) Where the fluid-only
+    matrix is ill-conditioned, M^-1 := I as in :func:`corrected_gradients`.
     """
     n = start.shape[0] - 1
     out = np.zeros(n)
     for a in prange(n):
-        acc = 0.0
+        if kind[a] != 0:
+            continue
+        mat = np.zeros((3, 3))
+        t = np.zeros((3, 3))
         for k in range(start[a], start[a + 1]):
             b = nbr[k]
-            if include[b]:
-                for d in range(3):
-                    acc += vol[b] * (v[b, d] - v[a, d]) * gw[k, d]
+            if kind[b] != 0:
+                continue
+            for i in range(3):
+                dv = vol[b] * (v[b, i] - v[a, i])
+                for j in range(3):
+                    mat[i, j] -= vol[b] * gs[k, i] * dx[k, j]
+                    t[i, j] += dv * gs[k, j]
+        inv = np.zeros((3, 3))
+        det = _inverse3(mat, inv)
+        na = 0.0
+        ni = 0.0
+        for i in range(3):
+            for j in range(3):
+                na += mat[i, j] * mat[i, j]
+                ni += inv[i, j] * inv[i, j]
+        if det == 0.0 or np.sqrt(na * ni) / 3.0 > max_condition:
+            out[a] = t[0, 0] + t[1, 1] + t[2, 2]
+            continue
+        # div v = sum_i sum_b V_b (v_b - v_a)_i (M^-1 grad W~_ab)_i = sum_ik M^-1_ik t_ik
+        acc = 0.0
+        for i in range(3):
+            for k in range(3):
+                acc += inv[i, k] * t[i, k]
         out[a] = acc
     return out
 

@@ -65,6 +65,16 @@ def lattice_moment(smoothing_ratio):
     return total
 
 
+def lattice_f_sum(smoothing_ratio):
+    """sum_b V_b F_ab over a full simple-cubic lattice, in units of 1/r0^2."""
+    h = float(smoothing_ratio)
+    n = int(math.ceil(SUPPORT * h)) + 1
+    idx = np.arange(-n, n + 1, dtype=np.float64)
+    X, Y, Z = np.meshgrid(idx, idx, idx, indexing="ij")
+    r = np.sqrt(X * X + Y * Y + Z * Z).ravel()
+    return float(sum(f(ri, h) for ri in r if ri > 0.0))
+
+
 def lattice_sum(smoothing_ratio):
     """Kernel sum sum_b V_b W_ab of a full simple-cubic lattice (about 1)."""
     h = float(smoothing_ratio)

@@ -24,30 +24,52 @@ fluid is never seen as free surface.
 Surface particles are Dirichlet nodes with P = 0; all other fluid particles are
 unknowns.
 
-Deficient supports. Next to the free surface the Laplacian's support is cut
-off, and the plain graph Laplacian of a linear field is then not zero: it is
-m_a . grad P with the first moment m_a = sum_b w_ab (x_b - x_a). The row of
-particle a therefore carries - m_a . grad P_a, with grad P_a the corrected
-gradient of the previous step (a deferred correction: it keeps the matrix
-symmetric, and a steady or slowly varying pressure satisfies the consistent
-equation). In a full support or next to a wall, whose ghosts complete the
-support, m_a vanishes and so does the correction.
-
 Walls (paper Fig. 3: zero normal pressure gradient, needed only in this
 equation). Dummy particles are not unknowns. A fluid-wall pair (a, w) enters the
-Laplacian with the ghost pressure P_w = P_a + G_aw, where
+Laplacian with the ghost pressure P_w = P_a + G_aw, the fluid pressure
+continued linearly into the wall:
 
-  G_aw = rho [ g_e . (x_w - x_a) + (n . ((v*_a - v_w) / dt - g_e)) (n . (x_w - x_a)) ],
+  G_aw = (dP/dn) n.(x_w - x_a) + (grad_t P_a) . (x_w - x_a),
+  dP/dn = rho / dt (v*_a - v_w) . n,
 
-g_e is the body acceleration minus the wall's acceleration and n the wall
-normal. The first term is the pressure gradient that holds the fluid at rest
-against g_e (a tank is hydrostatic to round-off); the second is the Neumann
-condition dP/dn = rho / dt (v* - v_w) . n of the projection, which makes the
-corrected normal velocity match the wall's. With no motion relative to the wall
-beyond g_e it reduces to the paper's zero normal gradient of the dynamic
-pressure. Because G_aw does not depend on P_a the pair adds nothing to the
-matrix, only to the right-hand side, and the matrix stays the symmetric fluid
-graph Laplacian, positive definite once one Dirichlet node is connected.
+with n the wall normal. The normal derivative is the Neumann condition of the
+projection: with it the corrected normal velocity matches the wall's. (Without
+motion through the wall it is the hydrostatic rho g . n; the paper's "zero normal
+pressure gradient" is this condition for the dynamic pressure.) The tangential
+derivative grad_t P_a = (I - n n) grad P_a is taken from the previous step's
+corrector (lagged; the first step starts from the hydrostatic rho g): a ghost
+that ignored it, or assumed a hydrostatic one, gives particles sliding along a
+wall a wrong pressure gradient, and they bunch up along it. Because G_aw does
+not depend on the unknowns the pair adds nothing to the matrix, only to the
+right-hand side, and the matrix stays the symmetric fluid graph Laplacian,
+positive definite once one Dirichlet node is connected.
+
+Deficient supports. Next to the free surface the Laplacian's support is cut
+off: the fluid graph Laplacian then sees no neighbours on the air side, which
+acts as a zero-flux condition there and raises the pressure below the surface
+(a tank came out as if its surface stood 0.12 r0 higher, with 11 % error one
+layer down). The missing neighbours are air at P = 0: each row whose support
+holds free-surface particles gets the weight its support lacks against a full
+lattice, 2 kappa V_a sum_lattice V F - sum_b w_ab (when positive), added to its
+diagonal as a Dirichlet neighbour. The matrix stays symmetric and becomes more
+diagonally dominant.
+
+Density invariance. A divergence-free velocity alone lets the particle
+number density drift: particles cluster and open voids, and the paper's
+incompressibility (Eq. (3), constant density) is lost over many steps. Following
+the density-invariant ISPH of Shao & Lo (2003) in the mixed form of Hu & Adams
+(2007), the divergence in the source is replaced by
+
+    div v*  -  gamma (S_a - S_0) / (S_a dt),
+
+which asks the corrected velocity to undo the fraction gamma
+(``density_relaxation``) of the kernel-sum error S_a / S_0 - 1 in one step
+(S_a the kernel sum of fluid and wall particles, S_0 its full-lattice value).
+Where a particle's support holds free-surface particles its kernel sum is short
+for geometric reasons, not expansion; those rows correct compression only.
+Measured on the viscous column collapse (r0 = 1 cm, t = 0.25 s, after the
+front has hit the far wall): the mean interior kernel-sum error is 12.6 % with
+gamma = 0, 1.2 % with 0.1 and 0.6 % with 0.3 (the default).
 
 Corrector (Eq. (11)): v = v* - dt / rho grad P, with the corrected gradient of
 Eq. (19) over fluid neighbours and the ghost pressures of the walls.
@@ -101,21 +123,28 @@ def position_divergence(start, nbr, r, fv, vol, kind, shepard, full_sum, wet_sum
 
 
 @njit(cache=True, inline="always")
-def _ghost(k, a, b, dx, vstar, normal, acc, dt, rho):
+def _ghost(k, a, b, dx, vstar, normal, gradp, dt, rho):
     """G_aw = P_w - P_a for the fluid-wall pair k = (a, w), in Pa."""
-    gx = 0.0  # acc . (x_w - x_a)
     nx = 0.0  # n . (x_w - x_a)
-    nv = 0.0  # n . ((v*_a - v_w)/dt - acc)
+    nv = 0.0  # n . (v*_a - v_w)
+    ng = 0.0  # n . grad P_a
     for d in range(3):
-        gx -= acc[d] * dx[k, d]
         nx -= normal[b, d] * dx[k, d]
-        nv += normal[b, d] * ((vstar[a, d] - vstar[b, d]) / dt - acc[d])
-    return rho * (gx + nv * nx)
+        nv += normal[b, d] * (vstar[a, d] - vstar[b, d])
+        ng += normal[b, d] * gradp[a, d]
+    tx = 0.0  # grad_t P_a . (x_w - x_a)
+    for d in range(3):
+        tx -= (gradp[a, d] - ng * normal[b, d]) * dx[k, d]
+    return rho / dt * nv * nx + tx
 
 
 @njit(cache=True, parallel=True)
-def _assemble(start, nbr, fv, vol, kind, row_of, kappa):
-    """CSR rows of the Laplacian for the unknown particles (row_of >= 0)."""
+def _assemble(start, nbr, fv, vol, kind, row_of, kappa, air, full_f):
+    """CSR rows of the Laplacian for the unknown particles (row_of >= 0).
+
+    Rows with ``air[a]`` get the weight missing from their support against a
+    full lattice (``full_f`` = sum_lattice V_b F_ab, 1/m^2) as P = 0 neighbours.
+    """
     n = start.shape[0] - 1
     nrow = 0
     for a in range(n):
@@ -141,42 +170,45 @@ def _assemble(start, nbr, fv, vol, kind, row_of, kappa):
         a = rows[i]
         p = indptr[i]
         diag = 0.0
+        present = 0.0
         indices[p] = i
         p += 1
         for k in range(start[a], start[a + 1]):
             b = nbr[k]
             if kind[b] != 0:
+                present += 2.0 * kappa * vol[a] * vol[b] * fv[k]
                 continue  # walls: ghost pairs add nothing to the matrix
             wab = 2.0 * kappa * vol[a] * vol[b] * fv[k]
+            present += wab
             diag += wab  # Dirichlet neighbours (P = 0) also add to the diagonal
             if row_of[b] >= 0:
                 indices[p] = row_of[b]
                 data[p] = -wab
                 p += 1
+        if air[a]:
+            diag += max(0.0, 2.0 * kappa * vol[a] * full_f - present)
         data[indptr[i]] = diag
     return rows, indptr, indices, data
 
 
 @njit(cache=True, parallel=True)
-def _boundary_terms(rows, start, nbr, dx, fv, vol, kind, vstar, normal, acc, dt, rho, kappa, gradp):
-    """Known part of each unknown row (Pa m^3): wall ghosts sum_w w_aw G_aw minus m_a . grad P_a."""
+def _wall_flux(rows, start, nbr, dx, fv, vol, kind, vstar, normal, gradp, dt, rho, kappa):
+    """sum over wall neighbours w of w_aw G_aw, for every unknown row (Pa m^3)."""
     out = np.zeros(rows.shape[0])
     for i in prange(rows.shape[0]):
         a = rows[i]
         acc_i = 0.0
         for k in range(start[a], start[a + 1]):
             b = nbr[k]
-            wab = 2.0 * kappa * vol[a] * vol[b] * fv[k]
             if kind[b] != 0:
-                acc_i += wab * _ghost(k, a, b, dx, vstar, normal, acc, dt, rho)
-            # first moment: x_b - x_a = -dx
-            acc_i += wab * (dx[k, 0] * gradp[a, 0] + dx[k, 1] * gradp[a, 1] + dx[k, 2] * gradp[a, 2])
+                wab = 2.0 * kappa * vol[a] * vol[b] * fv[k]
+                acc_i += wab * _ghost(k, a, b, dx, vstar, normal, gradp, dt, rho)
         out[i] = acc_i
     return out
 
 
 @njit(cache=True, parallel=True)
-def _correct(start, nbr, dx, gw, vol, kind, p, vstar, normal, acc, dt, rho):
+def _correct(start, nbr, dx, gw, vol, kind, p, vstar, normal, gradp, dt, rho):
     """Eq. (11): v = v* - dt/rho grad P for fluid particles (walls keep v*)."""
     n = start.shape[0] - 1
     v = vstar.copy()
@@ -190,7 +222,7 @@ def _correct(start, nbr, dx, gw, vol, kind, p, vstar, normal, acc, dt, rho):
             if kind[b] == 0:
                 dp = p[b] - p[a]
             else:
-                dp = _ghost(k, a, b, dx, vstar, normal, acc, dt, rho)
+                dp = _ghost(k, a, b, dx, vstar, normal, gradp, dt, rho)
             for d in range(3):
                 g[d] += vol[b] * dp * gw[k, d]
         for d in range(3):
@@ -201,8 +233,9 @@ def _correct(start, nbr, dx, gw, vol, kind, p, vstar, normal, acc, dt, rho):
 class Projection:
     """Eqs. (9)-(11) with the options of the scene's ``[projection]`` table."""
 
-    def __init__(self, density, smoothing_ratio, tolerance, max_iterations, surface_threshold):
+    def __init__(self, density, smoothing_ratio, tolerance, max_iterations, surface_threshold, density_relaxation):
         self.rho = float(density)
+        self.gamma = float(density_relaxation)
         self.tolerance = float(tolerance)
         self.max_iterations = int(max_iterations)
         moment = kernels.lattice_moment(smoothing_ratio)
@@ -211,6 +244,7 @@ class Projection:
         self._depths = np.linspace(0.0, kernels.SUPPORT * smoothing_ratio, 65)
         self._wet = kernels.half_space_sums(smoothing_ratio, self._depths)
         self._full = kernels.lattice_sum(smoothing_ratio)
+        self._full_f = kernels.lattice_f_sum(smoothing_ratio)
 
     def free_surface(self, state, nb, fv, shepard, dx):
         """Boolean mask of free-surface fluid particles (dx: the initial spacing, m)."""
@@ -218,15 +252,21 @@ class Projection:
         divr = position_divergence(nb.start, nb.nbr, nb.r, fv, state.vol, state.kind, shepard, self._full, wet)
         return (divr < self.surface_limit) & (state.kind == 0)
 
-    def solve(self, state, nb, fv, gw, div, vstar, dt, acc, surface):
+    def solve(self, state, nb, fv, gw, shepard, div, vstar, dt, surface, dx):
         """Pressure (into state.p) and the corrected velocity for v*; returns (v, info)."""
         fluid = state.kind == 0
         unknown = fluid & ~surface
         row_of = np.full(len(state), -1, dtype=np.int64)
         row_of[unknown] = np.arange(int(unknown.sum()))
-        rows, indptr, indices, data = _assemble(nb.start, nb.nbr, fv, state.vol, state.kind, row_of, self.kappa)
-        rhs = -state.vol[rows] * self.rho / dt * div[rows]
-        rhs += _boundary_terms(rows, nb.start, nb.nbr, nb.dx, fv, state.vol, state.kind, vstar, state.normal, acc, dt, self.rho, self.kappa, state.gradp)
+        # Rows whose support holds a free-surface particle: air neighbours, compression only.
+        touches_surface = np.zeros(len(state), dtype=bool)
+        touches_surface[np.repeat(np.arange(len(state)), nb.counts)[surface[nb.nbr]]] = True
+        rows, indptr, indices, data = _assemble(nb.start, nb.nbr, fv, state.vol, state.kind, row_of, self.kappa, touches_surface, self._full_f / dx**2)
+        excess = shepard[rows] - self._full
+        excess = np.where(touches_surface[rows], np.maximum(excess, 0.0), excess)
+        relax = self.gamma * excess / (shepard[rows] * dt)
+        rhs = -state.vol[rows] * self.rho / dt * (div[rows] - relax)
+        rhs += _wall_flux(rows, nb.start, nb.nbr, nb.dx, fv, state.vol, state.kind, vstar, state.normal, state.gradp, dt, self.rho, self.kappa)
         p = np.zeros(len(state))
         iterations, residual = 0, 0.0
         if len(rows):
@@ -239,7 +279,7 @@ class Projection:
                 x -= x.mean()
             p[rows] = x
         state.p = p
-        v, state.gradp = _correct(nb.start, nb.nbr, nb.dx, gw, state.vol, state.kind, p, vstar, state.normal, acc, dt, self.rho)
+        v, state.gradp = _correct(nb.start, nb.nbr, nb.dx, gw, state.vol, state.kind, p, vstar, state.normal, state.gradp, dt, self.rho)
         return v, ProjectionInfo(iterations, residual, int(surface.sum()))
 
     def _pcg(self, a, b, x0):

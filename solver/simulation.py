@@ -32,7 +32,8 @@ class Context:
     wv: np.ndarray = None  # W_ab per pair, 1/m^3
     fv: np.ndarray = None  # F_ab per pair, 1/m^5
     wt: np.ndarray = None  # corrected kernel per pair, 1/m^3
-    gw: np.ndarray = None  # corrected gradient per pair, 1/m^4
+    gs: np.ndarray = None  # kernel-corrected gradient per pair, 1/m^4
+    gw: np.ndarray = None  # fully corrected gradient per pair, 1/m^4
     shepard: np.ndarray = None  # kernel sum per particle
     fluid: np.ndarray = None  # mask of fluid particles
     dx: float = 0.0  # initial spacing r0, m
@@ -82,13 +83,16 @@ class Simulation:
         self.t = time_
         self.steps = step
         proj = scene["projection"]
-        self.projection = Projection(self.rho, scene["resolution"]["smoothing_ratio"], proj["tolerance"], proj["max_iterations"], proj["surface_threshold"])
+        self.projection = Projection(self.rho, scene["resolution"]["smoothing_ratio"], proj["tolerance"], proj["max_iterations"], proj["surface_threshold"], proj["density_relaxation"])
         self.ctx = Context(state=state, dx=self.dx, h=self.h, kappa=self.projection.kappa)
         registry = effect_registry()
         self.effects = [registry[name](scene, self.ctx) for name in scene["effects"]]
         self.body_acceleration = sum((e.body_acceleration for e in self.effects), np.zeros(3))
+        if not state.gradp.any():
+            # The wall ghosts lag the tangential pressure gradient: start hydrostatic.
+            state.gradp[state.kind == particles.FLUID] = self.rho * self.body_acceleration
         ts = scene["timestep"]
-        self.alpha_cfl, self.alpha_force, self.dt_max = ts["cfl"], ts["force"], ts["max"]
+        self.alpha_cfl, self.alpha_force, self.dt_max, self.dt_min = ts["cfl"], ts["force"], ts["max"], ts["min"]
         self.max_acceleration = float(np.linalg.norm(self.body_acceleration))
         kc = scene["kernel"]
         self.correct, self.max_condition = kc["correction"], kc["max_condition"]
@@ -120,7 +124,7 @@ class Simulation:
         st.permute(neighbours.sort_order(st.x, self.h, self.lo, self.hi, self.periodic))
         ctx.nb = neighbours.find_pairs(st.x, self.h, self.lo, self.hi, self.periodic)
         ctx.wv, ctx.fv = correction.kernel_values(ctx.nb.r, self.h)
-        ctx.shepard, ctx.wt, ctx.gw, fallback = correction.corrected_gradients(
+        ctx.shepard, ctx.wt, ctx.gs, ctx.gw, fallback = correction.corrected_gradients(
             ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.wv, ctx.fv, st.vol, self.w0, self.max_condition, self.correct
         )
         ctx.fluid = st.kind == particles.FLUID
@@ -147,20 +151,27 @@ class Simulation:
         t1 = time.perf_counter()
         timings["neighbours+kernels"] = t1 - t0
         st, ctx = self.state, self.ctx
-        dt = min(self.time_step(), dt_cap)
+        dt_stable = self.time_step()
+        if dt_stable < self.dt_min:
+            raise BlowUp(
+                f"time step collapsed to {dt_stable:.3g} s < timestep.min = {self.dt_min:g} s at t = {self.t:.6g} s, step {self.steps} "
+                f"(max speed {float(np.linalg.norm(st.v[ctx.fluid], axis=1).max()):.3g} m/s)"
+            )
+        dt = min(dt_stable, dt_cap)
         vstar = st.v.copy()
         for e in self.effects:
             e.accelerate(ctx, vstar, dt)
+        # Force criterion from the physical forces of the predictor; the pressure
+        # impulse is excluded, since it does not scale with dt near a wall.
+        force = np.linalg.norm(vstar[ctx.fluid] - st.v[ctx.fluid], axis=1)
+        self.max_acceleration = float(force.max()) / dt if len(force) else 0.0
         t2 = time.perf_counter()
         timings["effects"] = t2 - t1
         surface = self.projection.free_surface(st, ctx.nb, ctx.fv, ctx.shepard, self.dx)
-        div = correction.divergence(ctx.nb.start, ctx.nb.nbr, ctx.gw, st.vol, vstar, ctx.fluid)
-        v, info = self.projection.solve(st, ctx.nb, ctx.fv, ctx.gw, div, vstar, dt, self.body_acceleration, surface)
+        div = correction.fluid_divergence(ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.gs, st.vol, st.kind, vstar, self.max_condition)
+        v, info = self.projection.solve(st, ctx.nb, ctx.fv, ctx.gw, ctx.shepard, div, vstar, dt, surface, self.dx)
         t3 = time.perf_counter()
         timings["pressure"] = t3 - t2
-        fl = ctx.fluid
-        dv = np.linalg.norm(v[fl] - st.v[fl], axis=1)
-        self.max_acceleration = max(float(dv.max()) / dt if len(dv) else 0.0, float(np.linalg.norm(self.body_acceleration)))
         st.v = v
         st.x += v * dt  # Eq. (12)
         for d in np.nonzero(self.periodic)[0]:
@@ -191,10 +202,10 @@ class Simulation:
     # --- diagnostics ----------------------------------------------------------
     def diagnostics(self):
         """Scalar diagnostics of the current state (SI units)."""
+        self.prepare()
         st = self.state
         fl = st.kind == particles.FLUID
         v2 = (st.v[fl] ** 2).sum(axis=1)
-        self.prepare()
         surface = self.projection.free_surface(st, self.ctx.nb, self.ctx.fv, self.ctx.shepard, self.dx)
         # Interior: fluid whose whole support holds no free-surface particle.
         nb = self.ctx.nb

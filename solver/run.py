@@ -1,0 +1,179 @@
+"""Running a scene to its end: frames, checkpoints, summary, progress, resume.
+
+Files in the output folder (all written atomically, see :mod:`solver.io`):
+  particles.vtkhdf   every frame (all particles in pid order): ParaView reads it;
+  checkpoint.npz     the state at the last frame, from which ``--resume`` goes on;
+  summary.json       the resolved scene, counts, step statistics, diagnostics.
+
+Time steps are shortened so that every frame falls exactly on a multiple of
+``output.every``; a resumed run starts from the checkpoint's state, with the
+same step sequence, and so ends where an uninterrupted run ends. (Every particle
+sum runs sequentially inside one particle's loop and the sort is stable, so the
+two runs agree to round-off; in practice bit for bit.)
+"""
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import io
+from .particles import FLUID, Particles
+from .projection import SolverDiverged
+from .scene import SceneError
+from .simulation import BlowUp, Simulation
+
+SERIES = "particles.vtkhdf"
+CHECKPOINT = "checkpoint.npz"
+SUMMARY = "summary.json"
+
+
+class RunFailed(RuntimeError):
+    """The simulation blew up or a solver failed; the message is the diagnosis."""
+
+
+def _frame(sim):
+    st = sim.state
+    order = np.argsort(st.pid, kind="stable")
+    data = {
+        "velocity": st.v[order],
+        "pressure": st.p[order],
+        "kind": st.kind[order],
+        "tag": st.tag[order],
+        "pid": st.pid[order],
+    }
+    return st.x[order], data
+
+
+class Runner:
+    def __init__(self, scene, out, resume=False, stream=sys.stdout):
+        self.scene = scene
+        self.out = Path(out)
+        self.stream = stream
+        io.check_writable(self.out)
+        self.series = io.VTKHDFSeries(self.out / SERIES)
+        if resume:
+            self._resume()
+        else:
+            self.sim = Simulation(scene)
+            self.stats = {"steps": 0, "wall_time_s": 0.0, "dt_min_s": math.inf, "dt_max_s": 0.0, "dt_sum_s": 0.0,
+                          "pcg_iterations_total": 0, "pcg_iterations_max": 0, "correction_fallbacks_max": 0}
+            self.diagnostics = []
+            self.frames = 0
+            self.series.truncate(0)
+            self._write_frame()
+
+    def _resume(self):
+        path = self.out / CHECKPOINT
+        if not path.exists():
+            raise SceneError(f"--resume {str(self.out)!r}: no {CHECKPOINT} there to resume from")
+        arrays, meta = io.load_checkpoint(path)
+        if meta["scene"] != _jsonable(self.scene):
+            diff = _first_difference(meta["scene"], _jsonable(self.scene))
+            raise SceneError(f"--resume {str(self.out)!r}: the scene differs from the checkpoint's at {diff}")
+        self.sim = Simulation(self.scene, state=Particles.from_arrays(arrays), time_=meta["time_s"], step=meta["stats"]["steps"])
+        self.sim.max_acceleration = meta["max_acceleration"]
+        self.stats, self.diagnostics, self.frames = meta["stats"], meta["diagnostics"], meta["frames"]
+        self.series.truncate(self.frames)
+
+    def _write_frame(self):
+        sim = self.sim
+        self.diagnostics.append(sim.diagnostics())
+        points, data = _frame(sim)
+        self.series.append(sim.t, points, data)
+        self.frames += 1
+        meta = {"scene": _jsonable(self.scene), "time_s": sim.t, "frames": self.frames, "stats": self.stats,
+                "diagnostics": self.diagnostics, "max_acceleration": sim.max_acceleration}
+        io.save_checkpoint(self.out / CHECKPOINT, sim.state.arrays(), meta)
+        self._write_summary("running")
+
+    def _write_summary(self, status, diagnosis=None):
+        sim, s = self.sim, self.stats
+        fluid = int(np.count_nonzero(sim.state.kind == FLUID))
+        summary = {
+            "status": status,
+            "diagnosis": diagnosis,
+            "scene": _jsonable(self.scene),
+            "particles": {"fluid": fluid, "wall": len(sim.state) - fluid},
+            "spacing_m": sim.dx,
+            "smoothing_length_m": sim.h,
+            "effects": list(self.scene["effects"]),
+            "time_s": sim.t,
+            "steps": s["steps"],
+            "wall_time_s": s["wall_time_s"],
+            "dt_s": {"min": s["dt_min_s"] if s["steps"] else None, "max": s["dt_max_s"],
+                     "mean": s["dt_sum_s"] / s["steps"] if s["steps"] else None},
+            "pcg_iterations": {"total": s["pcg_iterations_total"], "max": s["pcg_iterations_max"],
+                               "mean": s["pcg_iterations_total"] / s["steps"] if s["steps"] else None},
+            "correction_fallbacks_max": s["correction_fallbacks_max"],
+            "diagnostics": self.diagnostics,
+            "files": {"series": SERIES, "checkpoint": CHECKPOINT},
+        }
+        io.write_json_atomic(self.out / SUMMARY, summary)
+
+    def run(self):
+        sim, s = self.sim, self.stats
+        end, every = self.scene["run"]["end_time"], self.scene["output"]["every"]
+        progress_every = self.scene["output"]["progress_every"]
+        start_wall = time.perf_counter()
+        wall_before = s["wall_time_s"]
+        last_print = -math.inf
+        t_start = sim.t
+        while sim.t < end * (1 - 1e-12) and s["steps"] < self.scene["run"]["max_steps"]:
+            next_frame = min(end, self.frames * every)
+            try:
+                info = sim.step(dt_cap=next_frame - sim.t)
+            except (BlowUp, SolverDiverged) as err:
+                s["wall_time_s"] = wall_before + time.perf_counter() - start_wall
+                self._write_summary("blew-up", str(err))
+                raise RunFailed(f"{err}; the last good state (t = {self.diagnostics[-1]['time_s']:.6g} s) is in {self.out / CHECKPOINT}") from None
+            s["steps"] += 1
+            s["dt_min_s"] = min(s["dt_min_s"], info.dt)
+            s["dt_max_s"] = max(s["dt_max_s"], info.dt)
+            s["dt_sum_s"] += info.dt
+            s["pcg_iterations_total"] += info.pcg_iterations
+            s["pcg_iterations_max"] = max(s["pcg_iterations_max"], info.pcg_iterations)
+            s["correction_fallbacks_max"] = max(s["correction_fallbacks_max"], info.fallback)
+            if sim.t >= next_frame * (1 - 1e-12):
+                s["wall_time_s"] = wall_before + time.perf_counter() - start_wall
+                self._write_frame()
+            now = time.perf_counter()
+            if now - last_print >= progress_every:
+                last_print = now
+                self._progress(info, now - start_wall, t_start)
+        s["wall_time_s"] = wall_before + time.perf_counter() - start_wall
+        self._write_summary("finished")
+        print(f"finished: t = {sim.t:.6g} s in {s['steps']} steps, {s['wall_time_s']:.1f} s wall; output in {self.out}", file=self.stream)
+        return s
+
+    def _progress(self, info, wall, t_start):
+        sim = self.sim
+        end = self.scene["run"]["end_time"]
+        done = (sim.t - t_start) / max(end - t_start, 1e-300)
+        eta = wall * (1 - done) / done if done > 0 else math.inf
+        print(
+            f"t = {sim.t:.4f}/{end:g} s  step {sim.steps}  dt = {info.dt:.2e} s  PCG {info.pcg_iterations} it  "
+            f"surface {info.surface}  wall {wall:.0f} s  ETA {eta:.0f} s",
+            file=self.stream, flush=True,
+        )
+
+
+def _jsonable(obj):
+    if isinstance(obj, dict):
+        return {k: _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    return obj
+
+
+def _first_difference(a, b, where=""):
+    if isinstance(a, dict) and isinstance(b, dict):
+        for k in sorted(set(a) | set(b)):
+            if a.get(k) != b.get(k):
+                return _first_difference(a.get(k), b.get(k), f"{where}.{k}" if where else k)
+    if isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
+        for i, (x, y) in enumerate(zip(a, b)):
+            if x != y:
+                return _first_difference(x, y, f"{where}[{i}]")
+    return f"{where} ({a!r} there, {b!r} now)"
