@@ -16,8 +16,16 @@ import sys
 from . import io, scene
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage mistake is one ``scc-sph: error:`` line like every other."""
+
+    def error(self, message):
+        print(f"scc-sph: error: {message} (see scc-sph {self.prog.split()[-1] if ' ' in self.prog else ''} --help)".replace("  ", " "), file=sys.stderr)
+        sys.exit(2)
+
+
 def _parser():
-    p = argparse.ArgumentParser(prog="scc-sph", description="3D incompressible SPH for self-compacting concrete")
+    p = _Parser(prog="scc-sph", description="3D incompressible SPH for self-compacting concrete")
     sub = p.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run a scene")
     run.add_argument("scene")

@@ -7,7 +7,7 @@ the matrix is symmetric positive definite:
       V_a nabla^2 P_a ~ sum_b w_ab (P_b - P_a),   w_ab = 2 kappa V_a V_b F_ab,
   with F_ab = -W'(r_ab) / r_ab and kappa = 3 / sum_lattice V r^2 F, the lattice
   renormalisation that makes the operator exact for quadratic fields on the
-  initial lattice (kappa - 1 is about 1e-3 for h = 1.3 dx);
+  initial lattice (kappa - 1 = 6.6e-3 for h = 1.3 r0);
   divergence: the corrected divergence of Eq. (18) over fluid neighbours.
 
 Free surface (paper section 6, P = 0): a fluid particle is on the free surface
@@ -39,7 +39,10 @@ pressure gradient" is this condition for the dynamic pressure.) The tangential
 derivative grad_t P_a = (I - n n) grad P_a is taken from the previous step's
 corrector (lagged; the first step starts from the hydrostatic rho g): a ghost
 that ignored it, or assumed a hydrostatic one, gives particles sliding along a
-wall a wrong pressure gradient, and they bunch up along it. Because G_aw does
+wall a wrong pressure gradient, and they bunch up along it. In rows whose
+support holds free-surface particles (a film running down a wall) the lag can
+feed back on itself, since there the wall terms dominate the row; those take
+the hydrostatic rho g_t instead (g the body acceleration of the effects). Because G_aw does
 not depend on the unknowns the pair adds nothing to the matrix, only to the
 right-hand side, and the matrix stays the symmetric fluid graph Laplacian,
 positive definite once one Dirichlet node is connected.
@@ -123,18 +126,22 @@ def position_divergence(start, nbr, r, fv, vol, kind, shepard, full_sum, wet_sum
 
 
 @njit(cache=True, inline="always")
-def _ghost(k, a, b, dx, vstar, normal, gradp, dt, rho):
-    """G_aw = P_w - P_a for the fluid-wall pair k = (a, w), in Pa."""
+def _ghost(k, a, b, dx, vstar, normal, tangential, dt, rho):
+    """G_aw = P_w - P_a for the fluid-wall pair k = (a, w), in Pa.
+
+    ``tangential[a]`` is the pressure gradient whose tangential part is continued
+    into the wall (Pa/m).
+    """
     nx = 0.0  # n . (x_w - x_a)
     nv = 0.0  # n . (v*_a - v_w)
     ng = 0.0  # n . grad P_a
     for d in range(3):
         nx -= normal[b, d] * dx[k, d]
         nv += normal[b, d] * (vstar[a, d] - vstar[b, d])
-        ng += normal[b, d] * gradp[a, d]
+        ng += normal[b, d] * tangential[a, d]
     tx = 0.0  # grad_t P_a . (x_w - x_a)
     for d in range(3):
-        tx -= (gradp[a, d] - ng * normal[b, d]) * dx[k, d]
+        tx -= (tangential[a, d] - ng * normal[b, d]) * dx[k, d]
     return rho / dt * nv * nx + tx
 
 
@@ -192,7 +199,7 @@ def _assemble(start, nbr, fv, vol, kind, row_of, kappa, air, full_f):
 
 
 @njit(cache=True, parallel=True)
-def _wall_flux(rows, start, nbr, dx, fv, vol, kind, vstar, normal, gradp, dt, rho, kappa):
+def _wall_flux(rows, start, nbr, dx, fv, vol, kind, vstar, normal, tangential, dt, rho, kappa):
     """sum over wall neighbours w of w_aw G_aw, for every unknown row (Pa m^3)."""
     out = np.zeros(rows.shape[0])
     for i in prange(rows.shape[0]):
@@ -202,13 +209,13 @@ def _wall_flux(rows, start, nbr, dx, fv, vol, kind, vstar, normal, gradp, dt, rh
             b = nbr[k]
             if kind[b] != 0:
                 wab = 2.0 * kappa * vol[a] * vol[b] * fv[k]
-                acc_i += wab * _ghost(k, a, b, dx, vstar, normal, gradp, dt, rho)
+                acc_i += wab * _ghost(k, a, b, dx, vstar, normal, tangential, dt, rho)
         out[i] = acc_i
     return out
 
 
 @njit(cache=True, parallel=True)
-def _correct(start, nbr, dx, gw, vol, kind, p, vstar, normal, gradp, dt, rho):
+def _correct(start, nbr, dx, gw, vol, kind, p, vstar, normal, tangential, dt, rho):
     """Eq. (11): v = v* - dt/rho grad P for fluid particles (walls keep v*)."""
     n = start.shape[0] - 1
     v = vstar.copy()
@@ -222,7 +229,7 @@ def _correct(start, nbr, dx, gw, vol, kind, p, vstar, normal, gradp, dt, rho):
             if kind[b] == 0:
                 dp = p[b] - p[a]
             else:
-                dp = _ghost(k, a, b, dx, vstar, normal, gradp, dt, rho)
+                dp = _ghost(k, a, b, dx, vstar, normal, tangential, dt, rho)
             for d in range(3):
                 g[d] += vol[b] * dp * gw[k, d]
         for d in range(3):
@@ -252,7 +259,7 @@ class Projection:
         divr = position_divergence(nb.start, nb.nbr, nb.r, fv, state.vol, state.kind, shepard, self._full, wet)
         return (divr < self.surface_limit) & (state.kind == 0)
 
-    def solve(self, state, nb, fv, gw, shepard, div, vstar, dt, surface, dx):
+    def solve(self, state, nb, fv, gw, shepard, div, vstar, dt, surface, dx, body):
         """Pressure (into state.p) and the corrected velocity for v*; returns (v, info)."""
         fluid = state.kind == 0
         unknown = fluid & ~surface
@@ -261,12 +268,15 @@ class Projection:
         # Rows whose support holds a free-surface particle: air neighbours, compression only.
         touches_surface = np.zeros(len(state), dtype=bool)
         touches_surface[np.repeat(np.arange(len(state)), nb.counts)[surface[nb.nbr]]] = True
+        # Tangential pressure gradient for the wall ghosts: lagged, except in rows
+        # cut by the free surface (thin films), where the lag fed back on itself.
+        tangential = np.where(touches_surface[:, None], self.rho * np.asarray(body), state.gradp)
         rows, indptr, indices, data = _assemble(nb.start, nb.nbr, fv, state.vol, state.kind, row_of, self.kappa, touches_surface, self._full_f / dx**2)
         excess = shepard[rows] - self._full
         excess = np.where(touches_surface[rows], np.maximum(excess, 0.0), excess)
         relax = self.gamma * excess / (shepard[rows] * dt)
         rhs = -state.vol[rows] * self.rho / dt * (div[rows] - relax)
-        rhs += _wall_flux(rows, nb.start, nb.nbr, nb.dx, fv, state.vol, state.kind, vstar, state.normal, state.gradp, dt, self.rho, self.kappa)
+        rhs += _wall_flux(rows, nb.start, nb.nbr, nb.dx, fv, state.vol, state.kind, vstar, state.normal, tangential, dt, self.rho, self.kappa)
         p = np.zeros(len(state))
         iterations, residual = 0, 0.0
         if len(rows):
@@ -279,7 +289,7 @@ class Projection:
                 x -= x.mean()
             p[rows] = x
         state.p = p
-        v, state.gradp = _correct(nb.start, nb.nbr, nb.dx, gw, state.vol, state.kind, p, vstar, state.normal, state.gradp, dt, self.rho)
+        v, state.gradp = _correct(nb.start, nb.nbr, nb.dx, gw, state.vol, state.kind, p, vstar, state.normal, tangential, dt, self.rho)
         return v, ProjectionInfo(iterations, residual, int(surface.sum()))
 
     def _pcg(self, a, b, x0):

@@ -47,16 +47,20 @@ def _frame(sim):
 
 
 class Runner:
-    def __init__(self, scene, out, resume=False, stream=sys.stdout):
+    def __init__(self, scene, out, resume=False, stream=None):
         self.scene = scene
         self.out = Path(out)
-        self.stream = stream
+        self.stream = sys.stdout if stream is None else stream
+        # Check everything that can fail on user input before anything is written.
+        if resume and not (self.out / CHECKPOINT).exists():
+            raise SceneError(f"--resume {str(self.out)!r}: no {CHECKPOINT} there to resume from")
+        if not resume:
+            self.sim = Simulation(scene)
         io.check_writable(self.out)
         self.series = io.VTKHDFSeries(self.out / SERIES)
         if resume:
             self._resume()
         else:
-            self.sim = Simulation(scene)
             self.stats = {"steps": 0, "wall_time_s": 0.0, "dt_min_s": math.inf, "dt_max_s": 0.0, "dt_sum_s": 0.0,
                           "pcg_iterations_total": 0, "pcg_iterations_max": 0, "correction_fallbacks_max": 0}
             self.diagnostics = []
@@ -65,10 +69,7 @@ class Runner:
             self._write_frame()
 
     def _resume(self):
-        path = self.out / CHECKPOINT
-        if not path.exists():
-            raise SceneError(f"--resume {str(self.out)!r}: no {CHECKPOINT} there to resume from")
-        arrays, meta = io.load_checkpoint(path)
+        arrays, meta = io.load_checkpoint(self.out / CHECKPOINT)
         if meta["scene"] != _jsonable(self.scene):
             diff = _first_difference(meta["scene"], _jsonable(self.scene))
             raise SceneError(f"--resume {str(self.out)!r}: the scene differs from the checkpoint's at {diff}")

@@ -144,7 +144,7 @@ CORE_KEYS = (
     Key("material", "plastic_viscosity", nonnegative, 0.0, "Pa s", "plastic (Newtonian) viscosity eta"),
     Key("timestep", "cfl", positive, 0.1, "-", "alpha_1 of Eq. (13): dt <= alpha_1 r0 / V_max"),
     Key("timestep", "viscous", positive, 0.1, "-", "alpha_2 of Eq. (13): dt <= alpha_2 r0^2 rho / eta (explicit viscosity)"),
-    Key("timestep", "force", positive, 0.25, "-", "force criterion: dt <= force sqrt(h / |a|_max)"),
+    Key("timestep", "force", positive, 0.25, "-", "force criterion: dt <= force sqrt(h / a_max), a_max the largest gravity + viscous acceleration"),
     Key("timestep", "max", positive, 0.01, "s", "largest time step"),
     Key("timestep", "min", positive, 1e-7, "s", "a stable time step below this stops the run as blown up"),
     Key("kernel", "correction", Boolean(), True, "-", "gradient correction of Bonet & Lok (kernel correction always on)"),
@@ -258,7 +258,7 @@ def resolve(raw):
     for i, e in enumerate(scene["effects"]):
         if e not in registry:
             raise SceneError(f"effects[{i}] = {_show(e)}: must be one of " + ", ".join(f'"{n}"' for n in registry))
-    if not isinstance(fluids, list) or not isinstance(walls, list):
+    if not isinstance(fluids, list) or not isinstance(walls, list) or not all(isinstance(t, dict) for t in [*fluids, *walls]):
         raise SceneError("fluid and wall must be arrays of tables: write [[fluid]] and [[wall]]")
     scene["fluid"] = [_parse_shape(f"fluid[{i}]", t, ()) for i, t in enumerate(fluids)]
     scene["wall"] = [_parse_shape(f"wall[{i}]", t, WALL_KEYS) for i, t in enumerate(walls)]
@@ -295,6 +295,8 @@ def _set(raw, assignment):
             node = node[int(part)]
         else:
             node = node.setdefault(part, [] if part in ("fluid", "wall") else {})
+        if not isinstance(node, (dict, list)):
+            raise SceneError(f"--set {path}: {'.'.join(parts[:i + 1])} = {_show(node)} is a value, not a table")
     if isinstance(node, list):
         raise SceneError(f"--set {path}: name a key inside the table, e.g. {path}.0.<key>")
     node[parts[-1]] = value
@@ -328,7 +330,7 @@ def keys_markdown():
 
     def row(path, kind, default, unit, doc):
         shown = "*required*" if default is REQUIRED else ("—" if default is None else f"`{_show(default)}`")
-        lines.append(f"| `{path}` | {unit} | {shown} | {kind.allowed()} | {doc} |")
+        lines.append(f"| `{path}` | {unit} | {shown} | {kind.allowed()} | {doc.replace('|', chr(92) + '|')} |")
 
     for k in all_keys():
         row(k.path, k.kind, k.default, k.unit, k.doc)

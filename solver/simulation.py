@@ -169,7 +169,7 @@ class Simulation:
         timings["effects"] = t2 - t1
         surface = self.projection.free_surface(st, ctx.nb, ctx.fv, ctx.shepard, self.dx)
         div = correction.fluid_divergence(ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.gs, st.vol, st.kind, vstar, self.max_condition)
-        v, info = self.projection.solve(st, ctx.nb, ctx.fv, ctx.gw, ctx.shepard, div, vstar, dt, surface, self.dx)
+        v, info = self.projection.solve(st, ctx.nb, ctx.fv, ctx.gw, ctx.shepard, div, vstar, dt, surface, self.dx, self.body_acceleration)
         t3 = time.perf_counter()
         timings["pressure"] = t3 - t2
         st.v = v

@@ -1,0 +1,55 @@
+"""Neighbour search equals brute force, with and without periodic directions."""
+import numpy as np
+import pytest
+
+from solver import neighbours
+
+
+def _brute(x, rmax, lo, hi, periodic):
+    d = x[:, None, :] - x[None, :, :]
+    for k in range(3):
+        if periodic[k]:
+            length = hi[k] - lo[k]
+            d[..., k] -= length * np.round(d[..., k] / length)
+    r = np.sqrt((d * d).sum(-1))
+    np.fill_diagonal(r, np.inf)
+    return [set(np.nonzero(row < rmax)[0]) for row in r]
+
+
+@pytest.mark.parametrize("periodic", [(False, False, False), (True, False, True), (True, True, True)])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_pairs_equal_brute_force(periodic, seed):
+    rng = np.random.default_rng(seed)
+    lo, hi = np.zeros(3), np.array([1.0, 0.8, 0.9])
+    x = lo + rng.random((700, 3)) * (hi - lo)
+    h = 0.06
+    nb = neighbours.find_pairs(x, h, lo, hi, periodic)
+    ref = _brute(x, 2 * h, lo, hi, periodic)
+    for i in range(len(x)):
+        got = nb.nbr[nb.start[i]:nb.start[i + 1]]
+        assert set(got.tolist()) == ref[i]
+        assert len(got) == len(ref[i])  # no duplicates
+        # stored separations are the minimum images
+        sep = nb.dx[nb.start[i]:nb.start[i + 1]]
+        assert np.allclose(np.linalg.norm(sep, axis=1), nb.r[nb.start[i]:nb.start[i + 1]])
+        assert (nb.r[nb.start[i]:nb.start[i + 1]] < 2 * h).all()
+
+
+def test_sort_order_groups_cells_and_keeps_pairs():
+    rng = np.random.default_rng(5)
+    x = rng.random((2000, 3))
+    h = 0.04
+    perm = neighbours.sort_order(x, h, np.zeros(3), np.ones(3), (False,) * 3)
+    assert sorted(perm.tolist()) == list(range(len(x)))
+    xs = x[perm]
+    cell = np.floor((xs - xs.min(0)) / (2 * h)).astype(int)
+    key = (cell[:, 0] * 1000 + cell[:, 1]) * 1000 + cell[:, 2]
+    assert (np.diff(key) >= 0).all()  # sorted by cell
+    before = neighbours.find_pairs(x, h, np.zeros(3), np.ones(3), (False,) * 3)
+    after = neighbours.find_pairs(xs, h, np.zeros(3), np.ones(3), (False,) * 3)
+    assert before.nbr.size == after.nbr.size
+
+
+def test_periodic_direction_too_short_is_refused():
+    with pytest.raises(ValueError, match="periodic direction x"):
+        neighbours.find_pairs(np.random.default_rng(0).random((50, 3)) * 0.1, 0.02, np.zeros(3), np.full(3, 0.1), (True, False, False))
