@@ -76,6 +76,48 @@ def _blas_threads():
     return None
 
 
+@numba.njit(parallel=True, cache=True)
+def _busy(n):
+    s = 0.0
+    for i in numba.prange(n):
+        x = float(i)
+        for _ in range(50):
+            x = x * 0.999 + 1.0
+        s += x
+    return s
+
+
+def _machine():
+    """What the machine delivers, measured: the benchmarks' numbers depend on it.
+
+    parallel_speedup: a compute-bound Numba prange loop on all Numba threads
+    against one thread (about the thread count on dedicated cores).
+    blas_ddot_us: one numpy dot of two vectors of 20,000 (the size of the PCG
+    vectors here), as scipy's cg calls it several times per iteration.
+    """
+    n = 2_000_000
+    _busy(1000)
+    threads = numba.get_num_threads()
+
+    def best(fn, repeat):
+        out = []
+        for _ in range(repeat):
+            t = time.perf_counter()
+            fn()
+            out.append(time.perf_counter() - t)
+        return min(out)
+
+    t_all = best(lambda: _busy(n), 3)
+    numba.set_num_threads(1)
+    try:
+        t_one = best(lambda: _busy(n), 3)
+    finally:
+        numba.set_num_threads(threads)
+    v = np.random.default_rng(0).random(20_000)
+    ddot = best(lambda: [np.dot(v, v) for _ in range(20)], 3) / 20
+    return {"parallel_speedup": round(t_one / t_all, 2), "blas_ddot_us": round(ddot * 1e6, 1)}
+
+
 def _peak_rss_mib():
     return round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, 1)  # ru_maxrss is KiB on Linux
 
@@ -95,6 +137,8 @@ class Case:
         self.warmup_s = time.perf_counter() - t0
         self.snapshot = {k: v.copy() for k, v in sim.state.arrays().items()}
         self.clock = (sim.t, sim.steps, sim.max_acceleration)
+        self.reference = sim.step()  # the step every round repeats (for the part benchmarks to check against)
+        self.machine = _machine()
 
     def restore(self):
         sim = self.sim
@@ -125,6 +169,7 @@ class Case:
             "numba_threads": numba.get_num_threads(),
             "numba_threading_layer": numba.threading_layer(),
             "blas_threads": _blas_threads(),
+            "machine": self.machine,
             "cpu_count": os.cpu_count(),
             "affinity_cpus": len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else None,
             "env": {k: os.environ.get(k) for k in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "NUMBA_THREADING_LAYER")},
@@ -182,7 +227,7 @@ def test_step(benchmark, case):
     assert abs(ex["fluid_particles"] - PARTICLES) < 0.02 * PARTICLES
     assert ex["max_speed_m_s"] > 0.0  # not the lattice at rest
     assert all(i.pcg_iterations > 0 for i in infos)
-    assert len({i.pcg_iterations for i in infos}) == 1  # every round did the same work
+    assert {i.pcg_iterations for i in infos} == {case.reference.pcg_iterations}  # every round did the same work
 
 
 def test_neighbours(benchmark, case):
@@ -231,7 +276,8 @@ def test_pressure(benchmark, case):
     def pressure():
         surface = sim.projection.free_surface(st, ctx.nb, ctx.fv, ctx.shepard, sim.dx)
         div = correction.fluid_divergence(ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.gs, st.vol, st.kind, vstar, sim.max_condition)
-        v, info = sim.projection.solve(st, ctx.nb, ctx.fv, ctx.gw, ctx.shepard, div, vstar, dt, surface, sim.dx)
+        # Mirrors the pressure block of Simulation.step(): keep the two in step.
+        v, info = sim.projection.solve(st, ctx.nb, ctx.fv, ctx.gw, ctx.shepard, div, vstar, dt, surface, sim.dx, sim.body_acceleration)
         infos.append(info)
         return v
 
@@ -256,3 +302,5 @@ def test_pressure(benchmark, case):
     ex["pcg_ms_per_iteration"] = round(float(np.mean(pcg_s)) / max(infos[-1].iterations, 1) * 1e3, 3)
     ex["surface_particles"] = infos[-1].surface
     assert infos[-1].iterations > 0
+    # The same work as the pressure part of test_step (else this no longer mirrors step()).
+    assert (infos[-1].iterations, infos[-1].surface) == (case.reference.pcg_iterations, case.reference.surface)

@@ -2,7 +2,8 @@
 
 An effect is one class with one job. The step calls, for each declared effect
 and in the declared order, ``accelerate(ctx, vstar, dt)`` in the predictor
-(Eq. (6)) and ``dt_limit(ctx)`` when choosing the time step; ``body_acceleration``
+(Eq. (6)), ``correct_positions(ctx, dt)`` after the position update (Eq. (12))
+and ``dt_limit(ctx)`` when choosing the time step; ``body_acceleration``
 is the uniform acceleration it applies everywhere (gravity), which the wall
 condition of the pressure equation needs. Undeclared effects are never
 constructed, so they cost nothing; an effect owns the scene keys of its table.
@@ -32,6 +33,9 @@ class Effect:
 
     def accelerate(self, ctx, vstar, dt):
         """Add this effect's velocity increment over dt to the fluid rows of vstar (m/s)."""
+
+    def correct_positions(self, ctx, dt):
+        """Move fluid positions after Eq. (12) (in place on ctx.state.x)."""
 
     def dt_limit(self, ctx):
         """Largest stable time step this effect allows (s)."""

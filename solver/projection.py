@@ -98,6 +98,7 @@ class ProjectionInfo:
     iterations: int
     residual: float  # relative residual |b - A p| / |b|
     surface: int  # number of free-surface particles
+    near_surface: np.ndarray  # mask: free-surface particles and those whose support holds one
 
 
 @njit(cache=True, parallel=True)
@@ -268,6 +269,7 @@ class Projection:
         # Rows whose support holds a free-surface particle: air neighbours, compression only.
         touches_surface = np.zeros(len(state), dtype=bool)
         touches_surface[np.repeat(np.arange(len(state)), nb.counts)[surface[nb.nbr]]] = True
+        touches_surface |= surface
         # Tangential pressure gradient for the wall ghosts: lagged, except in rows
         # cut by the free surface (thin films), where the lag fed back on itself.
         tangential = np.where(touches_surface[:, None], self.rho * np.asarray(body), state.gradp)
@@ -290,7 +292,7 @@ class Projection:
             p[rows] = x
         state.p = p
         v, state.gradp = _correct(nb.start, nb.nbr, nb.dx, gw, state.vol, state.kind, p, vstar, state.normal, tangential, dt, self.rho)
-        return v, ProjectionInfo(iterations, residual, int(surface.sum()))
+        return v, ProjectionInfo(iterations, residual, int(surface.sum()), touches_surface)
 
     def _pcg(self, a, b, x0):
         norm_b = np.linalg.norm(b)

@@ -36,6 +36,7 @@ class Context:
     gw: np.ndarray = None  # fully corrected gradient per pair, 1/m^4
     shepard: np.ndarray = None  # kernel sum per particle
     fluid: np.ndarray = None  # mask of fluid particles
+    near_surface: np.ndarray = None  # fluid whose support holds free-surface particles
     dx: float = 0.0  # initial spacing r0, m
     h: float = 0.0  # smoothing length, m
     kappa: float = 1.0  # lattice renormalisation of the Laplacian
@@ -174,6 +175,9 @@ class Simulation:
         timings["pressure"] = t3 - t2
         st.v = v
         st.x += v * dt  # Eq. (12)
+        ctx.near_surface = info.near_surface
+        for e in self.effects:
+            e.correct_positions(ctx, dt)
         for d in np.nonzero(self.periodic)[0]:
             length = self.hi[d] - self.lo[d]
             st.x[:, d] = self.lo[d] + np.mod(st.x[:, d] - self.lo[d], length)
