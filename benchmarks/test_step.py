@@ -40,6 +40,7 @@ SCENE = ROOT / "validation" / "scenes" / "column_collapse.toml"
 PARTICLES = 23_600  # the paper's count of fluid particles
 WARMUP_STEPS = 5
 ROUNDS = int(os.environ.get("SCC_BENCH_ROUNDS", "10"))
+ENV_KEYS = ("NUMBA_NUM_THREADS", "NUMBA_THREADING_LAYER", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS")  # recorded: they change the numbers
 
 
 def _cpu_times():
@@ -154,6 +155,9 @@ class Case:
         pair_arrays = [nb.start, nb.nbr, nb.dx, nb.r, sim.ctx.wv, sim.ctx.fv, sim.ctx.wt, sim.ctx.gs, sim.ctx.gw, sim.ctx.shepard]
         return {
             "scene": f"{SCENE.relative_to(ROOT)} with resolution.particles = {PARTICLES}",
+            "effects": list(sim.scene["effects"]),
+            "density_kg_m3": sim.scene["material"]["density"],
+            "plastic_viscosity_Pa_s": sim.scene["material"]["plastic_viscosity"],
             "spacing_m": sim.dx,
             "fluid_particles": int(np.count_nonzero(kind == particles.FLUID)),
             "wall_particles": int(np.count_nonzero(kind == particles.WALL)),
@@ -172,7 +176,7 @@ class Case:
             "machine": self.machine,
             "cpu_count": os.cpu_count(),
             "affinity_cpus": len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else None,
-            "env": {k: os.environ.get(k) for k in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "NUMBA_THREADING_LAYER")},
+            "env": {k: os.environ.get(k) for k in ENV_KEYS},
         }
 
 
@@ -185,11 +189,16 @@ def case():
 
 
 def _pedantic(benchmark, case, target, setup):
-    before = _cpu_times()
+    before, usage = _cpu_times(), resource.getrusage(resource.RUSAGE_SELF)
     result = benchmark.pedantic(target, setup=setup, rounds=ROUNDS, iterations=1, warmup_rounds=0)
-    after = _cpu_times()
+    after, usage_after = _cpu_times(), resource.getrusage(resource.RUSAGE_SELF)
     benchmark.extra_info.update(case.info())
     benchmark.extra_info["rounds"] = ROUNDS
+    # Per round, setup included (a restore copies about 20 MB): CPU seconds of all
+    # threads in user and kernel mode, and minor page faults (first touch of new memory).
+    benchmark.extra_info["user_s_per_round"] = round((usage_after.ru_utime - usage.ru_utime) / ROUNDS, 4)
+    benchmark.extra_info["sys_s_per_round"] = round((usage_after.ru_stime - usage.ru_stime) / ROUNDS, 4)
+    benchmark.extra_info["minor_faults_per_round"] = round((usage_after.ru_minflt - usage.ru_minflt) / ROUNDS)
     benchmark.extra_info["cpu_steal_fraction"] = _steal_fraction(before, after)
     benchmark.extra_info["peak_rss_MiB"] = _peak_rss_mib()
     return result

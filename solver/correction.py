@@ -19,8 +19,10 @@ truncation error. If the Frobenius condition number |M| |M^-1| / 3 exceeds
 ``max_condition`` (or M is singular) the gradient correction is dropped for that
 particle (M_a^-1 := I) and only the kernel correction is kept: constants are
 still differentiated to zero, linear fields are then reproduced only to first
-order. Complete and half-space supports (free surface, walls) have condition
-numbers below about 3, so the default of 100 only catches degenerate sets.
+order. In a tank at rest the condition number is at most 1.3, free-surface
+edges and corners included; in thin sheets of a collapsing column it reaches
+10^3 and more, and accepting such inverses (a threshold of 100) let pressure
+spikes grow there. The default threshold is 10.
 """
 import numpy as np
 from numba import njit, prange

@@ -77,8 +77,8 @@ gamma = 0, 1.2 % with 0.1 and 0.6 % with 0.3 (the default).
 Corrector (Eq. (11)): v = v* - dt / rho grad P, with the corrected gradient of
 Eq. (19) over fluid neighbours and the ghost pressures of the walls.
 
-The system is solved with Jacobi-preconditioned conjugate gradients
-(scipy.sparse.linalg.cg) started from the last step's pressure. A fluid with no
+The system is solved with Jacobi-preconditioned conjugate gradients (:func:`pcg`)
+started from the last step's pressure. A fluid with no
 free surface (a closed or periodic channel) has a pure Neumann problem: the
 right-hand side is projected on the range (its mean removed) and the pressure is
 fixed by a zero mean.
@@ -86,8 +86,6 @@ fixed by a zero mean.
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 from numba import njit, prange
 
 from . import kernels
@@ -285,8 +283,7 @@ class Projection:
             neumann = not surface.any()
             if neumann:
                 rhs -= rhs.mean()
-            a = sp.csr_matrix((data, indices, indptr), shape=(len(rows), len(rows)))
-            x, iterations, residual = self._pcg(a, rhs, state.p[rows])
+            x, iterations, residual = self._pcg(indptr, indices, data, rhs, state.p[rows])
             if neumann:
                 x -= x.mean()
             p[rows] = x
@@ -294,24 +291,78 @@ class Projection:
         v, state.gradp = _correct(nb.start, nb.nbr, nb.dx, gw, state.vol, state.kind, p, vstar, state.normal, tangential, dt, self.rho)
         return v, ProjectionInfo(iterations, residual, int(surface.sum()), touches_surface)
 
-    def _pcg(self, a, b, x0):
-        norm_b = np.linalg.norm(b)
+    def _pcg(self, indptr, indices, data, b, x0):
+        norm_b = float(np.linalg.norm(b))
         if norm_b == 0.0:
             return np.zeros_like(b), 0, 0.0
-        jacobi = sp.diags(1.0 / a.diagonal())
-        count = [0]
-
-        def tick(_):
-            count[0] += 1
-
-        x, status = spla.cg(a, b, x0=x0, rtol=self.tolerance, atol=0.0, maxiter=self.max_iterations, M=jacobi, callback=tick)
-        residual = float(np.linalg.norm(b - a @ x) / norm_b)
-        if status > 0:
+        x, iterations, residual = pcg(indptr, indices, data, b, x0.copy(), self.tolerance, self.max_iterations)
+        if not residual <= self.tolerance:
             raise SolverDiverged(
                 f"pressure PCG did not reach tolerance {self.tolerance:g} in {self.max_iterations} iterations "
                 f"(relative residual {residual:.2e})"
             )
-        return x, count[0], residual
+        return x, iterations, residual
+
+
+@njit(cache=True, parallel=True)
+def _matvec(indptr, indices, data, x, out):
+    for i in prange(indptr.shape[0] - 1):
+        acc = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            acc += data[k] * x[indices[k]]
+        out[i] = acc
+
+
+@njit(cache=True, parallel=True)
+def _dot(a, b):
+    acc = 0.0
+    for i in prange(a.shape[0]):
+        acc += a[i] * b[i]
+    return acc
+
+
+@njit(cache=True)
+def pcg(indptr, indices, data, b, x, tol, max_iterations):
+    """Jacobi-preconditioned conjugate gradients for the SPD CSR matrix A, from x.
+
+    Stops when |b - A x| <= tol |b|; returns (x, iterations, relative residual),
+    the residual being recomputed from x at the end. Written in Numba rather than
+    calling scipy.sparse.linalg.cg: the vectors here are short (tens of
+    thousands), and the BLAS threading behind numpy's dot products cost more than
+    the arithmetic (10x on the 2-core machine; see benchmarks/README.md).
+    """
+    n = b.shape[0]
+    inv_diag = np.empty(n)
+    for i in range(n):
+        inv_diag[i] = 1.0 / data[indptr[i]]  # the diagonal is stored first in each row
+    r = np.empty(n)
+    _matvec(indptr, indices, data, x, r)
+    for i in range(n):
+        r[i] = b[i] - r[i]
+    z = r * inv_diag
+    p = z.copy()
+    q = np.empty(n)
+    rz = _dot(r, z)
+    norm_b = np.sqrt(_dot(b, b))
+    it = 0
+    while np.sqrt(_dot(r, r)) > tol * norm_b and it < max_iterations:
+        _matvec(indptr, indices, data, p, q)
+        alpha = rz / _dot(p, q)
+        for i in range(n):
+            x[i] += alpha * p[i]
+            r[i] -= alpha * q[i]
+            z[i] = r[i] * inv_diag[i]
+        rz_new = _dot(r, z)
+        beta = rz_new / rz
+        rz = rz_new
+        for i in range(n):
+            p[i] = z[i] + beta * p[i]
+        it += 1
+    _matvec(indptr, indices, data, x, q)
+    res = 0.0
+    for i in range(n):
+        res += (b[i] - q[i]) ** 2
+    return x, it, np.sqrt(res) / norm_b
 
 
 class SolverDiverged(RuntimeError):

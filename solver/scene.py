@@ -148,7 +148,7 @@ CORE_KEYS = (
     Key("timestep", "max", positive, 0.01, "s", "largest time step"),
     Key("timestep", "min", positive, 1e-7, "s", "a stable time step below this stops the run as blown up"),
     Key("kernel", "correction", Boolean(), True, "-", "gradient correction of Bonet & Lok (kernel correction always on)"),
-    Key("kernel", "max_condition", Number(1.0), 100.0, "-", "condition number of the correction matrix above which it is dropped"),
+    Key("kernel", "max_condition", Number(1.0), 10.0, "-", "condition number of the correction matrix above which it is dropped"),
     Key("projection", "tolerance", positive, 1e-8, "-", "relative residual at which the pressure PCG stops"),
     Key("projection", "max_iterations", Number(1, integer=True), 2000, "-", "PCG iteration limit; exceeding it stops the run"),
     Key("projection", "density_relaxation", Number(0.0, 1.0), 0.3, "-", "fraction gamma of the kernel-sum error removed per step (0: divergence-free only)"),

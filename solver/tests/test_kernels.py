@@ -55,7 +55,7 @@ def _corrected(x, dx, correct=True):
     nb = neighbours.find_pairs(x, h, x.min(0), x.max(0), (False, False, False))
     vol = np.full(len(x), dx**3)
     wv, fv = correction.kernel_values(nb.r, h)
-    shepard, wt, gs, gw, fallback = correction.corrected_gradients(nb.start, nb.nbr, nb.dx, wv, fv, vol, kernels.w(0.0, h), 100.0, correct)
+    shepard, wt, gs, gw, fallback = correction.corrected_gradients(nb.start, nb.nbr, nb.dx, wv, fv, vol, kernels.w(0.0, h), 10.0, correct)
     return nb, vol, wt, gw, shepard, fallback, kernels.w(0.0, h)
 
 
@@ -110,6 +110,6 @@ def test_fluid_divergence_of_linear_field_next_to_wall_and_surface():
     nb = neighbours.find_pairs(x, h, x.min(0), x.max(0), (False, False, False))
     vol = np.full(len(x), dx**3)
     wv, fv = correction.kernel_values(nb.r, h)
-    _, _, gs, _, _ = correction.corrected_gradients(nb.start, nb.nbr, nb.dx, wv, fv, vol, kernels.w(0.0, h), 100.0, True)
-    div = correction.fluid_divergence(nb.start, nb.nbr, nb.dx, gs, vol, kind, v, 100.0)
+    _, _, gs, _, _ = correction.corrected_gradients(nb.start, nb.nbr, nb.dx, wv, fv, vol, kernels.w(0.0, h), 10.0, True)
+    div = correction.fluid_divergence(nb.start, nb.nbr, nb.dx, gs, vol, kind, v, 10.0)
     assert np.abs(div[kind == 0] - np.trace(a)).max() < 1e-10
