@@ -16,6 +16,7 @@ $(STAMP): pyproject.toml
 demo: $(STAMP)  ## run the default scene and say where its output is
 	$(BIN)/scc-sph run validation/scenes/column_collapse.toml --out runs/demo
 	@echo "output: runs/demo/particles.vtkhdf (open in ParaView), runs/demo/summary.json"
+	@echo "report: runs/demo/report.md"
 
 test: $(STAMP)  ## the test suite (fast: CI runs this)
 	$(BIN)/python -m pytest -q

@@ -300,6 +300,18 @@ def write_json_atomic(path, obj) -> None:
             fh.write("\n")
 
 
+def write_text_atomic(path, text) -> None:
+    """Write a text file (a report page) atomically."""
+    with _replacing(path) as tmp:
+        Path(tmp).write_text(text, encoding="utf-8")
+
+
+def write_figure_atomic(path, figure) -> None:
+    """Save a matplotlib figure as PNG atomically."""
+    with _replacing(path) as tmp:
+        figure.savefig(tmp, format="png", dpi=110)
+
+
 def save_checkpoint(path, arrays, meta) -> None:
     """Write a checkpoint ``.npz`` atomically: ``arrays`` plus ``meta`` as JSON.
 

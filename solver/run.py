@@ -3,7 +3,8 @@
 Files in the output folder (all written atomically, see :mod:`solver.io`):
   particles.vtkhdf   every frame (all particles in pid order): ParaView reads it;
   checkpoint.npz     the state at the last frame, from which ``--resume`` goes on;
-  summary.json       the resolved scene, counts, step statistics, diagnostics.
+  summary.json       the resolved scene, counts, step statistics, diagnostics;
+  report.md/.png     a readable page of the same, when the run ends or stops.
 
 Time steps are shortened so that every frame falls exactly on a multiple of
 ``output.every``; a resumed run starts from the checkpoint's state, with the
@@ -18,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import io
+from . import io, report
 from .particles import FLUID, Particles
 from .projection import SolverDiverged
 from .scene import SceneError
@@ -112,6 +113,8 @@ class Runner:
             "files": {"series": SERIES, "checkpoint": CHECKPOINT},
         }
         io.write_json_atomic(self.out / SUMMARY, summary)
+        if status != "running":
+            report.write(self.out, summary)
 
     def run(self):
         sim, s = self.sim, self.stats

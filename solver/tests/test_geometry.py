@@ -1,4 +1,5 @@
-"""Particle generation: regions fill their volume, walls have four layers with unit normals."""
+"""Particle generation (regions fill their volume, walls have four layers with unit normals),
+and the composition of a scene's effects."""
 import numpy as np
 import pytest
 
@@ -49,3 +50,17 @@ def test_cone_on_plate_shares_no_particle():
     # fluid keeps clear of the cone wall: every fluid particle is inside the cone
     shape = geometry.make_shape(cone)
     assert (shape.sdf(gen.fluid) < -0.25 * DX + 1e-12).all()
+
+
+def test_only_declared_effects_are_built(tmp_path):
+    from solver import scene
+    from solver.simulation import Simulation
+
+    path = tmp_path / "s.toml"
+    path.write_text(
+        'effects = ["gravity"]\n[domain]\nlo = [-0.05, -0.05, -0.05]\nhi = [0.15, 0.15, 0.2]\n'
+        "[resolution]\nspacing = 0.02\n[material]\ndensity = 1000.0\n[run]\nend_time = 0.1\n"
+        '[[fluid]]\nshape = "box"\nlo = [0.0, 0.0, 0.0]\nhi = [0.1, 0.1, 0.1]\n'
+    )
+    sim = Simulation(scene.load(path))
+    assert [e.name for e in sim.effects] == ["gravity"]

@@ -1,0 +1,65 @@
+"""The page a run leaves beside its data: DIR/report.md and its figure DIR/report.png.
+
+Markdown, readable on the repository host and in any editor: what ran, the
+particle counts, the cost (steps, wall time, time step and PCG statistics), the
+diagnostics per frame, and a figure of kinetic energy, maximum speed and
+density error against time.
+"""
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from . import io  # noqa: E402
+
+
+def write(folder, summary):
+    """Write report.md and report.png for a run's summary dict into ``folder``."""
+    diag = summary["diagnostics"]
+    t = [d["time_s"] for d in diag]
+    fig, axes = plt.subplots(1, 3, figsize=(11, 3.2), constrained_layout=True)
+    for ax, key, label in zip(
+        axes,
+        ("kinetic_energy_J", "max_speed_m_s", "density_error_mean"),
+        ("kinetic energy (J)", "max speed (m/s)", "mean interior density error"),
+    ):
+        ax.plot(t, [d[key] for d in diag], marker=".")
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    io.write_figure_atomic(folder / "report.png", fig)
+    plt.close(fig)
+    sc, s = summary["scene"], summary
+    lines = [
+        f"# {sc['scene']['name'] or 'scc-sph run'}",
+        "",
+        sc["scene"]["description"],
+        "",
+        f"Status: **{s['status']}**" + (f": {s['diagnosis']}" if s["diagnosis"] else ""),
+        "",
+        "| quantity | value |",
+        "|---|---|",
+        f"| effects | {', '.join(s['effects']) or '(none)'} |",
+        f"| particles | {s['particles']['fluid']} fluid, {s['particles']['wall']} wall |",
+        f"| spacing r0, smoothing length h | {s['spacing_m']:.4g} m, {s['smoothing_length_m']:.4g} m |",
+        f"| simulated time | {s['time_s']:.4g} s in {s['steps']} steps |",
+        f"| wall time | {s['wall_time_s']:.1f} s |",
+        f"| time step min / mean / max | {_g(s['dt_s']['min'])} / {_g(s['dt_s']['mean'])} / {_g(s['dt_s']['max'])} s |",
+        f"| PCG iterations mean / max | {_g(s['pcg_iterations']['mean'])} / {s['pcg_iterations']['max']} |",
+        "",
+        "![kinetic energy, maximum speed and density error against time](report.png)",
+        "",
+        "| t (s) | kinetic energy (J) | max speed (m/s) | density error mean / max | max pressure (Pa) |",
+        "|---|---|---|---|---|",
+    ]
+    for d in diag:
+        lines.append(
+            f"| {d['time_s']:.4g} | {d['kinetic_energy_J']:.4g} | {d['max_speed_m_s']:.4g} | "
+            f"{d['density_error_mean']:.2e} / {d['density_error_max']:.2e} | {d['max_pressure_Pa']:.4g} |"
+        )
+    lines += ["", "The data: `particles.vtkhdf` (ParaView, pyvista), `summary.json`, `checkpoint.npz`.", ""]
+    io.write_text_atomic(folder / "report.md", "\n".join(lines))
+
+
+def _g(value):
+    return "—" if value is None else f"{value:.3g}"
