@@ -286,7 +286,7 @@ def test_pressure(benchmark, case):
         surface = sim.projection.free_surface(st, ctx.nb, ctx.fv, ctx.shepard, sim.dx)
         div = correction.fluid_divergence(ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.gs, st.vol, st.kind, vstar, sim.max_condition)
         # Mirrors the pressure block of Simulation.step(): keep the two in step.
-        v, info = sim.projection.solve(st, ctx.nb, ctx.fv, ctx.gw, ctx.shepard, div, vstar, dt, surface, sim.dx, sim.body_acceleration)
+        v, info = sim.projection.solve(st, ctx.nb, ctx.fv, ctx.gw, ctx.shepard, div, vstar, dt, surface, sim.dx, sim.body_acceleration, sim.force_time())
         infos.append(info)
         return v
 

@@ -63,16 +63,22 @@ incompressibility (Eq. (3), constant density) is lost over many steps. Following
 the density-invariant ISPH of Shao & Lo (2003) in the mixed form of Hu & Adams
 (2007), the divergence in the source is replaced by
 
-    div v*  -  gamma (S_a - S_0) / (S_a dt),
+    div v*  -  gamma (S_a - S_0) / (S_a tau),
 
 which asks the corrected velocity to undo the fraction gamma
-(``density_relaxation``) of the kernel-sum error S_a / S_0 - 1 in one step
-(S_a the kernel sum of fluid and wall particles, S_0 its full-lattice value).
+(``density_relaxation``) of the kernel-sum error S_a / S_0 - 1 within the
+time tau (S_a the kernel sum of fluid and wall particles, S_0 its full-lattice
+value). tau is the force time scale of the step criteria, force sqrt(h / a_max)
+(with no force acting, timestep.max), or dt if that is longer. It must not be dt
+itself: the velocity that undoes an error e is then gamma e h / dt, and when the
+step shrinks (a short step that lands on an output time, or the CFL limit
+answering that very velocity) the kick grows without bound; a column collapse
+blew up that way.
 Where a particle's support holds free-surface particles its kernel sum is short
 for geometric reasons, not expansion; those rows correct compression only.
-Measured on the viscous column collapse (r0 = 1 cm, t = 0.25 s, after the
-front has hit the far wall): the mean interior kernel-sum error is 12.6 % with
-gamma = 0, 1.2 % with 0.1 and 0.6 % with 0.3 (the default).
+Measured on the column collapse with Mix 1's viscosity (r0 = 1 cm, t = 0.25 s,
+after the front has hit the far wall): the mean interior kernel-sum error is
+2.3 % with gamma = 0.3 and 0.9 % with 1 (the default).
 
 Corrector (Eq. (11)): v = v* - dt / rho grad P, with the corrected gradient of
 Eq. (19) over fluid neighbours and the ghost pressures of the walls.
@@ -258,7 +264,7 @@ class Projection:
         divr = position_divergence(nb.start, nb.nbr, nb.r, fv, state.vol, state.kind, shepard, self._full, wet)
         return (divr < self.surface_limit) & (state.kind == 0)
 
-    def solve(self, state, nb, fv, gw, shepard, div, vstar, dt, surface, dx, body):
+    def solve(self, state, nb, fv, gw, shepard, div, vstar, dt, surface, dx, body, relax_time):
         """Pressure (into state.p) and the corrected velocity for v*; returns (v, info)."""
         fluid = state.kind == 0
         unknown = fluid & ~surface
@@ -274,7 +280,7 @@ class Projection:
         rows, indptr, indices, data = _assemble(nb.start, nb.nbr, fv, state.vol, state.kind, row_of, self.kappa, touches_surface, self._full_f / dx**2)
         excess = shepard[rows] - self._full
         excess = np.where(touches_surface[rows], np.maximum(excess, 0.0), excess)
-        relax = self.gamma * excess / (shepard[rows] * dt)
+        relax = self.gamma * excess / (shepard[rows] * max(dt, relax_time))
         rhs = -state.vol[rows] * self.rho / dt * (div[rows] - relax)
         rhs += _wall_flux(rows, nb.start, nb.nbr, nb.dx, fv, state.vol, state.kind, vstar, state.normal, tangential, dt, self.rho, self.kappa)
         p = np.zeros(len(state))
@@ -313,10 +319,12 @@ def _matvec(indptr, indices, data, x, out):
         out[i] = acc
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True)
 def _dot(a, b):
+    # Serial on purpose: a parallel region per dot product costs more than the
+    # arithmetic at these sizes, and far more when the cores are oversubscribed.
     acc = 0.0
-    for i in prange(a.shape[0]):
+    for i in range(a.shape[0]):
         acc += a[i] * b[i]
     return acc
 

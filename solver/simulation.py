@@ -132,15 +132,19 @@ class Simulation:
         ctx.state = st
         return int(fallback.sum())
 
+    def force_time(self):
+        """Force criterion force sqrt(h / a_max) (s); timestep.max when no force acts."""
+        if self.max_acceleration > 0.0:
+            return self.alpha_force * math.sqrt(self.h / self.max_acceleration)
+        return self.dt_max
+
     def time_step(self):
         """Eq. (13) with a force criterion and the effects' limits (s)."""
         v = self.state.v[self.ctx.fluid]
         vmax = float(np.sqrt((v * v).sum(axis=1).max())) if len(v) else 0.0
-        limits = [self.dt_max]
+        limits = [self.dt_max, self.force_time()]
         if vmax > 0.0:
             limits.append(self.alpha_cfl * self.dx / vmax)  # Eq. (13), first criterion
-        if self.max_acceleration > 0.0:
-            limits.append(self.alpha_force * math.sqrt(self.h / self.max_acceleration))
         limits.extend(e.dt_limit(self.ctx) for e in self.effects)
         return min(limits)
 
@@ -158,7 +162,10 @@ class Simulation:
                 f"time step collapsed to {dt_stable:.3g} s < timestep.min = {self.dt_min:g} s at t = {self.t:.6g} s, step {self.steps} "
                 f"(max speed {float(np.linalg.norm(st.v[ctx.fluid], axis=1).max()):.3g} m/s)"
             )
-        dt = min(dt_stable, dt_cap)
+        # Land on dt_cap (an output time) without a sliver of a step: when it is
+        # less than two stable steps away, take it in two equal halves.
+        dt = dt_cap / 2 if dt_stable < dt_cap < 2 * dt_stable else min(dt_stable, dt_cap)
+        relax_time = self.force_time()
         vstar = st.v.copy()
         for e in self.effects:
             e.accelerate(ctx, vstar, dt)
@@ -170,7 +177,7 @@ class Simulation:
         timings["effects"] = t2 - t1
         surface = self.projection.free_surface(st, ctx.nb, ctx.fv, ctx.shepard, self.dx)
         div = correction.fluid_divergence(ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.gs, st.vol, st.kind, vstar, self.max_condition)
-        v, info = self.projection.solve(st, ctx.nb, ctx.fv, ctx.gw, ctx.shepard, div, vstar, dt, surface, self.dx, self.body_acceleration)
+        v, info = self.projection.solve(st, ctx.nb, ctx.fv, ctx.gw, ctx.shepard, div, vstar, dt, surface, self.dx, self.body_acceleration, relax_time)
         t3 = time.perf_counter()
         timings["pressure"] = t3 - t2
         st.v = v
