@@ -139,19 +139,20 @@ def gradient(start, nbr, gw, vol, phi):
 
 
 @njit(cache=True, parallel=True)
-def fluid_divergence(start, nbr, dx, gs, vol, kind, v, max_condition):
-    """Corrected divergence of a vector field over fluid neighbours only (1/s for v in m/s).
+def fluid_velocity_gradient(start, nbr, dx, gs, vol, kind, v, max_condition):
+    """Corrected velocity gradient G_ij = dv_i/dx_j over fluid neighbours only (1/s).
 
-    Eq. (18) in difference form, with the gradient correction M^-1 rebuilt from
+    Eq. (17) in difference form, with the gradient correction M^-1 rebuilt from
     the fluid neighbours alone, so that linear fields are reproduced next to
     walls and the free surface as well. Walls do not enter: their effect on the
     normal velocity reaches the pressure equation as a boundary flux. (Letting
     wall neighbours carry v_a instead underestimates tangential derivatives next
     to a wall, and fluid sliding along it compresses unseen.) Where the fluid-only
     matrix is ill-conditioned, M^-1 := I as in :func:`corrected_gradients`.
+    Rows of wall particles are zero.
     """
     n = start.shape[0] - 1
-    out = np.zeros(n)
+    out = np.zeros((n, 3, 3))
     for a in prange(n):
         if kind[a] != 0:
             continue
@@ -175,15 +176,22 @@ def fluid_divergence(start, nbr, dx, gs, vol, kind, v, max_condition):
                 na += mat[i, j] * mat[i, j]
                 ni += inv[i, j] * inv[i, j]
         if det == 0.0 or np.sqrt(na * ni) / 3.0 > max_condition:
-            out[a] = t[0, 0] + t[1, 1] + t[2, 2]
+            out[a] = t
             continue
-        # div v = sum_i sum_b V_b (v_b - v_a)_i (M^-1 grad W~_ab)_i = sum_ik M^-1_ik t_ik
-        acc = 0.0
+        # dv_i/dx_j = sum_b V_b (v_b - v_a)_i (M^-1 grad W~_ab)_j = sum_k t_ik M^-1_jk
         for i in range(3):
-            for k in range(3):
-                acc += inv[i, k] * t[i, k]
-        out[a] = acc
+            for j in range(3):
+                acc = 0.0
+                for k in range(3):
+                    acc += t[i, k] * inv[j, k]
+                out[a, i, j] = acc
     return out
+
+
+def fluid_divergence(start, nbr, dx, gs, vol, kind, v, max_condition):
+    """Corrected divergence, Eq. (18): the trace of :func:`fluid_velocity_gradient` (1/s)."""
+    g = fluid_velocity_gradient(start, nbr, dx, gs, vol, kind, v, max_condition)
+    return g[:, 0, 0] + g[:, 1, 1] + g[:, 2, 2]
 
 
 @njit(cache=True, parallel=True)

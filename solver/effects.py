@@ -28,6 +28,7 @@ class Effect:
 
     def __init__(self, scene, context):
         self.scene = scene
+        self.last_info = {}  # per-step figures the run records (solver iterations, yielded fraction)
 
     body_acceleration = np.zeros(3)
 

@@ -298,9 +298,6 @@ class Projection:
         return v, ProjectionInfo(iterations, residual, int(surface.sum()), touches_surface)
 
     def _pcg(self, indptr, indices, data, b, x0):
-        norm_b = float(np.linalg.norm(b))
-        if norm_b == 0.0:
-            return np.zeros_like(b), 0, 0.0
         x, iterations, residual = pcg(indptr, indices, data, b, x0.copy(), self.tolerance, self.max_iterations)
         if not residual <= self.tolerance:
             raise SolverDiverged(
@@ -334,12 +331,16 @@ def pcg(indptr, indices, data, b, x, tol, max_iterations):
     """Jacobi-preconditioned conjugate gradients for the SPD CSR matrix A, from x.
 
     Stops when |b - A x| <= tol |b|; returns (x, iterations, relative residual),
-    the residual being recomputed from x at the end. Written in Numba rather than
+    the residual being recomputed from x at the end (x = 0 when b = 0). Written in Numba rather than
     calling scipy.sparse.linalg.cg: the vectors here are short (tens of
     thousands), and the BLAS threading behind numpy's dot products cost more than
     the arithmetic (10x on the 2-core machine; see benchmarks/README.md).
     """
     n = b.shape[0]
+    norm_b = np.sqrt(_dot(b, b))
+    if norm_b == 0.0:
+        x[:] = 0.0
+        return x, 0, 0.0
     inv_diag = np.empty(n)
     for i in range(n):
         inv_diag[i] = 1.0 / data[indptr[i]]  # the diagonal is stored first in each row
@@ -351,7 +352,6 @@ def pcg(indptr, indices, data, b, x, tol, max_iterations):
     p = z.copy()
     q = np.empty(n)
     rz = _dot(r, z)
-    norm_b = np.sqrt(_dot(b, b))
     it = 0
     while np.sqrt(_dot(r, r)) > tol * norm_b and it < max_iterations:
         _matvec(indptr, indices, data, p, q)

@@ -109,6 +109,7 @@ class Runner:
             "pcg_iterations": {"total": s["pcg_iterations_total"], "max": s["pcg_iterations_max"],
                                "mean": s["pcg_iterations_total"] / s["steps"] if s["steps"] else None},
             "correction_fallbacks_max": s["correction_fallbacks_max"],
+            "effects_max": s.get("effects_max", {}),
             "diagnostics": self.diagnostics,
             "files": {"series": SERIES, "checkpoint": CHECKPOINT},
         }
@@ -139,6 +140,8 @@ class Runner:
             s["pcg_iterations_total"] += info.pcg_iterations
             s["pcg_iterations_max"] = max(s["pcg_iterations_max"], info.pcg_iterations)
             s["correction_fallbacks_max"] = max(s["correction_fallbacks_max"], info.fallback)
+            for key, value in info.effects.items():  # the largest value over the run, e.g. viscous iterations
+                s.setdefault("effects_max", {})[key] = max(s.get("effects_max", {}).get(key, value), value)
             if sim.t >= next_frame * (1 - 1e-12):
                 s["wall_time_s"] = wall_before + time.perf_counter() - start_wall
                 self._write_frame()
@@ -156,9 +159,10 @@ class Runner:
         end = self.scene["run"]["end_time"]
         done = (sim.t - t_start) / max(end - t_start, 1e-300)
         eta = wall * (1 - done) / done if done > 0 else math.inf
+        extra = "".join(f"  {k} {v:.3g}" for k, v in info.effects.items())
         print(
             f"t = {sim.t:.4f}/{end:g} s  step {sim.steps}  dt = {info.dt:.2e} s  PCG {info.pcg_iterations} it  "
-            f"surface {info.surface}  wall {wall:.0f} s  ETA {eta:.0f} s",
+            f"surface {info.surface}{extra}  wall {wall:.0f} s  ETA {eta:.0f} s",
             file=self.stream, flush=True,
         )
 

@@ -50,6 +50,7 @@ class StepInfo:
     surface: int
     fallback: int  # particles whose gradient correction was dropped
     timings: dict = field(default_factory=dict)  # wall seconds per part of the step
+    effects: dict = field(default_factory=dict)  # what the effects report (solver iterations, yielded fraction)
 
 
 def spacing(scene):
@@ -192,7 +193,8 @@ class Simulation:
         self.steps += 1
         timings["update"] = time.perf_counter() - t3
         self._check()
-        return StepInfo(dt, info.iterations, info.residual, info.surface, fallback, timings)
+        reported = {f"{e.name}.{k}": v for e in self.effects for k, v in e.last_info.items()}
+        return StepInfo(dt, info.iterations, info.residual, info.surface, fallback, timings, reported)
 
     def _check(self):
         st = self.state

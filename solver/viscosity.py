@@ -1,10 +1,17 @@
-"""Newtonian viscosity, explicit: the viscous term of Eq. (6) with constant eta.
+"""Viscous stresses of Eq. (6): (1/rho) div(2 mu d) with mu from solver.rheology.
 
-(1/rho) div(tau) with tau = 2 eta d and div v = 0 is (eta/rho) nabla^2 v, written
-with the Laplacian of Morris, Fox & Zhu (1997), renormalised on the lattice like
-the pressure Laplacian (solver.projection):
+Discretisation (Morris, Fox & Zhu 1997), renormalised on the lattice like the
+pressure Laplacian (solver.projection), with the harmonic mean of the
+particles' effective viscosities so that a yielded particle next to an
+unyielded one sees the weaker of the two (the flux of momentum through the
+interface is limited by the yielded side):
 
-    (eta/rho) nabla^2 v_a ~ (2 kappa eta / rho) sum_b V_b F_ab (v_b - v_a).
+    rho V_a dv_a/dt = sum_b w_ab (v_b - v_a),   w_ab = 2 kappa V_a V_b mu_ab F_ab,
+    mu_ab = 2 mu_a mu_b / (mu_a + mu_b).
+
+For constant mu this is (mu/rho) nabla^2 v, the viscous term of an
+incompressible fluid; for a varying mu it drops grad(mu) . (grad v)^T, which
+vanishes in the channel flows of the verification layer.
 
 Walls. A dummy particle w stands in for a ghost velocity. On a no-slip wall it
 is the linear extrapolation through the wall velocity v_w at the wall surface
@@ -12,22 +19,51 @@ is the linear extrapolation through the wall velocity v_w at the wall surface
 capped at 1.5, with d_w the depth of w below the surface and d_a the height of
 a above it. On a free-slip wall the ghost carries v_a (no shear stress).
 
-Stability of the explicit update is the second criterion of Eq. (13),
-dt <= alpha_2 r0^2 rho / eta. The implicit solve of the Bingham model (next
-issue) replaces this effect for large effective viscosities.
+mu is evaluated once per step from the velocity at the start of the step
+(lagged: the corrected velocity gradient of solver.correction over fluid
+neighbours, the shear rate of solver.rheology).
+
+Solvers (``viscosity.solver``):
+  explicit  v* += dt / (rho V_a) sum_b w_ab (v_b - v_a); stable for
+            dt <= alpha_2 r0^2 rho / mu_max, the second criterion of Eq. (13).
+            With a Bingham model in its unyielded limit mu = eta + m tau0 this is
+            the 1e-9 s step that made the paper's runs take 40 h.
+  implicit  (rho V_a) v_a - dt sum_b w_ab (v_b - v_a) = rho V_a v*_a, a symmetric
+            positive-definite system (mass matrix plus a graph Laplacian) solved
+            for the three components by Jacobi-PCG from v*: no viscous limit on
+            dt, whatever mu.
 """
 import numpy as np
 from numba import njit, prange
 
+from . import correction
 from .effects import Effect, register
-from .scene import Key, one_of
+from .projection import SolverDiverged, pcg
+from .rheology import MODELS, Rheology, shear_rate
+from .scene import Key, Number, one_of, positive
 
 BETA_MAX = 1.5  # Morris et al. (1997): cap of the ghost extrapolation factor
 
 
+@njit(cache=True, inline="always")
+def _beta(k, b, dx, normal, depth):
+    h_a = normal[b, 0] * dx[k, 0] + normal[b, 1] * dx[k, 1] + normal[b, 2] * dx[k, 2] - depth[b]
+    if h_a > 0.0:
+        return min(BETA_MAX, 1.0 + depth[b] / h_a)
+    return BETA_MAX
+
+
+@njit(cache=True, inline="always")
+def _weight(k, a, b, kind, fv, vol, mu, kappa):
+    mab = mu[a]
+    if kind[b] == 0:
+        mab = 2.0 * mu[a] * mu[b] / (mu[a] + mu[b]) if mu[a] + mu[b] > 0.0 else 0.0
+    return 2.0 * kappa * vol[a] * vol[b] * mab * fv[k]
+
+
 @njit(cache=True, parallel=True)
-def laplacian_increment(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v, coef, out):
-    """out_a += coef * sum_b V_b F_ab (v_b - v_a) with wall ghosts, for fluid a."""
+def explicit_increment(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v, mu, kappa, scale, out):
+    """out_a += scale / V_a * sum_b w_ab (v_b - v_a) with wall ghosts, for fluid a (scale = dt / rho)."""
     n = start.shape[0] - 1
     for a in prange(n):
         if kind[a] != 0:
@@ -35,43 +71,132 @@ def laplacian_increment(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v,
         acc = np.zeros(3)
         for k in range(start[a], start[a + 1]):
             b = nbr[k]
-            wk = vol[b] * fv[k]
+            wk = _weight(k, a, b, kind, fv, vol, mu, kappa)
             if kind[b] == 0:
                 for d in range(3):
                     acc[d] += wk * (v[b, d] - v[a, d])
             elif noslip[b] > 0.0:
-                h_a = normal[b, 0] * dx[k, 0] + normal[b, 1] * dx[k, 1] + normal[b, 2] * dx[k, 2] - depth[b]
-                beta = BETA_MAX
-                if h_a > 0.0:
-                    beta = min(BETA_MAX, 1.0 + depth[b] / h_a)
+                beta = _beta(k, b, dx, normal, depth)
                 for d in range(3):
                     acc[d] -= wk * noslip[b] * beta * (v[a, d] - v[b, d])
         for d in range(3):
-            out[a, d] += coef * acc[d]
+            out[a, d] += scale / vol[a] * acc[d]
+
+
+@njit(cache=True, parallel=True)
+def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wall, vstar, mu, kappa, rho, dt, row_of):
+    """CSR matrix (diagonal first in each row) and the three right-hand sides of the implicit solve."""
+    n = start.shape[0] - 1
+    nrow = 0
+    for a in range(n):
+        if row_of[a] >= 0:
+            nrow += 1
+    rows = np.empty(nrow, dtype=np.int64)
+    for a in range(n):
+        if row_of[a] >= 0:
+            rows[row_of[a]] = a
+    indptr = np.zeros(nrow + 1, dtype=np.int64)
+    for i in prange(nrow):
+        a = rows[i]
+        c = 1
+        for k in range(start[a], start[a + 1]):
+            if row_of[nbr[k]] >= 0:
+                c += 1
+        indptr[i + 1] = c
+    for i in range(nrow):
+        indptr[i + 1] += indptr[i]
+    indices = np.empty(indptr[nrow], dtype=np.int32)
+    data = np.empty(indptr[nrow])
+    rhs = np.empty((3, nrow))
+    for i in prange(nrow):
+        a = rows[i]
+        p = indptr[i]
+        diag = rho * vol[a]
+        b3 = np.empty(3)
+        for d in range(3):
+            b3[d] = rho * vol[a] * vstar[a, d]
+        indices[p] = i
+        p += 1
+        for k in range(start[a], start[a + 1]):
+            b = nbr[k]
+            wk = dt * _weight(k, a, b, kind, fv, vol, mu, kappa)
+            if row_of[b] >= 0:
+                diag += wk
+                indices[p] = row_of[b]
+                data[p] = -wk
+                p += 1
+            elif kind[b] != 0 and noslip[b] > 0.0:
+                beta = _beta(k, b, dx, normal, depth) * noslip[b]
+                diag += wk * beta
+                for d in range(3):
+                    b3[d] += wk * beta * v_wall[b, d]
+        data[indptr[i]] = diag
+        for d in range(3):
+            rhs[d, i] = b3[d]
+    return rows, indptr, indices, data, rhs
 
 
 @register
 class Viscosity(Effect):
-    """v* += dt (eta/rho) nabla^2 v, explicit, with wall ghost velocities."""
+    """Viscous stresses of the declared rheology, explicit or implicit."""
 
     name = "viscosity"
-    keys = (Key("viscosity", "model", one_of("newtonian"), "newtonian", "-", "constitutive model"),)
+    keys = (
+        Key("viscosity", "model", one_of(*MODELS), "newtonian", "-", "constitutive model (solver.rheology)"),
+        Key("viscosity", "solver", one_of("explicit", "implicit"), "explicit", "-", "time integration of the viscous term"),
+        Key("viscosity", "tolerance", positive, 1e-8, "-", "relative residual of the implicit PCG"),
+        Key("viscosity", "max_iterations", Number(1, integer=True), 5000, "-", "implicit PCG iteration limit; exceeding it stops the run"),
+    )
 
     def __init__(self, scene, context):
         super().__init__(scene, context)
-        self.eta = scene["material"]["plastic_viscosity"]
-        self.rho = scene["material"]["density"]
+        mat, sec = scene["material"], scene["viscosity"]
+        self.rheology = Rheology(sec["model"], mat["plastic_viscosity"], mat["yield_stress"], mat["papanastasiou_m"], mat["flow_index"])
+        self.rho = mat["density"]
         self.alpha = scene["timestep"]["viscous"]
+        self.implicit = sec["solver"] == "implicit"
+        self.tolerance, self.max_iterations = sec["tolerance"], sec["max_iterations"]
+        self.max_condition = scene["kernel"]["max_condition"]
         self.kappa = context.kappa
         self.r0 = context.dx
+        self.mu_max = self.rheology.eta
+
+    def _viscosity(self, ctx):
+        st = ctx.state
+        if self.rheology.name == "newtonian":
+            return np.full(len(st), self.rheology.eta)
+        grad = correction.fluid_velocity_gradient(ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.gs, st.vol, st.kind, st.v, self.max_condition)
+        gd = shear_rate(grad, ctx.fluid)
+        mu = self.rheology.viscosity(gd)
+        fl = ctx.fluid
+        self.last_info["yielded_fraction"] = float(self.rheology.yielded(gd[fl], mu[fl]).mean()) if fl.any() else 0.0
+        return mu
 
     def accelerate(self, ctx, vstar, dt):
-        st = ctx.state
-        coef = dt * 2.0 * self.kappa * self.eta / self.rho
-        laplacian_increment(ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.fv, st.vol, st.kind, st.normal, st.depth, st.noslip, st.v, coef, vstar)
+        st, nb = ctx.state, ctx.nb
+        mu = self._viscosity(ctx)
+        self.mu_max = float(mu[ctx.fluid].max()) if ctx.fluid.any() else self.rheology.eta
+        if not self.implicit:
+            explicit_increment(nb.start, nb.nbr, nb.dx, ctx.fv, st.vol, st.kind, st.normal, st.depth, st.noslip, st.v, mu,
+                               self.kappa, dt / self.rho, vstar)
+            return
+        row_of = np.full(len(st), -1, dtype=np.int64)
+        row_of[ctx.fluid] = np.arange(int(ctx.fluid.sum()))
+        rows, indptr, indices, data, rhs = assemble_implicit(
+            nb.start, nb.nbr, nb.dx, ctx.fv, st.vol, st.kind, st.normal, st.depth, st.noslip, st.v, vstar, mu,
+            self.kappa, self.rho, dt, row_of)
+        iterations = 0
+        for d in range(3):
+            x, it, residual = pcg(indptr, indices, data, rhs[d], vstar[rows, d].copy(), self.tolerance, self.max_iterations)
+            if not residual <= self.tolerance:
+                raise SolverDiverged(f"implicit viscous PCG ({'xyz'[d]}) did not reach viscosity.tolerance = {self.tolerance:g} "
+                                     f"in {self.max_iterations} iterations (relative residual {residual:.2e})")
+            vstar[rows, d] = x
+            iterations += it
+        self.last_info["viscous_iterations"] = iterations
 
     def dt_limit(self, ctx):
-        # Eq. (13), second criterion
-        if self.eta == 0.0:
+        # Eq. (13), second criterion: only the explicit update needs it
+        if self.implicit or self.mu_max == 0.0:
             return np.inf
-        return self.alpha * self.r0 * self.r0 * self.rho / self.eta
+        return self.alpha * self.r0 * self.r0 * self.rho / self.mu_max
