@@ -30,8 +30,10 @@ Solvers (``viscosity.solver``):
             the 1e-9 s step that made the paper's runs take 40 h.
   implicit  (rho V_a) v_a - dt sum_b w_ab (v_b - v_a) = rho V_a v*_a, a symmetric
             positive-definite system (mass matrix plus a graph Laplacian) solved
-            for the three components by Jacobi-PCG from v*: no viscous limit on
-            dt, whatever mu.
+            for the three components by PCG from v*: no viscous limit on dt,
+            whatever mu. ``viscosity.preconditioner`` picks Jacobi (Numba) or a
+            smoothed-aggregation AMG V-cycle (pyamg); benchmarks/test_viscous_solve.py
+            compares them.
 """
 import numpy as np
 from numba import njit, prange
@@ -144,6 +146,8 @@ class Viscosity(Effect):
     keys = (
         Key("viscosity", "model", one_of(*MODELS), "newtonian", "-", "constitutive model (solver.rheology)"),
         Key("viscosity", "solver", one_of("explicit", "implicit"), "explicit", "-", "time integration of the viscous term"),
+        Key("viscosity", "preconditioner", one_of("jacobi", "amg"), "amg", "-",
+            "implicit PCG preconditioner: Jacobi (Numba) or smoothed-aggregation AMG (pyamg)"),
         Key("viscosity", "tolerance", positive, 1e-8, "-", "relative residual of the implicit PCG"),
         Key("viscosity", "max_iterations", Number(1, integer=True), 5000, "-", "implicit PCG iteration limit; exceeding it stops the run"),
     )
@@ -155,6 +159,7 @@ class Viscosity(Effect):
         self.rho = mat["density"]
         self.alpha = scene["timestep"]["viscous"]
         self.implicit = sec["solver"] == "implicit"
+        self._solve = self._solve_amg if sec["preconditioner"] == "amg" else self._solve_jacobi
         self.tolerance, self.max_iterations = sec["tolerance"], sec["max_iterations"]
         self.max_condition = scene["kernel"]["max_condition"]
         self.kappa = context.kappa
@@ -186,14 +191,45 @@ class Viscosity(Effect):
             nb.start, nb.nbr, nb.dx, ctx.fv, st.vol, st.kind, st.normal, st.depth, st.noslip, st.v, vstar, mu,
             self.kappa, self.rho, dt, row_of)
         iterations = 0
-        for d in range(3):
-            x, it, residual = pcg(indptr, indices, data, rhs[d], vstar[rows, d].copy(), self.tolerance, self.max_iterations)
+        for d, (x, it, residual) in enumerate(self._solve(indptr, indices, data, rhs, vstar[rows])):
             if not residual <= self.tolerance:
                 raise SolverDiverged(f"implicit viscous PCG ({'xyz'[d]}) did not reach viscosity.tolerance = {self.tolerance:g} "
                                      f"in {self.max_iterations} iterations (relative residual {residual:.2e})")
             vstar[rows, d] = x
             iterations += it
         self.last_info["viscous_iterations"] = iterations
+
+    def _solve_jacobi(self, indptr, indices, data, rhs, x0):
+        """The three components by Jacobi-PCG (solver.projection.pcg)."""
+        for d in range(3):
+            yield pcg(indptr, indices, data, rhs[d], x0[:, d].copy(), self.tolerance, self.max_iterations)
+
+    def _solve_amg(self, indptr, indices, data, rhs, x0):
+        """The three components by CG preconditioned with one smoothed-aggregation AMG V-cycle.
+
+        The hierarchy is built once per step and serves the three components.
+        BLAS is held to one thread during the solve: its thread wake-ups cost more
+        than the vector operations at these sizes (benchmarks/README.md).
+        """
+        import pyamg
+        import scipy.sparse as sp
+        import scipy.sparse.linalg as spla
+        from threadpoolctl import threadpool_limits
+
+        n = len(indptr) - 1
+        a = sp.csr_matrix((data, indices, indptr), shape=(n, n))
+        with threadpool_limits(limits=1, user_api="blas"):
+            m = pyamg.smoothed_aggregation_solver(a, symmetry="symmetric").aspreconditioner(cycle="V")
+            for d in range(3):
+                b = rhs[d]
+                norm_b = np.linalg.norm(b)
+                if norm_b == 0.0:
+                    yield np.zeros(n), 0, 0.0
+                    continue
+                count = [0]
+                x, _ = spla.cg(a, b, x0=x0[:, d].copy(), rtol=self.tolerance, atol=0.0, maxiter=self.max_iterations, M=m,
+                               callback=lambda _: count.__setitem__(0, count[0] + 1))
+                yield x, count[0], float(np.linalg.norm(b - a @ x) / norm_b)
 
     def dt_limit(self, ctx):
         # Eq. (13), second criterion: only the explicit update needs it

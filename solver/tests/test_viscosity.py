@@ -108,3 +108,8 @@ def test_implicit_solve_converges_for_an_unyielded_bingham_block(tmp_path):
     assert 0 < info.effects["viscosity.viscous_iterations"] < 3 * 5000
     # a block of viscosity 2e7 Pa s stops a 1e-6 m/s shear within one 1 ms step
     assert np.abs(sim.state.v[fluid, 0]).max() < 1e-8
+
+
+def test_amg_preconditioner_gives_the_jacobi_solution(tmp_path):
+    ratios = [_decay(tmp_path, ["viscosity.solver=implicit", f"viscosity.preconditioner={p}"], 3, 0.05)[0] for p in ("jacobi", "amg")]
+    assert ratios[0] == pytest.approx(ratios[1], rel=1e-6)
