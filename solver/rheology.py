@@ -8,9 +8,10 @@ deformation and the shear rate taken as
 the invariant that equals |du/dy| in simple shear u = u(y). The paper writes
 gamma_dot = sqrt(tr(d^2) / 2), which is half of that in simple shear; with that
 invariant Eq. (5), tau = 2 mu d, would not reduce to Eq. (2) in simple shear,
-so we read it as a misprint. (The Bingham channel-flow case of the verification
-layer pins the choice: its plug half-width tau0 / (rho f) only comes out with
-sqrt(2 d:d).)
+so we read it as a misprint. A Bingham channel flow tells the two apart: with
+the paper's invariant the shear stress would be eta gamma_dot + 2 tau0, an
+effective yield stress of 2 tau0, and the plug half-width 2 tau0 / (rho f)
+instead of tau0 / (rho f) (the verification case of issue 3 is to show it).
 
 Models, chosen by name in ``viscosity.model`` (SI: Pa s, Pa, s):
   newtonian         mu = eta
