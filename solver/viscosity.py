@@ -16,8 +16,13 @@ vanishes in the channel flows of the verification layer.
 Walls. A dummy particle w stands in for a ghost velocity. On a no-slip wall it
 is the linear extrapolation through the wall velocity v_w at the wall surface
 (Morris et al. 1997): v_a - v_ghost = beta (v_a - v_w), beta = 1 + d_w / d_a,
-capped at 1.5, with d_w the depth of w below the surface and d_a the height of
-a above it. On a free-slip wall the ghost carries v_a (no shear stress).
+with d_w the depth of w below the surface and d_a the height of a above it,
+d_a taken as at least r0 / 2 (the height of the first lattice layer) so that a
+particle closing in on the wall does not get an unbounded beta. (Morris et al.
+cap beta at 1.5 instead; with four dummy layers that cap removes most of the
+wall's shear, beta being 2 to 8 for the layers a lattice particle sees, and
+the channel flows slipped by about a spacing.) On a free-slip wall the ghost
+carries v_a (no shear stress).
 
 mu is evaluated once per step from the velocity at the start of the step
 (lagged: the corrected velocity gradient of solver.correction over fluid
@@ -44,15 +49,13 @@ from .projection import SolverDiverged, pcg
 from .rheology import MODELS, Rheology, shear_rate
 from .scene import Key, Number, one_of, positive
 
-BETA_MAX = 1.5  # Morris et al. (1997): cap of the ghost extrapolation factor
+MIN_HEIGHT = 0.5  # in r0: fluid heights above a wall below this count as this, in the ghost extrapolation
 
 
 @njit(cache=True, inline="always")
-def _beta(k, b, dx, normal, depth):
+def _beta(k, b, dx, normal, depth, h_min):
     h_a = normal[b, 0] * dx[k, 0] + normal[b, 1] * dx[k, 1] + normal[b, 2] * dx[k, 2] - depth[b]
-    if h_a > 0.0:
-        return min(BETA_MAX, 1.0 + depth[b] / h_a)
-    return BETA_MAX
+    return 1.0 + depth[b] / max(h_a, h_min)
 
 
 @njit(cache=True, inline="always")
@@ -64,7 +67,7 @@ def _weight(k, a, b, kind, fv, vol, mu, kappa):
 
 
 @njit(cache=True, parallel=True)
-def explicit_increment(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v, mu, kappa, scale, out):
+def explicit_increment(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v, mu, kappa, scale, h_min, out):
     """out_a += scale / V_a * sum_b w_ab (v_b - v_a) with wall ghosts, for fluid a (scale = dt / rho)."""
     n = start.shape[0] - 1
     for a in prange(n):
@@ -78,7 +81,7 @@ def explicit_increment(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v, 
                 for d in range(3):
                     acc[d] += wk * (v[b, d] - v[a, d])
             elif noslip[b] > 0.0:
-                beta = _beta(k, b, dx, normal, depth)
+                beta = _beta(k, b, dx, normal, depth, h_min)
                 for d in range(3):
                     acc[d] -= wk * noslip[b] * beta * (v[a, d] - v[b, d])
         for d in range(3):
@@ -86,7 +89,7 @@ def explicit_increment(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v, 
 
 
 @njit(cache=True, parallel=True)
-def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wall, vstar, mu, kappa, rho, dt, row_of):
+def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wall, vstar, mu, kappa, rho, dt, h_min, row_of):
     """CSR matrix (diagonal first in each row) and the three right-hand sides of the implicit solve."""
     n = start.shape[0] - 1
     nrow = 0
@@ -128,7 +131,7 @@ def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wa
                 data[p] = -wk
                 p += 1
             elif kind[b] != 0 and noslip[b] > 0.0:
-                beta = _beta(k, b, dx, normal, depth) * noslip[b]
+                beta = _beta(k, b, dx, normal, depth, h_min) * noslip[b]
                 diag += wk * beta
                 for d in range(3):
                     b3[d] += wk * beta * v_wall[b, d]
@@ -183,13 +186,13 @@ class Viscosity(Effect):
         self.mu_max = float(mu[ctx.fluid].max()) if ctx.fluid.any() else self.rheology.eta
         if not self.implicit:
             explicit_increment(nb.start, nb.nbr, nb.dx, ctx.fv, st.vol, st.kind, st.normal, st.depth, st.noslip, st.v, mu,
-                               self.kappa, dt / self.rho, vstar)
+                               self.kappa, dt / self.rho, MIN_HEIGHT * self.r0, vstar)
             return
         row_of = np.full(len(st), -1, dtype=np.int64)
         row_of[ctx.fluid] = np.arange(int(ctx.fluid.sum()))
         rows, indptr, indices, data, rhs = assemble_implicit(
             nb.start, nb.nbr, nb.dx, ctx.fv, st.vol, st.kind, st.normal, st.depth, st.noslip, st.v, vstar, mu,
-            self.kappa, self.rho, dt, row_of)
+            self.kappa, self.rho, dt, MIN_HEIGHT * self.r0, row_of)
         iterations = 0
         for d, (x, it, residual) in enumerate(self._solve(indptr, indices, data, rhs, vstar[rows])):
             if not residual <= self.tolerance:
