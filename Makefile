@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 export NUMBA_CACHE_DIR := $(CURDIR)/$(VENV)/numba-cache
 
-.PHONY: demo test bench docs clean
+.PHONY: demo test bench docs clean verify verify-quick
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -20,6 +20,12 @@ demo: $(STAMP)  ## run the default scene and say where its output is
 
 test: $(STAMP)  ## the test suite (fast: CI runs this)
 	$(BIN)/python -m pytest -q
+
+verify: $(STAMP)  ## verification cases at full resolution: pages under reports/verification/
+	$(BIN)/python -m verification
+
+verify-quick: $(STAMP)  ## verification cases at the CI (pytest) size, pages under runs/verification-quick/
+	$(BIN)/python -m verification --quick --out runs/verification-quick
 
 bench: $(STAMP)  ## per-step benchmark, saved under benchmarks/results/
 	$(BIN)/python -m pytest benchmarks -q --benchmark-only \

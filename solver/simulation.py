@@ -91,8 +91,10 @@ class Simulation:
         self.effects = [registry[name](scene, self.ctx) for name in scene["effects"]]
         self.body_acceleration = sum((e.body_acceleration for e in self.effects), np.zeros(3))
         if not state.gradp.any():
-            # The wall ghosts lag the tangential pressure gradient: start hydrostatic.
-            state.gradp[state.kind == particles.FLUID] = self.rho * self.body_acceleration
+            # The wall ghosts lag the tangential pressure gradient: start hydrostatic,
+            # except along periodic directions, where no mean pressure gradient exists.
+            start = self.rho * np.where(self.periodic, 0.0, self.body_acceleration)
+            state.gradp[state.kind == particles.FLUID] = start
         ts = scene["timestep"]
         self.alpha_cfl, self.alpha_force, self.dt_max, self.dt_min = ts["cfl"], ts["force"], ts["max"], ts["min"]
         self.max_acceleration = float(np.linalg.norm(self.body_acceleration))

@@ -1,0 +1,1 @@
+"""Verification cases: one literate file per case (see framework.py)."""

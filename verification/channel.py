@@ -1,0 +1,82 @@
+"""Shared setup of the plate-channel cases (Poiseuille and Couette start-up).
+
+The fluid fills 0 < z < L between two no-slip `solid` plates (four dummy
+layers each, below z = 0 and above z = L); x and y are periodic over a box of
+P r0 x P r0. Units: rho = 1, eta = nu (so nu is in m^2/s), L = 1 m.
+The plates are boxes much thicker than four layers and wider than the domain,
+so that every dummy particle's depth and normal refer to the wetted face (a
+box exactly four layers thick would give its lower layers the far face's
+depth and normal).
+"""
+import time
+
+import numpy as np
+
+from solver import scene
+from solver.particles import FLUID
+from solver.simulation import Simulation
+
+PERIOD = 8  # periodic box length in spacings: >= 3 kernel supports (2.6 r0 each)
+
+
+def build(n_across, nu, accel=(0.0, 0.0, 0.0), length=1.0):
+    """Simulation of the channel with ``n_across`` particles across the gap."""
+    r0 = length / n_across
+    big = 10.0 * length
+    raw = {
+        "effects": ["gravity", "viscosity"] if any(accel) else ["viscosity"],
+        "domain": {"lo": [0.0, 0.0, -4 * r0], "hi": [PERIOD * r0, PERIOD * r0, length + 4 * r0], "periodic": [True, True, False]},
+        "resolution": {"spacing": r0},
+        "material": {"density": 1.0, "plastic_viscosity": nu},
+        "run": {"end_time": 1.0},
+        "fluid": [{"shape": "box", "lo": [-big, -big, 0.0], "hi": [big, big, length]}],
+        "wall": [
+            {"shape": "box", "lo": [-big, -big, -big], "hi": [big, big, 0.0], "mode": "solid", "condition": "no-slip"},
+            {"shape": "box", "lo": [-big, -big, length], "hi": [big, big, big], "mode": "solid", "condition": "no-slip"},
+        ],
+    }
+    if any(accel):
+        raw["gravity"] = {"acceleration": list(map(float, accel))}
+    return Simulation(scene.resolve(raw))
+
+
+def sample(sim, times):
+    """Advance to each time (exactly) and record the fluid profile there.
+
+    Returns a list of dicts: t, z, u (x velocity), w (largest |u_z|), steps, and
+    the wall time of the whole run.
+    """
+    out = []
+    t0 = time.perf_counter()
+    for t in times:
+        while sim.t < t * (1 - 1e-12):
+            sim.step(dt_cap=t - sim.t)
+        st = sim.state
+        fl = st.kind == FLUID
+        out.append({"t": sim.t, "z": st.x[fl, 2].copy(), "u": st.v[fl, 0].copy(), "w": float(np.abs(st.v[fl, 1:]).max()), "steps": sim.steps})
+    return out, time.perf_counter() - t0
+
+
+def errors(u, exact, scale):
+    """(L2 relative error, max error / scale) of particle values against the exact ones."""
+    l2 = float(np.sqrt(np.sum((u - exact) ** 2) / np.sum(exact**2)))
+    return l2, float(np.abs(u - exact).max() / scale)
+
+
+def order(ns, errs):
+    """Least-squares slope p of log(err) = c - p log(N)."""
+    ns, errs = np.asarray(ns, float), np.asarray(errs, float)
+    if len(ns) < 2 or not np.all(np.isfinite(errs)) or np.any(errs <= 0):
+        return float("nan")
+    return float(-np.polyfit(np.log(ns), np.log(errs), 1)[0])
+
+
+def bin_profile(z, u, length, n_bins):
+    """Mean u in n_bins equal z-bins (one per particle layer at the start)."""
+    edges = np.linspace(0.0, length, n_bins + 1)
+    idx = np.clip(np.digitize(z, edges) - 1, 0, n_bins - 1)
+    counts = np.bincount(idx, minlength=n_bins)
+    sums = np.bincount(idx, weights=u, minlength=n_bins)
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    ok = counts > 0
+    return centres[ok], sums[ok] / counts[ok]

@@ -1,0 +1,235 @@
+"""The verification layer: discovery of case files, results, report pages.
+
+A case is one file ``verification/case_<name>.py``. Its module docstring is the
+page's prose (Markdown); it defines ``run(level) -> Result`` with ``level`` one
+of ``"quick"`` (the pytest size, run by ``make test``) or ``"full"`` (the report
+size, run by ``make verify``). A case declares its tolerances through
+:meth:`Result.check`; a NaN or a missed tolerance is a FAIL. Nothing else is
+needed: :func:`discover` finds the file, ``verification/test_cases.py`` tests
+it and ``python -m verification`` writes its page.
+"""
+import importlib
+import math
+import os
+import pkgutil
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+LEVELS = ("quick", "full")
+ROOT = Path(__file__).resolve().parent.parent
+REPORTS = ROOT / "reports" / "verification"
+
+
+@dataclass
+class Row:
+    quantity: str
+    value: float
+    tolerance: float = None  # None: reported, not checked
+    op: str = "<="  # the value must be op tolerance
+
+    @property
+    def checked(self):
+        return self.tolerance is not None
+
+    @property
+    def passed(self):
+        if not math.isfinite(self.value):
+            return False
+        if not self.checked:
+            return True
+        return self.value <= self.tolerance if self.op == "<=" else self.value >= self.tolerance
+
+    @property
+    def verdict(self):
+        if not self.checked:
+            return "info" if math.isfinite(self.value) else "FAIL (NaN)"
+        return "PASS" if self.passed else "FAIL"
+
+
+@dataclass
+class Result:
+    case: str
+    level: str
+    rows: list = field(default_factory=list)
+    figures: list = field(default_factory=list)  # (file name, matplotlib Figure)
+    sections: list = field(default_factory=list)  # extra Markdown (tables of numbers)
+    wall_s: float = 0.0
+
+    def check(self, quantity, value, tolerance=None, op="<="):
+        """Record a quantity; with a tolerance it is a check the case must pass."""
+        self.rows.append(Row(quantity, float(value), None if tolerance is None else float(tolerance), op))
+
+    def figure(self, name, fig):
+        self.figures.append((name, fig))
+
+    def markdown(self, text):
+        self.sections.append(text)
+
+    @property
+    def passed(self):
+        return all(r.passed for r in self.rows)
+
+    @property
+    def failures(self):
+        return [r for r in self.rows if not r.passed]
+
+
+# --- discovery ----------------------------------------------------------------
+def discover():
+    """Name -> module of every ``verification/case_*.py`` that defines ``run``."""
+    here = Path(__file__).resolve().parent
+    found = {}
+    for info in sorted(pkgutil.iter_modules([str(here)]), key=lambda m: m.name):
+        if info.name.startswith("case_"):
+            module = importlib.import_module(f"verification.{info.name}")
+            if callable(getattr(module, "run", None)):
+                found[info.name[len("case_"):]] = module
+    return found
+
+
+def run_case(name, module, level):
+    if level not in LEVELS:
+        raise ValueError(f"level {level!r}: must be one of {LEVELS}")
+    t0 = time.perf_counter()
+    result = module.run(level)
+    result.wall_s = time.perf_counter() - t0
+    result.case = name
+    return result
+
+
+# --- pages --------------------------------------------------------------------
+def provenance():
+    import numba
+    import numpy
+
+    def git(*args):
+        try:
+            return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True, timeout=10).stdout.strip()
+        except (OSError, subprocess.SubprocessError):
+            return ""
+
+    commit = git("rev-parse", "HEAD") or "unknown"
+    dirty = " (working tree modified)" if git("status", "--porcelain", "--", "solver", "verification") else ""
+    return {
+        "git commit": commit + dirty,
+        "python": platform.python_version(),
+        "numpy": numpy.__version__,
+        "numba": numba.__version__,
+        "machine": f"{platform.machine()}, {os.cpu_count()} CPUs",
+        "date": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
+    }
+
+
+def _atomic_write(path, data):
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    with os.fdopen(fd, "wb") as fh:
+        fh.write(data.encode() if isinstance(data, str) else data)
+    os.replace(tmp, path)
+
+
+def _fmt(x):
+    if x is None:
+        return "—"
+    if not math.isfinite(x):
+        return "NaN"
+    return f"{x:.4g}"
+
+
+def rows_table(result):
+    lines = ["| quantity | value | tolerance | verdict |", "|---|---|---|---|"]
+    for r in result.rows:
+        tol = f"{r.op} {_fmt(r.tolerance)}" if r.checked else "—"
+        lines.append(f"| {r.quantity} | {_fmt(r.value)} | {tol} | {r.verdict} |")
+    return "\n".join(lines)
+
+
+def write_page(result, module, out=REPORTS, prov=None):
+    """``out/<case>.md`` with its PNG figures beside it; returns the page path."""
+    import io
+
+    prov = prov or provenance()
+    verdict = "PASS" if result.passed else "FAIL"
+    parts = [(module.__doc__ or "").strip(), "", f"## Verdict: {verdict}", "", rows_table(result), ""]
+    parts += [s.strip() + "\n" for s in result.sections]
+    for name, fig in result.figures:
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+        _atomic_write(Path(out) / name, buf.getvalue())
+        parts += [f"![{name}]({name})", ""]
+    parts += ["## Provenance", "", f"- level: `{result.level}`", f"- wall time: {result.wall_s:.1f} s"]
+    parts += [f"- {k}: {v}" for k, v in prov.items()]
+    parts.append(f"- source: `verification/case_{result.case}.py`")
+    page = Path(out) / f"{result.case}.md"
+    _atomic_write(page, "\n".join(parts) + "\n")
+    return page
+
+
+def write_index(results, out=REPORTS, prov=None):
+    prov = prov or provenance()
+    ok = all(r.passed for r in results)
+    lines = [
+        "# Verification",
+        "",
+        f"Overall: **{'PASS' if ok else 'FAIL'}**. Written by `python -m verification"
+        f"{' --quick' if results and results[0].level == 'quick' else ''}`; one page per case.",
+        "",
+        "| case | quantity | value | tolerance | verdict | wall time |",
+        "|---|---|---|---|---|---|",
+    ]
+    for res in results:
+        for i, r in enumerate(res.rows):
+            if not r.checked and r.passed:
+                continue
+            tol = f"{r.op} {_fmt(r.tolerance)}" if r.checked else "—"
+            lines.append(
+                f"| [{res.case}]({res.case}.md) | {r.quantity} | {_fmt(r.value)} | {tol} | {r.verdict} | {res.wall_s:.1f} s |"
+            )
+    lines += ["", f"git commit {prov['git commit']}; numpy {prov['numpy']}, numba {prov['numba']}; {prov['date']}."]
+    _atomic_write(Path(out) / "index.md", "\n".join(lines) + "\n")
+
+
+def main(argv=None):
+    import argparse
+
+    import matplotlib.pyplot as plt
+
+    ap = argparse.ArgumentParser(prog="python -m verification", description="Run the verification cases and write their pages.")
+    ap.add_argument("--quick", action="store_true", help="the CI (pytest) size instead of the full resolution")
+    ap.add_argument("--case", action="append", help="run only this case (repeatable)")
+    ap.add_argument("--out", default=str(REPORTS), help="folder of the pages (default reports/verification)")
+    args = ap.parse_args(argv)
+    level = "quick" if args.quick else "full"
+    cases = discover()
+    if args.case:
+        unknown = [c for c in args.case if c not in cases]
+        if unknown:
+            ap.error(f"unknown case {unknown[0]!r}: cases are {', '.join(cases)}")
+        cases = {c: cases[c] for c in args.case}
+    prov = provenance()
+    results = []
+    for name, module in cases.items():
+        print(f"[verification] {name} ({level}) ...", flush=True)
+        result = run_case(name, module, level)
+        page = write_page(result, module, args.out, prov)
+        plt.close("all")
+        results.append(result)
+        print(f"[verification] {name}: {'PASS' if result.passed else 'FAIL'} in {result.wall_s:.1f} s -> {page}", flush=True)
+        for r in result.failures:
+            print(f"    FAIL {r.quantity}: {_fmt(r.value)} (tolerance {r.op} {_fmt(r.tolerance)})", flush=True)
+    write_index(results, args.out, prov)
+    return 0 if all(r.passed for r in results) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
