@@ -64,6 +64,19 @@ def _inverse3(a, out):
     return det
 
 
+@njit(cache=True, inline="always")
+def _corrector(mat, inv, max_condition):
+    """M^-1 into ``inv``; False (fallback) when M is singular or too ill-conditioned."""
+    det = _inverse3(mat, inv)
+    na = 0.0
+    ni = 0.0
+    for i in range(3):
+        for j in range(3):
+            na += mat[i, j] * mat[i, j]
+            ni += inv[i, j] * inv[i, j]
+    return det != 0.0 and np.sqrt(na * ni) / 3.0 <= max_condition
+
+
 @njit(cache=True, parallel=True)
 def corrected_gradients(start, nbr, dx, wv, fv, vol, w0, max_condition, correct):
     """Corrected gradient of the corrected kernel for every pair.
@@ -105,14 +118,7 @@ def corrected_gradients(start, nbr, dx, wv, fv, vol, w0, max_condition, correct)
         if not correct:
             continue
         inv = np.zeros((3, 3))
-        det = _inverse3(mat, inv)
-        na = 0.0
-        ni = 0.0
-        for i in range(3):
-            for j in range(3):
-                na += mat[i, j] * mat[i, j]
-                ni += inv[i, j] * inv[i, j]
-        if det == 0.0 or np.sqrt(na * ni) / 3.0 > max_condition:
+        if not _corrector(mat, inv, max_condition):
             fallback[a] = True
             continue
         tmp = np.empty(3)
@@ -168,14 +174,7 @@ def fluid_velocity_gradient(start, nbr, dx, gs, vol, kind, v, max_condition):
                     mat[i, j] -= vol[b] * gs[k, i] * dx[k, j]
                     t[i, j] += dv * gs[k, j]
         inv = np.zeros((3, 3))
-        det = _inverse3(mat, inv)
-        na = 0.0
-        ni = 0.0
-        for i in range(3):
-            for j in range(3):
-                na += mat[i, j] * mat[i, j]
-                ni += inv[i, j] * inv[i, j]
-        if det == 0.0 or np.sqrt(na * ni) / 3.0 > max_condition:
+        if not _corrector(mat, inv, max_condition):
             out[a] = t
             continue
         # dv_i/dx_j = sum_b V_b (v_b - v_a)_i (M^-1 grad W~_ab)_j = sum_k t_ik M^-1_jk

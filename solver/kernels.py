@@ -45,6 +45,14 @@ def f(r, h):
     return 0.0
 
 
+def _lattice_radii(smoothing_ratio):
+    """Distances (in r0) from a lattice site to every site of a simple-cubic lattice within reach."""
+    n = int(math.ceil(SUPPORT * smoothing_ratio)) + 1
+    idx = np.arange(-n, n + 1, dtype=np.float64)
+    X, Y, Z = np.meshgrid(idx, idx, idx, indexing="ij")
+    return np.sqrt(X * X + Y * Y + Z * Z).ravel()
+
+
 def lattice_moment(smoothing_ratio):
     """Second moment sum_b V_b r_ab^2 F_ab of a full simple-cubic lattice (dimensionless).
 
@@ -54,35 +62,19 @@ def lattice_moment(smoothing_ratio):
     with this number so that it is exact for quadratic fields on the lattice.
     """
     h = float(smoothing_ratio)
-    n = int(math.ceil(SUPPORT * h)) + 1
-    idx = np.arange(-n, n + 1, dtype=np.float64)
-    X, Y, Z = np.meshgrid(idx, idx, idx, indexing="ij")
-    r = np.sqrt(X * X + Y * Y + Z * Z).ravel()
-    total = 0.0
-    for ri in r:
-        if ri > 0.0:
-            total += ri * ri * f(ri, h)
-    return total
+    return float(sum(ri * ri * f(ri, h) for ri in _lattice_radii(h) if ri > 0.0))
 
 
 def lattice_f_sum(smoothing_ratio):
     """sum_b V_b F_ab over a full simple-cubic lattice, in units of 1/r0^2."""
     h = float(smoothing_ratio)
-    n = int(math.ceil(SUPPORT * h)) + 1
-    idx = np.arange(-n, n + 1, dtype=np.float64)
-    X, Y, Z = np.meshgrid(idx, idx, idx, indexing="ij")
-    r = np.sqrt(X * X + Y * Y + Z * Z).ravel()
-    return float(sum(f(ri, h) for ri in r if ri > 0.0))
+    return float(sum(f(ri, h) for ri in _lattice_radii(h) if ri > 0.0))
 
 
 def lattice_sum(smoothing_ratio):
     """Kernel sum sum_b V_b W_ab of a full simple-cubic lattice (about 1)."""
     h = float(smoothing_ratio)
-    n = int(math.ceil(SUPPORT * h)) + 1
-    idx = np.arange(-n, n + 1, dtype=np.float64)
-    X, Y, Z = np.meshgrid(idx, idx, idx, indexing="ij")
-    r = np.sqrt(X * X + Y * Y + Z * Z).ravel()
-    return float(sum(w(ri, h) for ri in r))
+    return float(sum(w(ri, h) for ri in _lattice_radii(h)))
 
 
 def half_space_sums(smoothing_ratio, depths):

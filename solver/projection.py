@@ -83,7 +83,7 @@ after the front has hit the far wall): the mean interior kernel-sum error is
 Corrector (Eq. (11)): v = v* - dt / rho grad P, with the corrected gradient of
 Eq. (19) over fluid neighbours and the ghost pressures of the walls.
 
-The system is solved with Jacobi-preconditioned conjugate gradients (:func:`pcg`)
+The system is solved with Jacobi-preconditioned conjugate gradients (solver.sparse.pcg)
 started from the last step's pressure. A fluid with no
 free surface (a closed or periodic channel) has a pure Neumann problem: the
 right-hand side is projected on the range (its mean removed) and the pressure is
@@ -95,6 +95,7 @@ import numpy as np
 from numba import njit, prange
 
 from . import kernels
+from .sparse import csr_pattern, pcg
 
 
 @dataclass
@@ -157,25 +158,8 @@ def _assemble(start, nbr, fv, vol, kind, row_of, kappa, air, full_f):
     Rows with ``air[a]`` get the weight missing from their support against a
     full lattice (``full_f`` = sum_lattice V_b F_ab, 1/m^2) as P = 0 neighbours.
     """
-    n = start.shape[0] - 1
-    nrow = 0
-    for a in range(n):
-        if row_of[a] >= 0:
-            nrow += 1
-    rows = np.empty(nrow, dtype=np.int64)
-    for a in range(n):
-        if row_of[a] >= 0:
-            rows[row_of[a]] = a
-    indptr = np.zeros(nrow + 1, dtype=np.int64)
-    for i in prange(nrow):
-        a = rows[i]
-        c = 1
-        for k in range(start[a], start[a + 1]):
-            if row_of[nbr[k]] >= 0:
-                c += 1
-        indptr[i + 1] = c
-    for i in range(nrow):
-        indptr[i + 1] += indptr[i]
+    rows, indptr = csr_pattern(start, nbr, row_of)
+    nrow = rows.shape[0]
     indices = np.empty(indptr[nrow], dtype=np.int32)
     data = np.empty(indptr[nrow])
     for i in prange(nrow):
@@ -305,72 +289,6 @@ class Projection:
                 f"(relative residual {residual:.2e})"
             )
         return x, iterations, residual
-
-
-@njit(cache=True, parallel=True)
-def _matvec(indptr, indices, data, x, out):
-    for i in prange(indptr.shape[0] - 1):
-        acc = 0.0
-        for k in range(indptr[i], indptr[i + 1]):
-            acc += data[k] * x[indices[k]]
-        out[i] = acc
-
-
-@njit(cache=True)
-def _dot(a, b):
-    # Serial on purpose: a parallel region per dot product costs more than the
-    # arithmetic at these sizes, and far more when the cores are oversubscribed.
-    acc = 0.0
-    for i in range(a.shape[0]):
-        acc += a[i] * b[i]
-    return acc
-
-
-@njit(cache=True)
-def pcg(indptr, indices, data, b, x, tol, max_iterations):
-    """Jacobi-preconditioned conjugate gradients for the SPD CSR matrix A, from x.
-
-    Stops when |b - A x| <= tol |b|; returns (x, iterations, relative residual),
-    the residual being recomputed from x at the end (x = 0 when b = 0). Written in Numba rather than
-    calling scipy.sparse.linalg.cg: the vectors here are short (tens of
-    thousands), and the BLAS threading behind numpy's dot products cost more than
-    the arithmetic (10x on the 2-core machine; see benchmarks/README.md).
-    """
-    n = b.shape[0]
-    norm_b = np.sqrt(_dot(b, b))
-    if norm_b == 0.0:
-        x[:] = 0.0
-        return x, 0, 0.0
-    inv_diag = np.empty(n)
-    for i in range(n):
-        inv_diag[i] = 1.0 / data[indptr[i]]  # the diagonal is stored first in each row
-    r = np.empty(n)
-    _matvec(indptr, indices, data, x, r)
-    for i in range(n):
-        r[i] = b[i] - r[i]
-    z = r * inv_diag
-    p = z.copy()
-    q = np.empty(n)
-    rz = _dot(r, z)
-    it = 0
-    while np.sqrt(_dot(r, r)) > tol * norm_b and it < max_iterations:
-        _matvec(indptr, indices, data, p, q)
-        alpha = rz / _dot(p, q)
-        for i in range(n):
-            x[i] += alpha * p[i]
-            r[i] -= alpha * q[i]
-            z[i] = r[i] * inv_diag[i]
-        rz_new = _dot(r, z)
-        beta = rz_new / rz
-        rz = rz_new
-        for i in range(n):
-            p[i] = z[i] + beta * p[i]
-        it += 1
-    _matvec(indptr, indices, data, x, q)
-    res = 0.0
-    for i in range(n):
-        res += (b[i] - q[i]) ** 2
-    return x, it, np.sqrt(res) / norm_b
 
 
 class SolverDiverged(RuntimeError):

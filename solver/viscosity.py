@@ -45,7 +45,8 @@ from numba import njit, prange
 
 from . import correction
 from .effects import Effect, register
-from .projection import SolverDiverged, pcg
+from .projection import SolverDiverged
+from .sparse import csr_pattern, pcg
 from .rheology import MODELS, Rheology, shear_rate
 from .scene import Key, Number, one_of, positive
 
@@ -91,25 +92,8 @@ def explicit_increment(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v, 
 @njit(cache=True, parallel=True)
 def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wall, vstar, mu, kappa, rho, dt, h_min, row_of):
     """CSR matrix (diagonal first in each row) and the three right-hand sides of the implicit solve."""
-    n = start.shape[0] - 1
-    nrow = 0
-    for a in range(n):
-        if row_of[a] >= 0:
-            nrow += 1
-    rows = np.empty(nrow, dtype=np.int64)
-    for a in range(n):
-        if row_of[a] >= 0:
-            rows[row_of[a]] = a
-    indptr = np.zeros(nrow + 1, dtype=np.int64)
-    for i in prange(nrow):
-        a = rows[i]
-        c = 1
-        for k in range(start[a], start[a + 1]):
-            if row_of[nbr[k]] >= 0:
-                c += 1
-        indptr[i + 1] = c
-    for i in range(nrow):
-        indptr[i + 1] += indptr[i]
+    rows, indptr = csr_pattern(start, nbr, row_of)
+    nrow = rows.shape[0]
     indices = np.empty(indptr[nrow], dtype=np.int32)
     data = np.empty(indptr[nrow])
     rhs = np.empty((3, nrow))

@@ -1,0 +1,103 @@
+"""Sparse symmetric positive-definite systems over particles: CSR pattern and Jacobi-PCG.
+
+Both the pressure equation (solver.projection) and the implicit viscous solve
+(solver.viscosity) have one row per unknown particle and one column per unknown
+neighbour, with the diagonal stored first in each row.
+"""
+import numpy as np
+from numba import njit, prange
+
+
+@njit(cache=True, parallel=True)
+def csr_pattern(start, nbr, row_of):
+    """Rows (the particle of each row) and indptr of the CSR matrix over the unknowns.
+
+    ``row_of[a]`` is the row of particle a, or -1 if it is not an unknown. Row i
+    holds its diagonal and one entry per unknown neighbour.
+    """
+    n = start.shape[0] - 1
+    nrow = 0
+    for a in range(n):
+        if row_of[a] >= 0:
+            nrow += 1
+    rows = np.empty(nrow, dtype=np.int64)
+    for a in range(n):
+        if row_of[a] >= 0:
+            rows[row_of[a]] = a
+    indptr = np.zeros(nrow + 1, dtype=np.int64)
+    for i in prange(nrow):
+        a = rows[i]
+        c = 1
+        for k in range(start[a], start[a + 1]):
+            if row_of[nbr[k]] >= 0:
+                c += 1
+        indptr[i + 1] = c
+    for i in range(nrow):
+        indptr[i + 1] += indptr[i]
+    return rows, indptr
+
+
+@njit(cache=True, parallel=True)
+def _matvec(indptr, indices, data, x, out):
+    for i in prange(indptr.shape[0] - 1):
+        acc = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            acc += data[k] * x[indices[k]]
+        out[i] = acc
+
+
+@njit(cache=True)
+def _dot(a, b):
+    # Serial on purpose: a parallel region per dot product costs more than the
+    # arithmetic at these sizes, and far more when the cores are oversubscribed.
+    acc = 0.0
+    for i in range(a.shape[0]):
+        acc += a[i] * b[i]
+    return acc
+
+
+@njit(cache=True)
+def pcg(indptr, indices, data, b, x, tol, max_iterations):
+    """Jacobi-preconditioned conjugate gradients for the SPD CSR matrix A, from x.
+
+    Stops when |b - A x| <= tol |b|; returns (x, iterations, relative residual),
+    the residual being recomputed from x at the end (x = 0 when b = 0). Written in Numba rather than
+    calling scipy.sparse.linalg.cg: the vectors here are short (tens of
+    thousands), and the BLAS threading behind numpy's dot products cost more than
+    the arithmetic (10x on the 2-core machine; see benchmarks/README.md).
+    """
+    n = b.shape[0]
+    norm_b = np.sqrt(_dot(b, b))
+    if norm_b == 0.0:
+        x[:] = 0.0
+        return x, 0, 0.0
+    inv_diag = np.empty(n)
+    for i in range(n):
+        inv_diag[i] = 1.0 / data[indptr[i]]  # the diagonal is stored first in each row
+    r = np.empty(n)
+    _matvec(indptr, indices, data, x, r)
+    for i in range(n):
+        r[i] = b[i] - r[i]
+    z = r * inv_diag
+    p = z.copy()
+    q = np.empty(n)
+    rz = _dot(r, z)
+    it = 0
+    while np.sqrt(_dot(r, r)) > tol * norm_b and it < max_iterations:
+        _matvec(indptr, indices, data, p, q)
+        alpha = rz / _dot(p, q)
+        for i in range(n):
+            x[i] += alpha * p[i]
+            r[i] -= alpha * q[i]
+            z[i] = r[i] * inv_diag[i]
+        rz_new = _dot(r, z)
+        beta = rz_new / rz
+        rz = rz_new
+        for i in range(n):
+            p[i] = z[i] + beta * p[i]
+        it += 1
+    _matvec(indptr, indices, data, x, q)
+    res = 0.0
+    for i in range(n):
+        res += (b[i] - q[i]) ** 2
+    return x, it, np.sqrt(res) / norm_b
