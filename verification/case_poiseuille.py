@@ -104,45 +104,12 @@ def run(level):
     res.markdown("\n".join(lines))
 
     # verdict
-    if level == "full":
-        res.check("L2 relative error, N = 20 (worst over times)", worst[20], 0.01)
-        res.check("observed order of the L2 error, N = 10-20", p, 1.5, op=">=")
-        for n in ns[:-1]:
-            res.check(f"L2 relative error, N = {n} (worst over times)", worst[n])
-    else:
+    channel.verdict(res, level, worst, p)
+    if level == "quick":
         res.check("L2 relative error, N = 10 (worst over times)", worst[10], 0.029)
         res.check("observed order of the L2 error, N = 6-10", p, 1.5, op=">=")
         res.check("L2 relative error, N = 6 (worst over times)", worst[6])
     res.check("max cross-stream speed / u_max", cross, 1e-3)
 
-    _figures(res, ns, runs, worst, p)
+    channel.figures(res, "poiseuille", "Poiseuille start-up", ns, runs, worst, p, exact, TIMES, L)
     return res
-
-
-def _figures(res, ns, runs, worst, p):
-    import matplotlib.pyplot as plt
-
-    n = ns[-1]
-    fig, ax = plt.subplots(figsize=(6, 4))
-    zz = np.linspace(0, L, 201)
-    for i, s in enumerate(runs[n][0]):
-        colour = f"C{i}"
-        ax.plot(exact(zz, s["t"]), zz, "-", color=colour, lw=1, label=f"exact, t nu/L^2 = {TIMES[i]:g}")
-        zc, uc = channel.bin_profile(s["z"], s["u"], L, n)
-        ax.plot(uc, zc, "o", color=colour, ms=4)
-    ax.set_xlabel("u_x (m/s)")
-    ax.set_ylabel("z (m)")
-    ax.set_title(f"Poiseuille start-up, N = {n}: SPH (dots, layer means) and exact")
-    ax.legend(fontsize=7)
-    res.figure("poiseuille_profiles.png", fig)
-
-    fig, ax = plt.subplots(figsize=(5, 4))
-    e = np.array([worst[k] for k in ns])
-    ax.loglog(ns, e, "o-", label=f"SPH, worst over times (order {p:.2f})")
-    ref = e[0] * (np.asarray(ns, float) / ns[0]) ** -1.5
-    ax.loglog(ns, ref, "k--", lw=1, label="slope -1.5 (required)")
-    ax.axhline(0.01, color="r", lw=0.8, ls=":", label="1 % tolerance")
-    ax.set_xlabel("N (particles across the gap)")
-    ax.set_ylabel("L2 relative error")
-    ax.legend(fontsize=7)
-    res.figure("poiseuille_convergence.png", fig)

@@ -80,3 +80,41 @@ def bin_profile(z, u, length, n_bins):
     centres = 0.5 * (edges[1:] + edges[:-1])
     ok = counts > 0
     return centres[ok], sums[ok] / counts[ok]
+
+
+def verdict(res, level, worst, p):
+    """The issue's tolerances, checked at the full level (the quick bounds are each case's own)."""
+    if level == "full":
+        res.check("L2 relative error, N = 20 (worst over times)", worst[20], 0.01)
+        res.check("observed order of the L2 error, N = 10-20", p, 1.5, op=">=")
+        for n in sorted(worst)[:-1]:
+            res.check(f"L2 relative error, N = {n} (worst over times)", worst[n])
+
+
+def figures(res, name, title, ns, runs, worst, p, exact, times, length):
+    """Profiles against the exact solution at the finest N, and the log-log error plot."""
+    import matplotlib.pyplot as plt
+
+    n = ns[-1]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    zz = np.linspace(0, length, 201)
+    for i, s in enumerate(runs[n][0]):
+        colour = f"C{i}"
+        ax.plot(exact(zz, s["t"]), zz, "-", color=colour, lw=1, label=f"exact, t nu/L^2 = {times[i]:g}")
+        zc, uc = bin_profile(s["z"], s["u"], length, n)
+        ax.plot(uc, zc, "o", color=colour, ms=4)
+    ax.set_xlabel("u_x (m/s)")
+    ax.set_ylabel("z (m)")
+    ax.set_title(f"{title}, N = {n}: SPH (dots, layer means) and exact")
+    ax.legend(fontsize=7)
+    res.figure(f"{name}_profiles.png", fig)
+
+    fig, ax = plt.subplots(figsize=(5, 4))
+    e = np.array([worst[k] for k in ns])
+    ax.loglog(ns, e, "o-", label=f"SPH, worst over times (order {p:.2f})")
+    ax.loglog(ns, e[0] * (np.asarray(ns, float) / ns[0]) ** -1.5, "k--", lw=1, label="slope -1.5 (required)")
+    ax.axhline(0.01, color="r", lw=0.8, ls=":", label="1 % tolerance")
+    ax.set_xlabel("N (particles across the gap)")
+    ax.set_ylabel("L2 relative error")
+    ax.legend(fontsize=7)
+    res.figure(f"{name}_convergence.png", fig)
