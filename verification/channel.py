@@ -19,8 +19,11 @@ from solver.simulation import Simulation
 PERIOD = 8  # periodic box length in spacings: >= 3 kernel supports (2.6 r0 each)
 
 
-def build(n_across, nu, accel=(0.0, 0.0, 0.0), length=1.0):
-    """Simulation of the channel with ``n_across`` particles across the gap."""
+def build(n_across, nu, accel=(0.0, 0.0, 0.0), length=1.0, material=None, viscosity=None):
+    """Simulation of the channel with ``n_across`` particles across the gap.
+
+    ``material`` and ``viscosity`` add keys to those tables (a Bingham model).
+    """
     r0 = length / n_across
     big = 10.0 * length
     raw = {
@@ -37,6 +40,9 @@ def build(n_across, nu, accel=(0.0, 0.0, 0.0), length=1.0):
     }
     if any(accel):
         raw["gravity"] = {"acceleration": list(map(float, accel))}
+    raw["material"].update(material or {})
+    if viscosity:
+        raw["viscosity"] = dict(viscosity)
     return Simulation(scene.resolve(raw))
 
 

@@ -175,9 +175,21 @@ def write_page(result, module, out=REPORTS, prov=None):
     return page
 
 
+def _kept_rows(index, run_now):
+    """Table rows of an existing index for cases not run now (``--case`` runs a subset)."""
+    if not index.exists():
+        return []
+    rows = []
+    for line in index.read_text(encoding="utf-8").splitlines():
+        if line.startswith("| [") and line.split("](", 1)[0][3:] not in run_now:
+            rows.append(line)
+    return rows
+
+
 def write_index(results, out=REPORTS, prov=None):
     prov = prov or provenance()
-    ok = all(r.passed for r in results)
+    kept = _kept_rows(Path(out) / "index.md", {r.case for r in results})
+    ok = all(r.passed for r in results) and not any("| FAIL" in row for row in kept)
     lines = [
         "# Verification",
         "",
@@ -195,7 +207,10 @@ def write_index(results, out=REPORTS, prov=None):
             lines.append(
                 f"| [{res.case}]({res.case}.md) | {r.quantity} | {_fmt(r.value)} | {tol} | {r.verdict} | {res.wall_s:.1f} s |"
             )
+    lines += kept
     lines += ["", f"git commit {prov['git commit']}; numpy {prov['numpy']}, numba {prov['numba']}; {prov['date']}."]
+    if kept:
+        lines += ["", "Rows of cases not run this time are kept from their last run (each page has its provenance)."]
     _atomic_write(Path(out) / "index.md", "\n".join(lines) + "\n")
 
 
