@@ -118,7 +118,6 @@ class Generated:
     wall_normal: np.ndarray  # (Nw, 3) unit normals into the fluid
     wall_depth: np.ndarray  # (Nw,) depth below the wall surface, m
     wall_index: np.ndarray  # (Nw,) which [[wall]] table made each dummy particle
-    fluid_index: np.ndarray  # (Nf,) which [[fluid]] table made each fluid particle
 
 
 def _wall_mask(shape, spec, d, points, dx):
@@ -159,11 +158,8 @@ def generate(fluid_specs, wall_specs, lo, hi, dx):
         else:
             blocked |= (d > -0.25 * dx) & (d <= spec["layers"] * dx)
     fluid_mask = np.zeros(len(points), dtype=bool)
-    fluid_index = np.full(len(points), -1, dtype=np.int32)
-    for k, spec in enumerate(fluid_specs):
-        inside = (make_shape(spec).sdf(points) < 0.0) & ~blocked & ~fluid_mask
-        fluid_index[inside] = k
-        fluid_mask |= inside
+    for spec in fluid_specs:
+        fluid_mask |= (make_shape(spec).sdf(points) < 0.0) & ~blocked
 
     def cat(parts, shape):
         return np.concatenate(parts) if parts else np.zeros(shape)
@@ -174,7 +170,6 @@ def generate(fluid_specs, wall_specs, lo, hi, dx):
         wall_normal=cat(wn, (0, 3)),
         wall_depth=cat(wd, (0,)),
         wall_index=cat(wi, (0,)).astype(np.int32),
-        fluid_index=fluid_index[fluid_mask],
     )
 
 

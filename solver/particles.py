@@ -43,10 +43,6 @@ class Particles:
     def from_arrays(cls, arrays):
         return cls(**{f.name: np.array(arrays[f.name]) for f in fields(cls)})
 
-    @property
-    def fluid(self):
-        return self.kind == FLUID
-
 
 def build(generated, dx, wall_noslip):
     """State at rest from :class:`solver.geometry.Generated`.

@@ -89,14 +89,6 @@ class Rheology:
         """Effective viscosity (Pa s) per particle."""
         return self._mu(gamma_dot, self.eta, self.tau0, self.m, self.n)
 
-    def max_viscosity(self):
-        """Largest viscosity the model reaches (unyielded limit), Pa s."""
-        if self.name == "newtonian":
-            return self.eta
-        if self.name == "bingham":
-            return self.eta + self.tau0 * self.m
-        return self.eta * (1.0 / self.m) ** (self.n - 1.0) + self.tau0 * self.m
-
     def yielded(self, gamma_dot, mu):
         """Mask of yielded particles: where the stress mu gamma_dot reaches tau0."""
         return mu * gamma_dot >= self.tau0

@@ -80,13 +80,7 @@ def run(level):
     p = channel.order(ns, [worst[n] for n in ns])
 
     # numbers table
-    lines = ["## Errors", "", "| N | t nu/L^2 | steps | L2 relative | max / u_max |", "|---|---|---|---|---|"]
-    for n in ns:
-        for s in runs[n][0]:
-            lines.append(f"| {n} | {s['t'] * NU / L**2:g} | {s['steps']} | {s['l2']:.4g} | {s['max']:.4g} |")
-    lines += ["", "| t nu/L^2 | observed order of the L2 error |", "|---|---|"]
-    for i, t in enumerate(TIMES):
-        lines.append(f"| {t:g} | {channel.order(ns, [runs[n][0][i]['l2'] for n in ns]):.3g} |")
+    lines = channel.error_table(ns, runs, TIMES, NU, L)
     lines += ["", "| N | run wall time (s) | steady slope L / U | slip delta / r0 |", "|---|---|---|---|"]
     for n in ns:
         a = runs[n][0][-1]["slope"]

@@ -88,6 +88,18 @@ def bin_profile(z, u, length, n_bins):
     return centres[ok], sums[ok] / counts[ok]
 
 
+def error_table(ns, runs, times, nu, length):
+    """Markdown lines: the errors of every run at every time, and the order at each time."""
+    lines = ["## Errors", "", "| N | t nu/L^2 | steps | L2 relative | max / u_max |", "|---|---|---|---|---|"]
+    for n in ns:
+        for s in runs[n][0]:
+            lines.append(f"| {n} | {s['t'] * nu / length**2:g} | {s['steps']} | {s['l2']:.4g} | {s['max']:.4g} |")
+    lines += ["", "| t nu/L^2 | observed order of the L2 error |", "|---|---|"]
+    for i, t in enumerate(times):
+        lines.append(f"| {t:g} | {order(ns, [runs[n][0][i]['l2'] for n in ns]):.3g} |")
+    return lines
+
+
 def verdict(res, level, worst, p):
     """The issue's tolerances, checked at the full level (the quick bounds are each case's own)."""
     if level == "full":
