@@ -95,7 +95,7 @@ import numpy as np
 from numba import njit, prange
 
 from . import kernels
-from .sparse import csr_pattern, pcg
+from .sparse import converged, csr_pattern, pcg
 
 
 @dataclass
@@ -283,10 +283,10 @@ class Projection:
 
     def _pcg(self, indptr, indices, data, b, x0):
         x, iterations, residual = pcg(indptr, indices, data, b, x0.copy(), self.tolerance, self.max_iterations)
-        if not residual <= self.tolerance:
+        if not converged(iterations, residual, self.tolerance, self.max_iterations):
             raise SolverDiverged(
-                f"pressure PCG did not reach tolerance {self.tolerance:g} in {self.max_iterations} iterations "
-                f"(relative residual {residual:.2e})"
+                f"pressure PCG did not reach tolerance {self.tolerance:g} (limit {self.max_iterations} iterations): "
+                f"relative residual {residual:.2e} after {iterations}"
             )
         return x, iterations, residual
 

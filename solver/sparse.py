@@ -57,11 +57,15 @@ def _dot(a, b):
 
 
 @njit(cache=True)
-def pcg(indptr, indices, data, b, x, tol, max_iterations):
+def pcg(indptr, indices, data, b, x, tol, max_iterations, norm_ref=0.0):
     """Jacobi-preconditioned conjugate gradients for the SPD CSR matrix A, from x.
 
-    Stops when |b - A x| <= tol |b|; returns (x, iterations, relative residual),
-    the residual being recomputed from x at the end (x = 0 when b = 0). Written in Numba rather than
+    Stops when |b - A x| <= tol norm_ref, norm_ref being |b| unless given (a
+    system that is one component of a vector problem measures its residual
+    against the norm of the whole vector: a component whose right-hand side is
+    round-off cannot reach a residual relative to itself). Returns (x,
+    iterations, residual / norm_ref), the residual being recomputed from x at
+    the end (x = 0 when b = 0). Written in Numba rather than
     calling scipy.sparse.linalg.cg: the vectors here are short (tens of
     thousands), and the BLAS threading behind numpy's dot products cost more than
     the arithmetic (10x on the 2-core machine; see benchmarks/README.md).
@@ -71,6 +75,8 @@ def pcg(indptr, indices, data, b, x, tol, max_iterations):
     if norm_b == 0.0:
         x[:] = 0.0
         return x, 0, 0.0
+    if norm_ref > 0.0:
+        norm_b = norm_ref
     inv_diag = np.empty(n)
     for i in range(n):
         inv_diag[i] = 1.0 / data[indptr[i]]  # the diagonal is stored first in each row
@@ -101,3 +107,11 @@ def pcg(indptr, indices, data, b, x, tol, max_iterations):
     for i in range(n):
         res += (b[i] - q[i]) ** 2
     return x, it, np.sqrt(res) / norm_b
+
+
+def converged(iterations, residual, tol, max_iterations):
+    """Whether a PCG solve met tol: its true (recomputed) residual did, or it stopped
+    on its recursive residual before max_iterations and the true one lies within
+    ten times tol (the two drift apart by round-off in stiff systems: a solve that
+    converged must not stop a run for a residual of 1.0000001 tol)."""
+    return residual <= tol or (iterations < max_iterations and residual <= 10.0 * tol)

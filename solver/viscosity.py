@@ -46,7 +46,7 @@ from numba import njit, prange
 from . import correction
 from .effects import Effect, register
 from .projection import SolverDiverged
-from .sparse import csr_pattern, pcg
+from .sparse import converged, csr_pattern, pcg
 from .rheology import MODELS, Rheology, shear_rate
 from .scene import Key, Number, one_of, positive
 
@@ -135,7 +135,7 @@ class Viscosity(Effect):
         Key("viscosity", "solver", one_of("explicit", "implicit"), "explicit", "-", "time integration of the viscous term"),
         Key("viscosity", "preconditioner", one_of("jacobi", "amg"), "amg", "-",
             "implicit PCG preconditioner: Jacobi (Numba) or smoothed-aggregation AMG (pyamg)"),
-        Key("viscosity", "tolerance", positive, 1e-8, "-", "relative residual of the implicit PCG"),
+        Key("viscosity", "tolerance", positive, 1e-8, "-", "residual of the implicit PCG, relative to the norm of the three components' right-hand side together"),
         Key("viscosity", "max_iterations", Number(1, integer=True), 5000, "-", "implicit PCG iteration limit; exceeding it stops the run"),
     )
 
@@ -178,20 +178,23 @@ class Viscosity(Effect):
             nb.start, nb.nbr, nb.dx, ctx.fv, st.vol, st.kind, st.normal, st.depth, st.noslip, st.v, vstar, mu,
             self.kappa, self.rho, dt, MIN_HEIGHT * self.r0, row_of)
         iterations = 0
-        for d, (x, it, residual) in enumerate(self._solve(indptr, indices, data, rhs, vstar[rows])):
-            if not residual <= self.tolerance:
+        # residuals against the whole vector right-hand side: a component that
+        # is round-off (no flow across a channel) cannot be solved relative to itself
+        norm_ref = float(np.linalg.norm(rhs))
+        for d, (x, it, residual) in enumerate(self._solve(indptr, indices, data, rhs, vstar[rows], norm_ref)):
+            if not converged(it, residual, self.tolerance, self.max_iterations):
                 raise SolverDiverged(f"implicit viscous PCG ({'xyz'[d]}) did not reach viscosity.tolerance = {self.tolerance:g} "
-                                     f"in {self.max_iterations} iterations (relative residual {residual:.2e})")
+                                     f"(limit {self.max_iterations} iterations): relative residual {residual:.2e} after {it}")
             vstar[rows, d] = x
             iterations += it
         self.last_info["viscous_iterations"] = iterations
 
-    def _solve_jacobi(self, indptr, indices, data, rhs, x0):
-        """The three components by Jacobi-PCG (solver.projection.pcg)."""
+    def _solve_jacobi(self, indptr, indices, data, rhs, x0, norm_ref):
+        """The three components by Jacobi-PCG (solver.sparse.pcg), residuals relative to norm_ref."""
         for d in range(3):
-            yield pcg(indptr, indices, data, rhs[d], x0[:, d].copy(), self.tolerance, self.max_iterations)
+            yield pcg(indptr, indices, data, rhs[d], x0[:, d].copy(), self.tolerance, self.max_iterations, norm_ref)
 
-    def _solve_amg(self, indptr, indices, data, rhs, x0):
+    def _solve_amg(self, indptr, indices, data, rhs, x0, norm_ref):
         """The three components by CG preconditioned with one smoothed-aggregation AMG V-cycle.
 
         The hierarchy is built once per step and serves the three components.
@@ -209,14 +212,14 @@ class Viscosity(Effect):
             m = pyamg.smoothed_aggregation_solver(a, symmetry="symmetric").aspreconditioner(cycle="V")
             for d in range(3):
                 b = rhs[d]
-                norm_b = np.linalg.norm(b)
-                if norm_b == 0.0:
+                if not b.any():
                     yield np.zeros(n), 0, 0.0
                     continue
                 count = [0]
-                x, _ = spla.cg(a, b, x0=x0[:, d].copy(), rtol=self.tolerance, atol=0.0, maxiter=self.max_iterations, M=m,
-                               callback=lambda _: count.__setitem__(0, count[0] + 1))
-                yield x, count[0], float(np.linalg.norm(b - a @ x) / norm_b)
+                x, info = spla.cg(a, b, x0=x0[:, d].copy(), rtol=0.0, atol=self.tolerance * norm_ref, maxiter=self.max_iterations, M=m,
+                                  callback=lambda _: count.__setitem__(0, count[0] + 1))
+                # info > 0: the iteration limit, reported as such to sparse.converged
+                yield x, self.max_iterations if info > 0 else count[0], float(np.linalg.norm(b - a @ x) / norm_ref)
 
     def dt_limit(self, ctx):
         # Eq. (13), second criterion: only the explicit update needs it
