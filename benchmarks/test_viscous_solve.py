@@ -47,7 +47,7 @@ def test_implicit_bingham_solve(benchmark, collapsed, preconditioner):
 
     def solve():
         vstar = v0.copy()
-        visc.accelerate(sim.ctx, vstar, 1e-3)
+        visc.correct_velocity(sim.ctx, vstar, 1e-3)
         out["v"] = vstar
 
     benchmark.pedantic(solve, rounds=5, iterations=1, warmup_rounds=1)

@@ -2,7 +2,9 @@
 
 An effect is one class with one job. The step calls, for each declared effect
 and in the declared order, ``accelerate(ctx, vstar, dt)`` in the predictor
-(Eq. (6)), ``correct_positions(ctx, dt)`` after the position update (Eq. (12))
+(Eq. (6)), ``correct_velocity(ctx, v, dt)`` on the projected velocity before
+the position update (an implicit solve that must see the pressure),
+``correct_positions(ctx, dt)`` after the position update (Eq. (12))
 and ``dt_limit(ctx)`` when choosing the time step; ``body_acceleration``
 is the uniform acceleration it applies everywhere (gravity), which the wall
 condition of the pressure equation needs. Undeclared effects are never
@@ -34,6 +36,9 @@ class Effect:
 
     def accelerate(self, ctx, vstar, dt):
         """Add this effect's velocity increment over dt to the fluid rows of vstar (m/s)."""
+
+    def correct_velocity(self, ctx, v, dt):
+        """Act on the velocity after the projection (Eq. (11)), in place on the fluid rows of v (m/s)."""
 
     def correct_positions(self, ctx, dt):
         """Move fluid positions after Eq. (12) (in place on ctx.state.x)."""

@@ -182,7 +182,11 @@ class Simulation:
         div = correction.fluid_divergence(ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.gs, st.vol, st.kind, vstar, self.max_condition)
         v, info = self.projection.solve(st, ctx.nb, ctx.fv, ctx.gw, ctx.shepard, div, vstar, dt, surface, self.dx, self.body_acceleration, relax_time)
         t3 = time.perf_counter()
+        for e in self.effects:
+            e.correct_velocity(ctx, v, dt)
         timings["pressure"] = t3 - t2
+        timings["effects"] += time.perf_counter() - t3
+        t3 = time.perf_counter()
         st.v = v
         st.x += v * dt  # Eq. (12)
         ctx.near_surface = info.near_surface

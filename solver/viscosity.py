@@ -165,13 +165,34 @@ class Viscosity(Effect):
         return mu
 
     def accelerate(self, ctx, vstar, dt):
+        """Explicit: the viscous increment in the predictor, Eq. (6)."""
+        if self.implicit:
+            return
         st, nb = ctx.state, ctx.nb
+        mu = self._update_viscosity(ctx)
+        explicit_increment(nb.start, nb.nbr, nb.dx, ctx.fv, st.vol, st.kind, st.normal, st.depth, st.noslip, st.v, mu,
+                           self.kappa, dt / self.rho, MIN_HEIGHT * self.r0, vstar)
+
+    def _update_viscosity(self, ctx):
         mu = self._viscosity(ctx)
         self.mu_max = float(mu[ctx.fluid].max()) if ctx.fluid.any() else self.rheology.eta
+        return mu
+
+    def correct_velocity(self, ctx, vstar, dt):
+        """Implicit: the backward-Euler viscous solve on the projected velocity.
+
+        After the projection, not in the predictor: loaded in the predictor with
+        gravity, a material of 2e7 Pa s on a no-slip bed carries its own weight
+        by viscous normal stresses (a sag that the projection then removes,
+        leaving P = 0 instead of the hydrostatic pressure). Those count as
+        deviatoric stress, lower mu and make an unyielded layer creep ever
+        faster (verification/case_yield_holds.py). Projected first, the pressure
+        holds the weight and the viscous solve sees only what it does not hold.
+        """
         if not self.implicit:
-            explicit_increment(nb.start, nb.nbr, nb.dx, ctx.fv, st.vol, st.kind, st.normal, st.depth, st.noslip, st.v, mu,
-                               self.kappa, dt / self.rho, MIN_HEIGHT * self.r0, vstar)
             return
+        st, nb = ctx.state, ctx.nb
+        mu = self._update_viscosity(ctx)
         row_of = np.full(len(st), -1, dtype=np.int64)
         row_of[ctx.fluid] = np.arange(int(ctx.fluid.sum()))
         rows, indptr, indices, data, rhs = assemble_implicit(
