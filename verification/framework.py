@@ -6,7 +6,10 @@ of ``"quick"`` (the pytest size, run by ``make test``) or ``"full"`` (the report
 size, run by ``make verify``). A case declares its tolerances through
 :meth:`Result.check`; a NaN or a missed tolerance is a FAIL. Nothing else is
 needed: :func:`discover` finds the file, ``verification/test_cases.py`` tests
-it and ``python -m verification`` writes its page.
+it and ``python -m verification`` writes its page. A case made of independent
+parts (the hard cases) lists their names in ``PARTS`` and accepts
+``run(level, part=name)``: each part is then its own pytest test, and the page
+runs them all.
 """
 import importlib
 import math
@@ -96,11 +99,11 @@ def discover():
     return found
 
 
-def run_case(name, module, level):
+def run_case(name, module, level, part=None):
     if level not in LEVELS:
         raise ValueError(f"level {level!r}: must be one of {LEVELS}")
     t0 = time.perf_counter()
-    result = module.run(level)
+    result = module.run(level) if part is None else module.run(level, part=part)
     result.wall_s = time.perf_counter() - t0
     result.case = name
     return result
