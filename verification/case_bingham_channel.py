@@ -34,9 +34,18 @@ sqrt(0.02 eta u_plug / (rho f)) = 0.025 m outside y0). A yield criterion
 mu gamma_dot >= tau0 cannot mark the plug: with m = 1e5 s any shear rate above
 1e-4 /s counts as yielded, and the particle noise is larger than that.
 
+**The shear-rate invariant.** `solver/rheology.py` takes gamma_dot =
+sqrt(2 d:d), which is |du/dz| here; the paper writes sqrt(tr(d^2)/2), half of
+it. With the paper's invariant Eq. (5) gives tau = eta gamma_dot + 2 tau0 in
+this flow: the plug half-width would be 2 tau0 / (rho f) = H, the whole
+channel, and nothing would flow. The measured plug half-width against H (0.5
+for one invariant, 1 for the other; checked below 0.75) and the plug speed
+tell the two apart.
+
 **Tolerances** (issue 3, not relaxed), at N = 20: L2 error at most 2 %; plug
 half-width within one particle spacing of y0. Full level: N = 10, 15, 20 at
-m = 1e5 and N = 20 at m = 1e3, 1e4; quick level (the pytest test): N = 10 at
+m = 1e5 and N = 20 at m = 1e3, 1e4, then N = 30 and 40 at m = 1e5 to see
+where the tolerance is met; quick level (the pytest test): N = 10 at
 m = 1e5, its L2 error against its measured value plus a tenth (the plug width
 is only reported there: at N = 10 its edge is smeared over the kernel
 support, 2 spacings narrower than y0).
@@ -59,7 +68,7 @@ L, RHO, ETA, F, TAU0 = 1.0, 1.0, 1.0, 8.0, 2.0
 H = L / 2
 Y0 = TAU0 / (RHO * F)
 T_END = 3.0
-LEVELS = {"quick": [(10, 1e5)], "full": [(10, 1e5), (15, 1e5), (20, 1e3), (20, 1e4), (20, 1e5)]}
+LEVELS = {"quick": [(10, 1e5)], "full": [(10, 1e5), (15, 1e5), (20, 1e3), (20, 1e4), (20, 1e5), (30, 1e5), (40, 1e5)]}
 
 
 def exact(z):
@@ -98,6 +107,10 @@ def run(level):
             res.check(f"L2 relative error, N = {n}, m = {m:g}", s["l2"], 0.02 if n == 20 else None)
         # at N = 10 the plug edge is smeared over the kernel support: reported, checked at N = 20
         res.check(f"plug half-width error (abs) / r0, N = {n}, m = {m:g}", abs(s["plug"] - Y0) / s["r0"], 1.0 if n == 20 else None)
+    # the invariant: sqrt(2 d:d) gives y0 = H/2, the paper's sqrt(tr(d^2)/2) y0 = H (no flow)
+    finest = runs[max(runs, key=lambda k: (k[0], k[1]))][0]
+    res.check(f"plug half-width / H, N = {max(n for n, _ in runs)} (0.5 for sqrt(2 d:d), 1 for the paper's invariant)",
+              finest["plug"] / H, 0.75)
     if level == "full":
         ns = [n for n, m in runs if m == 1e5]
         res.check("observed order of the L2 error, m = 1e5", channel.order(ns, [runs[(n, 1e5)][0]["l2"] for n in ns]))
