@@ -1,0 +1,306 @@
+"""Slump-flow measurements (EN 12350-8) as pure functions of fluid particle data.
+
+SI units throughout (m, s). The base plate is the plane z = z_base, the cone
+axis is vertical through ``centre`` = (xc, yc); ``x`` is an (N, 3) array of fluid
+particle positions and ``r0`` the particle spacing (from volumes:
+r0 = mean(volume) ** (1/3)). A particle stands for a cube of side r0, so every
+extent and radius adds the half width r0/2 beyond a particle centre.
+
+Robustness rules (why): SPH throws off the odd particle at a splashing front.
+- Only particles in the bottom ``band`` = 2 r0 above the plate count for the
+  spread (the two lowest layers: the spread is what touches the plate; an
+  overhang counts when it lands).
+- A particle counts only if at least ``MIN_NEIGHBOURS`` = 3 others lie within
+  2 r0 of it in the plate plane. On a square lattice one layer thick, a particle
+  has 12 such neighbours inside a sheet, 8 at a straight edge, 5 at a corner, 4
+  at the tip of a tongue two particles wide (a filament one particle wide loses
+  its tip particle only), so the coherent body is kept, while a detached single,
+  pair or triple is ignored.
+
+``SlumpRecorder`` is fed (t, x, r0) at every output and accumulates the series;
+its ``summary()`` is the slump part of summary.json.
+"""
+from bisect import bisect_left
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+from scipy.spatial import ConvexHull, QhullError
+
+MIN_NEIGHBOURS = 3
+# over 180 deg, 0.5 deg apart (even, so +90 deg is one): the largest extent of a D = 0.8 m body is found to
+# D (1 - cos 0.25 deg) < 0.01 mm
+N_DIRECTIONS = 360
+N_SECTORS = 72  # 5 deg: at R = 0.3 m an arc of 26 mm, several front particles at the paper's r0 ~ 6 mm
+# Stop threshold on the front (radius) speed, m/s. EN 12350-8 reads the final diameter once the flow has visibly
+# stopped and records it to 10 mm; at 1 mm/s the diameter grows 2 mm/s (0.25-0.33 %/s at 0.6-0.8 m), i.e. it takes
+# 5 s to change by one reading step, which the eye does not see as flow.
+STOP_SPEED = 1e-3
+STOP_WINDOW = 0.5  # s: the least-squares slope over 0.5 s averages out a front that advances particle by particle
+T500_RADIUS = 0.25  # m, the 500 mm circle
+
+
+class Spread(NamedTuple):
+    """One instant: d1, d2, diameter = (d1 + d2)/2 (m), theta1 the direction of d1 (rad), front_radius the mean
+    over sectors of the front radius, front_max its maximum (t500), roughness the std over sectors (m), count the
+    particles that counted."""
+    diameter: float
+    d1: float
+    d2: float
+    theta1: float
+    front_radius: float
+    front_max: float
+    roughness: float
+    count: int
+
+
+@njit(cache=True)
+def _cells(p, radius, ref, limit):
+    """Cells (N, 3) of side radius from the valid points' lower corner, sort keys (-1 for invalid points: not
+    finite, or farther than limit from ref), ny and nz."""
+    n, dim = p.shape
+    valid = np.ones(n, dtype=np.bool_)
+    for i in range(n):
+        for d in range(dim):
+            if not abs(p[i, d] - ref[d]) < limit:  # False for nan and inf too
+                valid[i] = False
+    c = np.zeros((n, 3), dtype=np.int64)
+    for d in range(dim):
+        lo = np.inf
+        for i in range(n):
+            if valid[i]:
+                lo = min(lo, p[i, d])
+        for i in range(n):
+            if valid[i]:
+                c[i, d] = int((p[i, d] - lo) / radius)
+    ny, nz = c[:, 1].max() + 1, c[:, 2].max() + 1
+    key = (c[:, 0] * ny + c[:, 1]) * nz + c[:, 2]
+    for i in range(n):
+        if not valid[i]:
+            key[i] = -1
+    return c, key, ny, nz
+
+
+@njit(cache=True)
+def _has_neighbours(p, c, key, order, ny, nz, r2, k):
+    """Whether each point of p (N, dim) has at least k others within sqrt(r2), visiting the points in cell-key
+    order (key -1: invalid, False). The 3 cells along z of a neighbour (x, y) column are one key range whose
+    start only grows along the sorted points, so 9 pointers sweep the sorted keys once each: O(N), no search."""
+    n, dim = p.shape
+    ks = key[order]
+    ptr = np.zeros(9, dtype=np.int64)
+    ok = np.zeros(n, dtype=np.bool_)
+    for s in range(n):
+        i = order[s]
+        if ks[s] < 0:
+            continue
+        m = 0
+        for o in range(9):
+            jx, jy = c[i, 0] + o // 3 - 1, c[i, 1] + o % 3 - 1
+            if jy < 0 or jy >= ny:
+                continue
+            base = (jx * ny + jy) * nz
+            lo, end = base + max(c[i, 2] - 1, 0), base + min(c[i, 2] + 2, nz)
+            while ptr[o] < n and ks[ptr[o]] < lo:
+                ptr[o] += 1
+            a = ptr[o]
+            while a < n and ks[a] < end and m < k:
+                j = order[a]
+                d2 = 0.0
+                for d in range(dim):
+                    d2 += (p[i, d] - p[j, d]) ** 2
+                if j != i and d2 <= r2:
+                    m += 1
+                a += 1
+        ok[i] = m >= k
+    return ok
+
+
+def coherent(p, r0, min_neighbours=MIN_NEIGHBOURS):
+    """Mask of points (N, 2 or 3) with at least ``min_neighbours`` others within 2 r0 (stray particles are False;
+    so are non-finite ones and those 2^20 r0 (5 km at r0 = 5 mm) from the bulk: diverged, and they would
+    overflow the cell keys)."""
+    p = np.ascontiguousarray(p, dtype=float)
+    sample = p[:: max(1, len(p) // 1000)]
+    sample = sample[np.isfinite(sample).all(axis=1)]
+    if len(p) <= min_neighbours or len(sample) == 0:
+        return np.zeros(len(p), dtype=bool)
+    # widened by 1e-9 so that lattice neighbours at exactly 2 r0 count on either side of round-off
+    radius = 2.0 * r0 * (1 + 1e-9)
+    # a cell list on sorted keys rather than a dense grid, which one far stray could make huge
+    c, key, ny, nz = _cells(p, radius, np.median(sample, axis=0), 2.0**20 * r0)
+    return _has_neighbours(p, c, key, np.argsort(key), ny, nz, radius * radius, min_neighbours)
+
+
+def measure_spread(x, r0, centre=(0.0, 0.0), z_base=0.0, band=2.0, n_directions=N_DIRECTIONS, n_sectors=N_SECTORS):
+    """The spread at one instant from the coherent particles within ``band`` r0 of the plate.
+
+    d(theta) = max - min of the projections onto direction theta, plus r0 (a single particle is r0 wide);
+    d1 = max over theta, d2 = d(theta1 + 90 deg). Front radius per 5 deg sector = the largest distance from
+    the axis of a particle in it plus r0/2; empty sectors are skipped.
+    """
+    x = np.asarray(x, dtype=float)
+    p = x[x[:, 2] - z_base <= band * r0, :2] - np.asarray(centre, dtype=float)
+    p = p[coherent(p, r0)]
+    if len(p) == 0:
+        return Spread(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0)
+    r = np.hypot(p[:, 0], p[:, 1])
+    phi = np.arctan2(p[:, 1], p[:, 0])
+    sector = ((phi + np.pi) * (n_sectors / (2 * np.pi))).astype(int) % n_sectors
+    rmax = np.full(n_sectors, -np.inf)
+    np.maximum.at(rmax, sector, r)
+    front = rmax[np.isfinite(rmax)] + 0.5 * r0
+    imax = np.flatnonzero(r == rmax[sector])  # the farthest particle(s) of each sector
+    # The extents depend on the convex hull only. The sector maxima make a polygon round the axis whose sides lie
+    # at least r_in = min r cos(largest angular gap / 2) from it (gaps < 180 deg), so the particles nearer than
+    # r_in are inside the hull: dropped before the hull is taken (an outer ring of the particles is left)
+    gaps = np.diff(np.sort(phi[imax]), append=np.min(phi[imax]) + 2 * np.pi)
+    cand = p[r >= r[imax].min() * np.cos(0.5 * gaps.max())] if gaps.max() < np.pi else p
+    try:
+        h = cand[ConvexHull(cand).vertices] if len(cand) >= 3 else cand
+    except QhullError:  # collinear or coincident points
+        h = cand
+    theta = np.pi * np.arange(n_directions) / n_directions
+    proj = h @ np.stack([np.cos(theta), np.sin(theta)])
+    ext = proj.max(axis=0) - proj.min(axis=0) + r0
+    i1 = int(np.argmax(ext))
+    d1, d2 = ext[i1], ext[(i1 + n_directions // 2) % n_directions]
+    return Spread(float(0.5 * (d1 + d2)), float(d1), float(d2), float(theta[i1]),
+                  float(front.mean()), float(front.max()), float(front.std()), len(p))
+
+
+def height_profile(x, r0, centre=(0.0, 0.0), z_base=0.0, r_max=None, n_bins=20):
+    """Layer height above the plate in ``n_bins`` radial bins out to ``r_max`` (default: the front), m.
+
+    The fluid is cut into vertical columns of r0 x r0; a column's height is its highest coherent particle top
+    (z + r0/2 - z_base), and a bin's height is the mean over the columns whose centre falls in it (0 where none:
+    a hole). The mean of column tops, not of particles, so a full cylinder of height H gives H in every bin.
+    Returns (bin centres, heights) as float arrays.
+    """
+    x = np.asarray(x, dtype=float)
+    x = x[coherent(x, r0)]
+    if r_max is None:
+        r_max = measure_spread(x, r0, centre, z_base).front_max
+    edges = np.linspace(0.0, r_max, n_bins + 1)
+    h = np.zeros(n_bins)
+    if len(x) and r_max > 0:
+        cell = np.floor((x[:, :2] - np.asarray(centre, dtype=float)) / r0).astype(np.int64)
+        key = (cell[:, 0] - cell[:, 0].min()) * (cell[:, 1].max() - cell[:, 1].min() + 1) + cell[:, 1] - cell[:, 1].min()
+        ukey, first, inv = np.unique(key, return_index=True, return_inverse=True)
+        top = np.full(len(ukey), -np.inf)
+        np.maximum.at(top, inv, x[:, 2] + 0.5 * r0 - z_base)
+        rc = np.hypot(*((cell[first] + 0.5) * r0).T)  # column centre's distance from the axis
+        b = np.minimum((rc / (r_max / n_bins)).astype(int), n_bins - 1)
+        ok = rc < r_max + r0  # a column centre can lie up to ~r0/5 beyond the front (r + r0/2): the last bin
+        n = np.bincount(b[ok], minlength=n_bins)
+        s = np.bincount(b[ok], weights=top[ok], minlength=n_bins)
+        h = np.divide(s, n, out=np.zeros(n_bins), where=n > 0)
+    return 0.5 * (edges[1:] + edges[:-1]), h
+
+
+def t500(t, front_max, lift_start=0.0, radius=T500_RADIUS):
+    """Time (s) from ``lift_start`` until ``front_max`` (m) first reaches ``radius``, linearly interpolated
+    between samples; None when never reached."""
+    t, f = np.asarray(t, dtype=float), np.asarray(front_max, dtype=float)
+    hit = np.flatnonzero((f >= radius) & (t >= lift_start))
+    if len(hit) == 0:
+        return None
+    k = hit[0]
+    if k == 0 or t[k - 1] < lift_start or f[k - 1] >= radius:
+        return float(t[k] - lift_start)
+    tk = t[k - 1] + (radius - f[k - 1]) * (t[k] - t[k - 1]) / (f[k] - f[k - 1])
+    return float(tk - lift_start)
+
+
+def window_speed(t, r, k, window=STOP_WINDOW, lift_start=0.0):
+    """Least-squares slope dr/dt (m/s) over the samples in [t_k - window, t_k] after ``lift_start`` (at least 3,
+    extended back when sparse), and the mean sample time, where that slope is exact for a quadratic r(t).
+    None while the window does not yet fit after the lift start."""
+    if t[k] - lift_start < window:
+        return None
+    i_lift = bisect_left(t, lift_start, 0, k + 1)
+    i0 = min(bisect_left(t, t[k] - window, 0, k + 1), k - 2)
+    if i0 < i_lift:
+        return None
+    tw, rw = np.asarray(t[i0:k + 1], dtype=float), np.asarray(r[i0:k + 1], dtype=float)
+    dt = tw - tw.mean()
+    return float(dt @ (rw - rw.mean()) / (dt @ dt)), float(tw.mean())
+
+
+def _stop_step(t, r, k, started, threshold, window, lift_start):
+    """(started, stop_time or None) after sample k: the flow has started once a window's speed reached threshold."""
+    w = window_speed(t, r, k, window, lift_start)
+    if w is None:
+        return started, None
+    started = started or w[0] >= threshold
+    return started, (w[1] if started and w[0] < threshold else None)
+
+
+def detect_stop(t, r, threshold=STOP_SPEED, window=STOP_WINDOW, lift_start=0.0):
+    """(stop_time, detected_at) in s, or (None, None): stop_time is the first window's mean time whose front speed
+    is below ``threshold`` (m/s) once the flow has started (a window above it: before the lift or while the
+    concrete is still in the cone the front does not move, which is no stop); detected_at its last sample."""
+    started = False
+    for k in range(len(t)):
+        started, stop = _stop_step(t, r, k, started, threshold, window, lift_start)
+        if stop is not None:
+            return stop, float(t[k])
+    return None, None
+
+
+class SlumpRecorder:
+    """Accumulates the spread series; ``summary()`` is JSON-ready. A record costs ~20-50 ms at 100k particles
+    (~10 ms at 24k), so feed it at the output interval (say every 0.01-0.05 s), not every step.
+    ``stopped`` is kept up to date at every record, so a run loop can end a run on it (run.until_stopped).
+    """
+
+    def __init__(self, centre=(0.0, 0.0), z_base=0.0, lift_start=0.0, threshold=STOP_SPEED, window=STOP_WINDOW):
+        self.centre, self.z_base, self.lift_start = tuple(float(c) for c in centre), float(z_base), float(lift_start)
+        self.threshold, self.window = float(threshold), float(window)
+        self.t, self.samples = [], []
+        self.front = []  # mean front radius, for the stop detection
+        self.stop_time = self.detected_at = None
+        self._started = False
+        self._last = None
+
+    @property
+    def stopped(self):
+        return self.stop_time is not None
+
+    def record(self, t, x, r0):
+        """Append the spread at time t (s) of fluid positions x (N, 3) m with spacing r0 (m); returns the Spread."""
+        if self.t and t <= self.t[-1]:
+            raise ValueError(f"slump samples must be in increasing time: {t} after {self.t[-1]}")
+        s = measure_spread(x, r0, self.centre, self.z_base)
+        self.t.append(float(t))
+        self.samples.append(s)
+        self.front.append(s.front_radius)
+        self._last = (np.array(x, dtype=float), float(r0))  # the height profile is computed once, in summary()
+        if not self.stopped:
+            self._started, self.stop_time = _stop_step(self.t, self.front, len(self.t) - 1, self._started,
+                                                       self.threshold, self.window, self.lift_start)
+            self.detected_at = self.t[-1] if self.stopped else None
+        return s
+
+    def summary(self):
+        """The summary.json entries: t500_s, final_spread_m, stopped, stop_time_s, spread{t, diameter_m, ...}, extras."""
+        col = {f: [float(getattr(s, f)) for s in self.samples] for f in Spread._fields}
+        last = self.samples[-1] if self.samples else None
+        out = {
+            "t500_s": t500(self.t, col["front_max"], self.lift_start) if self.samples else None,
+            "final_spread_m": last.diameter if last else None,
+            "stopped": self.stopped,
+            "stop_time_s": self.stop_time,
+            "spread": {"t": list(self.t), "diameter_m": col["diameter"], "d1_m": col["d1"], "d2_m": col["d2"],
+                       "front_radius_m": col["front_radius"], "front_max_m": col["front_max"],
+                       "front_roughness_m": col["roughness"]},
+            "stop_detected_at_s": self.detected_at,
+            "stop_threshold_m_s": self.threshold, "stop_window_s": self.window, "lift_start_s": self.lift_start,
+        }
+        out["height_profile"] = {"r_m": [], "h_m": []}
+        if last:
+            out.update(final_d1_m=last.d1, final_d2_m=last.d2, final_front_radius_m=last.front_radius,
+                       final_front_roughness_m=last.roughness)
+            r, h = height_profile(*self._last, self.centre, self.z_base, r_max=last.front_max)
+            out["height_profile"] = {"r_m": r.tolist(), "h_m": h.tolist()}  # of the last sample
+        return out
