@@ -51,7 +51,7 @@ def test_implicit_bingham_solve(benchmark, collapsed, preconditioner):
         out["v"] = vstar
 
     benchmark.pedantic(solve, rounds=5, iterations=1, warmup_rounds=1)
-    mu = visc._viscosity(sim.ctx)[sim.ctx.fluid]
+    mu = visc._viscosity(sim.ctx, sim.state.v)[0][sim.ctx.fluid]
     benchmark.extra_info.update({
         "preconditioner": preconditioner,
         "viscous_iterations_3_components": visc.last_info["viscous_iterations"],

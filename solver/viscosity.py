@@ -24,9 +24,10 @@ wall's shear, beta being 2 to 8 for the layers a lattice particle sees, and
 the channel flows slipped by about a spacing.) On a free-slip wall the ghost
 carries v_a (no shear stress).
 
-mu is evaluated once per step from the velocity at the start of the step
-(lagged: the corrected velocity gradient of solver.correction over fluid
-neighbours, the shear rate of solver.rheology).
+mu comes from the corrected velocity gradient of solver.correction over fluid
+neighbours and the shear rate of solver.rheology: from the velocity at the
+start of the step in the explicit update, Newton-iterated within the step in
+the implicit one (Viscosity.correct_velocity).
 
 Solvers (``viscosity.solver``):
   explicit  v* += dt / (rho V_a) sum_b w_ab (v_b - v_a); stable for
@@ -137,6 +138,10 @@ class Viscosity(Effect):
             "implicit PCG preconditioner: Jacobi (Numba) or smoothed-aggregation AMG (pyamg)"),
         Key("viscosity", "tolerance", positive, 1e-8, "-", "residual of the implicit PCG, relative to the norm of the three components' right-hand side together"),
         Key("viscosity", "max_iterations", Number(1, integer=True), 5000, "-", "implicit PCG iteration limit; exceeding it stops the run"),
+        Key("viscosity", "nonlinear", one_of("picard", "lagged"), "picard", "-",
+            "implicit: mu Picard-iterated within the step, or lagged from the step's start (one solve)"),
+        Key("viscosity", "nonlinear_tolerance", positive, 1e-3, "-", "Picard: stop when the velocity changes by less than this times its largest value"),
+        Key("viscosity", "nonlinear_max_iterations", Number(1, integer=True), 30, "-", "Picard: iteration limit per step (the last iterate is kept)"),
     )
 
     def __init__(self, scene, context):
@@ -148,35 +153,38 @@ class Viscosity(Effect):
         self.implicit = sec["solver"] == "implicit"
         self._solve = self._solve_amg if sec["preconditioner"] == "amg" else self._solve_jacobi
         self.tolerance, self.max_iterations = sec["tolerance"], sec["max_iterations"]
+        self.picard = sec["nonlinear"] == "picard"
+        self.nonlinear_tolerance, self.nonlinear_max_iterations = sec["nonlinear_tolerance"], sec["nonlinear_max_iterations"]
         self.max_condition = scene["kernel"]["max_condition"]
         self.kappa = context.kappa
         self.r0 = context.dx
         self.mu_max = self.rheology.eta
 
-    def _viscosity(self, ctx):
+    def _rates(self, ctx, v):
+        """Shear rate sqrt(2 d:d) per particle (1/s) of the velocity field v."""
         st = ctx.state
+        grad = correction.fluid_velocity_gradient(ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.gs, st.vol, st.kind, v, self.max_condition)
+        return shear_rate(grad, ctx.fluid)
+
+    def _viscosity(self, ctx, v):
+        """Effective (secant) viscosity mu = tau / gamma_dot of v (Pa s), and its shear rate."""
         if self.rheology.name == "newtonian":
-            return np.full(len(st), self.rheology.eta)
-        grad = correction.fluid_velocity_gradient(ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.gs, st.vol, st.kind, st.v, self.max_condition)
-        gd = shear_rate(grad, ctx.fluid)
+            return np.full(len(ctx.state), self.rheology.eta), None
+        gd = self._rates(ctx, v)
         mu = self.rheology.viscosity(gd)
         fl = ctx.fluid
         self.last_info["yielded_fraction"] = float(self.rheology.yielded(gd[fl], mu[fl]).mean()) if fl.any() else 0.0
-        return mu
+        self.mu_max = float(mu[fl].max()) if fl.any() else self.rheology.eta
+        return mu, gd
 
     def accelerate(self, ctx, vstar, dt):
-        """Explicit: the viscous increment in the predictor, Eq. (6)."""
+        """Explicit: the viscous increment in the predictor, Eq. (6), mu from the velocity at the start of the step."""
         if self.implicit:
             return
         st, nb = ctx.state, ctx.nb
-        mu = self._update_viscosity(ctx)
+        mu, _ = self._viscosity(ctx, st.v)
         explicit_increment(nb.start, nb.nbr, nb.dx, ctx.fv, st.vol, st.kind, st.normal, st.depth, st.noslip, st.v, mu,
                            self.kappa, dt / self.rho, MIN_HEIGHT * self.r0, vstar)
-
-    def _update_viscosity(self, ctx):
-        mu = self._viscosity(ctx)
-        self.mu_max = float(mu[ctx.fluid].max()) if ctx.fluid.any() else self.rheology.eta
-        return mu
 
     def correct_velocity(self, ctx, vstar, dt):
         """Implicit: the backward-Euler viscous solve on the projected velocity.
@@ -188,27 +196,72 @@ class Viscosity(Effect):
         deviatoric stress, lower mu and make an unyielded layer creep ever
         faster (verification/case_yield_holds.py). Projected first, the pressure
         holds the weight and the viscous solve sees only what it does not hold.
+
+        Nonlinearity (``viscosity.nonlinear``). ``lagged``: mu from the velocity
+        at the start of the step, one linear solve. A material at rest then has
+        eta + m tau0 everywhere and the solve holds it rigid; its shear rate can
+        grow only by about tau / tau0 per step, and a start-up from rest lags
+        by some tens of steps (verification/case_bingham_startup.py).
+        ``picard`` (default): iterate from u_0 = v**,
+
+            rho V u_k+1 - dt L(mu(u_k)) u_k+1 = rho V v**,
+
+        L(mu) the viscous operator with the secant viscosities mu = tau /
+        gamma_dot at the shear rate of u_k: every iterate solves the same kind
+        of SPD system, and at convergence u solves the backward-Euler step with
+        the viscosity of its own velocity. It stops when max |u_k+1 - u_k|
+        falls below ``nonlinear_tolerance`` times max |u_k+1|, or after
+        ``nonlinear_max_iterations`` (the last iterate is kept; the step records
+        the iterations and the last change). Close to yield the shear rate grows
+        by about tau / tau0 per iterate, so a start from rest takes tens of
+        iterates in its first steps and a few once flowing. A Newton iteration
+        with the tangent viscosity d tau / d gamma_dot (isotropic, the secant
+        remainder explicit) diverged on the channel start-up, undamped and with
+        the tangent floored at 0.2 or 0.5 of the secant: the pair operator's
+        differences and the kernel gradient's shear rate do not linearise
+        together.
         """
         if not self.implicit:
             return
         st, nb = ctx.state, ctx.nb
-        mu = self._update_viscosity(ctx)
         row_of = np.full(len(st), -1, dtype=np.int64)
         row_of[ctx.fluid] = np.arange(int(ctx.fluid.sum()))
+        if self.rheology.name == "newtonian" or not self.picard:
+            mu, _ = self._viscosity(ctx, st.v)
+            iterations = self._linear_solve(ctx, vstar, mu, vstar, dt, row_of)
+            self.last_info["viscous_iterations"] = iterations
+            return
+        load = vstar.copy()
+        iterations, change = 0, np.inf
+        for k in range(self.nonlinear_max_iterations):
+            mu, _ = self._viscosity(ctx, vstar)
+            previous = vstar[ctx.fluid].copy()
+            iterations += self._linear_solve(ctx, load, mu, vstar, dt, row_of)
+            scale = float(np.abs(vstar[ctx.fluid]).max()) if ctx.fluid.any() else 0.0
+            change = float(np.abs(vstar[ctx.fluid] - previous).max()) / scale if scale > 0.0 else 0.0
+            if change <= self.nonlinear_tolerance:
+                break
+        self.last_info["viscous_iterations"] = iterations
+        self.last_info["nonlinear_iterations"] = k + 1
+        self.last_info["nonlinear_change"] = change
+
+    def _linear_solve(self, ctx, load, mu, out, dt, row_of):
+        """Solve rho V u - dt L(mu) u = rho V load for the fluid rows into ``out`` (from its values); PCG iterations."""
+        st, nb = ctx.state, ctx.nb
         rows, indptr, indices, data, rhs = assemble_implicit(
-            nb.start, nb.nbr, nb.dx, ctx.fv, st.vol, st.kind, st.normal, st.depth, st.noslip, st.v, vstar, mu,
+            nb.start, nb.nbr, nb.dx, ctx.fv, st.vol, st.kind, st.normal, st.depth, st.noslip, st.v, load, mu,
             self.kappa, self.rho, dt, MIN_HEIGHT * self.r0, row_of)
         iterations = 0
         # residuals against the whole vector right-hand side: a component that
         # is round-off (no flow across a channel) cannot be solved relative to itself
         norm_ref = float(np.linalg.norm(rhs))
-        for d, (x, it, residual) in enumerate(self._solve(indptr, indices, data, rhs, vstar[rows], norm_ref)):
+        for d, (x, it, residual) in enumerate(self._solve(indptr, indices, data, rhs, out[rows], norm_ref)):
             if not converged(it, residual, self.tolerance, self.max_iterations):
                 raise SolverDiverged(f"implicit viscous PCG ({'xyz'[d]}) did not reach viscosity.tolerance = {self.tolerance:g} "
                                      f"(limit {self.max_iterations} iterations): relative residual {residual:.2e} after {it}")
-            vstar[rows, d] = x
+            out[rows, d] = x
             iterations += it
-        self.last_info["viscous_iterations"] = iterations
+        return iterations
 
     def _solve_jacobi(self, indptr, indices, data, rhs, x0, norm_ref):
         """The three components by Jacobi-PCG (solver.sparse.pcg), residuals relative to norm_ref."""
