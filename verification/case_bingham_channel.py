@@ -54,10 +54,14 @@ support, 2 spacings narrower than y0).
 the sheared layer between wall and plug (L/4) is 2.5 spacings wide, less than
 the kernel support (2.6 r0), so the corrected velocity gradient averages the
 shear rate over the whole layer and part of the plug, underestimates it, and
-overestimates mu = eta + tau0 / gamma_dot: the flow comes out slow (L2 34 %
-at N = 10, 12 % at 15, 6.4 % at 20, order about 2.4, the same at m = 1e3 and
-1e5). The 2 % tolerance needs about N = 32 at this order; it is not met at the
-N = 20 the issue names.
+overestimates mu = eta + tau0 / gamma_dot: the flow comes out slow. L2 33 %
+at N = 10, 14 % at 15, 6.2 % at 20 (the same at m = 1e3, 1e4 and 1e5), 3.3 %
+at 30 and 2.1 % at 40: order 2.0 over N = 10-40. The 2 % tolerance is not met
+at the N = 20 the issue names, nor quite at N = 40. The plug edge, by the 1 %
+criterion, lies 1.5 r0 inside y0 at N = 20 and 40 (1.0 r0 at 30): the flow
+just outside the plug is slow by the same smearing. The computed plug
+half-width is 0.42 H at N = 40: the shear-rate invariant sqrt(2 d:d) is the
+one the flow follows (the paper's would have held the whole channel still).
 """
 import numpy as np
 

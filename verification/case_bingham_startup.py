@@ -61,10 +61,11 @@ the least-squares slope of log error against log N.
 
 **Tolerances** (issue 3, not relaxed): at N = 20 the L2 error within 2 % of
 the reference at every sampled time (one check per time); the orders are
-reported. Quick level: the N = 10 L2 errors at 0.4 s and 1 s, measured 0.783
-and 0.349, plus a tenth (0.86 and 0.38), so that a regression of the start-up
-or of the steady flow trips them (at the earlier times the N = 10 error is
-0.99-1.0, a fluid still at rest, and bounds nothing).
+reported. Quick level: the N = 10 L2 errors at 0.05 s and 1 s, measured
+0.527 and 0.348, plus a tenth (0.58 and 0.38), so that a regression of the
+start-up or of the steady flow trips them. (With the viscosity lagged from
+the start of the step, `viscosity.nonlinear = "lagged"`, the N = 10 error at
+0.05 s is 0.9998: the fluid has not started.)
 
 **What the runs show.** The reference passes all four checks by a wide
 margin: 2.1e-5 against the steady profile at 400 cells (3.2e-4, 8.1e-5,
@@ -72,26 +73,26 @@ margin: 2.1e-5 against the steady profile at 400 cells (3.2e-4, 8.1e-5,
 3.9e-5 at every time, 1.0e-5 against the Newtonian series, BDF error
 2.6e-8 u_max, u(6 s) - u(3 s) below 1e-9 u_plug.
 
-The SPH FAILS at all five times at N = 20: L2 99.96 %, 99.7 %, 86 %, 22 % and
-6.7 % at 0.05, 0.1, 0.2, 0.4 and 1 s. At 0.05 s its largest speed is
-4.6e-5 m/s where the reference's is 0.12 m/s: the fluid does not start. On
-the first step it is at rest, so every particle gets mu = eta + m tau0 =
-2e5 Pa s, and the implicit solve with that viscosity (nu dt = 2000 m^2 against
-L^2 = 1 m^2) holds it rigid against the walls. On every later step mu is
-about tau0 / gamma_dot of the step before, and the quasi-static balance lets
-the shear rate grow by a bounded factor per step (at most rho f y / tau0 = 2
-at the wall; measured 1.3 at N = 10 and 1.5 at N = 20 between 0.1 and 0.2 s),
-so leaving the unyielded branch takes a number of steps, some tens, of
-whatever length: with 10 ms steps it takes 0.3-0.4 s, in a start-up that the
-reference has nearly finished by 0.4 s. The error at 0.05-0.2 s is that
-delay, the same at every N (order 0.0, 0.0 and 0.2); at 0.4 s and 1 s it is
-the spatial error of the steady case (order 1.8 and 2.4; 6.7 % at 1 s against
-the steady case's 6.4 % at 3 s). The diagnostic run with 1 ms steps shortens
-the delay but does not remove it: 43 %, 21 %, 9.7 %, 7.0 % and 6.4 % at the
-five times. So the start-up error of the lagged viscosity is a delay of some
-tens of steps; the 2 % is out of reach at any time at N = 20, late times being
-held by the spatial error of `case_bingham_channel.py` and early ones by the
-delay.
+The SPH FAILS at all five times at N = 20: L2 15.9 %, 11.1 %, 7.8 %, 7.2 % and
+6.4 % at 0.05, 0.1, 0.2, 0.4 and 1 s (N = 10: 53 % to 35 %; N = 15: 25 % to
+12 %), converging at order 1.7-2.5. From 0.2 s on the error is the spatial
+error of the steady case (6.4 % at N = 20 in `case_bingham_channel.py`, where
+the kernel support spans the sheared layer and the plug edge); the early
+times add a start-up error that shrinks with the step: with timestep.max =
+1 ms the N = 20 errors are 13 %, 9.1 %, 6.8 %, 6.9 % and 6.5 %. The 2 % is
+out of reach at N = 20 at every time; the steady case reaches 2.1 % at N = 40.
+
+**What this case found.** With the viscosity lagged from the start of the
+step (the solver's first implicit scheme, kept as `viscosity.nonlinear =
+"lagged"`), the SPH failed at 99.96 %, 99.7 %, 86 %, 22 % and 6.7 %: at 0.05 s
+its largest speed was 4.6e-5 m/s against the reference's 0.12 m/s. A fluid at
+rest has mu = eta + m tau0 = 2e5 Pa s everywhere and the implicit solve with
+that viscosity holds it rigid; on every later step mu is about tau0 /
+gamma_dot of the step before, and the shear rate can grow by a bounded factor
+per step (at most rho f y / tau0 = 2 at the wall; measured 1.3 at N = 10 and
+1.5 at N = 20), so leaving the unyielded branch took some tens of steps of
+whatever length. The Picard iteration within the step (solver/viscosity.py)
+removed that delay.
 """
 import numpy as np
 import pde
@@ -266,8 +267,8 @@ def run(level):
     res.markdown("\n".join(lines))
 
     if level == "quick":
-        # regression bounds: the measured N = 10 errors (0.783 at 0.4 s, 0.349 at 1 s) plus a tenth
-        res.check("L2 relative error, N = 10, t = 0.4 s", runs[10][0][3]["l2"], 0.86)
+        # regression bounds: the measured N = 10 errors (0.527 at 0.05 s, 0.348 at 1 s) plus a tenth
+        res.check("L2 relative error, N = 10, t = 0.05 s", runs[10][0][0]["l2"], 0.58)
         res.check("L2 relative error, N = 10, t = 1 s", runs[10][0][4]["l2"], 0.38)
         res.check("L2 relative error, N = 10 (worst over times)", worst[10])
     else:
