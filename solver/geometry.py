@@ -10,7 +10,11 @@ dx/2, 3 dx/2, ... on the other (paper section 6: dummy layers r0 apart).
 A wall is either ``solid`` (dummy particles fill the inside of the shape up to
 ``layers`` spacings below its surface: a base plate) or a ``container`` (dummy
 particles in ``layers`` spacings outside its surface, fluid inside: a tank, the
-cone), where a container may be ``open`` at its top and/or bottom. Each dummy
+cone), where a container may be ``open`` at its top and/or bottom; an open
+cylinder or cone may instead have its layers placed ``conformal`` to its
+lateral surface (:func:`conformal_shell`), and a solid box its layers below its
+top face on a grid centred on the box (:func:`plate_layers`); a cylinder or cone
+of fluid may be filled in rings (:func:`conformal_fill`). Each dummy
 particle stores its depth below the wall surface and the unit normal of the
 surface pointing into the fluid, which the boundary conditions use.
 """
@@ -114,6 +118,7 @@ class Generated:
     """Particles of a scene before the solver state is built."""
 
     fluid: np.ndarray  # (Nf, 3) positions, m
+    fluid_volume: np.ndarray  # (Nf,) assigned volumes, m^3
     wall: np.ndarray  # (Nw, 3) positions, m
     wall_normal: np.ndarray  # (Nw, 3) unit normals into the fluid
     wall_depth: np.ndarray  # (Nw,) depth below the wall surface, m
@@ -134,6 +139,81 @@ def _wall_mask(shape, spec, d, points, dx):
     return keep, -1.0
 
 
+def conformal_shell(shape, layers, dx):
+    """Dummy layers on the lateral surface of an open cylinder or cone (m).
+
+    Rings along the slant, dx apart, each with round(2 pi rho / dx) particles
+    (alternate rings offset by half a spacing), in ``layers`` layers at depths
+    (k + 1/2) dx outside the surface: a smooth wall, where the lattice would
+    staircase the slanted face into shelves that a lifted cone would carry the
+    concrete on. Returns positions, normals into the fluid and depths.
+    """
+    r1, r2, height = shape.radius_bottom, shape.radius_top, shape.height
+    slant = float(np.hypot(r1 - r2, height))
+    out_rho, out_z = height / slant, (r1 - r2) / slant  # outward normal in the (rho, z) plane
+    rings = max(1, int(round(slant / dx)))
+    pts, nrm, dep = [], [], []
+    for k in range(layers):
+        off = (k + 0.5) * dx
+        for j in range(rings):
+            s = (j + 0.5) * slant / rings
+            rho = r1 + (r2 - r1) * s / slant + off * out_rho
+            z = s * height / slant + off * out_z
+            count = max(3, int(round(2.0 * np.pi * rho / dx)))
+            phi = 2.0 * np.pi * (np.arange(count) + 0.5 * ((j + k) % 2)) / count
+            c, sn = np.cos(phi), np.sin(phi)
+            pts.append(np.column_stack([shape.base[0] + rho * c, shape.base[1] + rho * sn, np.full(count, shape.base[2] + z)]))
+            nrm.append(np.column_stack([-out_rho * c, -out_rho * sn, np.full(count, -out_z)]))
+            dep.append(np.full(count, off))
+    return np.concatenate(pts), np.concatenate(nrm), np.concatenate(dep)
+
+
+def conformal_fill(shape, dx):
+    """Fluid particles filling a cylinder or cone in rings, with their volumes (m, m^3).
+
+    Layers dz = H / round(H / dx) apart; in a layer of radius R, round(R / dx)
+    rings r = (i + 1/2) s, s = R / round(R / dx), each with round(2 pi r / s)
+    particles: the outer ring lies s / 2 inside the lateral surface and the
+    first layer dz / 2 above the base, as a lattice lies against a flat wall,
+    so the kernel sums next to a slanted wall are those of a flat one (a
+    lattice fill leaves gaps of up to a spacing there, which read as free
+    surface). Each particle carries the volume of its ring cell.
+    """
+    height = shape.height
+    nz = max(1, int(round(height / dx)))
+    dz = height / nz
+    pts, vols = [], []
+    for k in range(nz):
+        z = (k + 0.5) * dz
+        radius = shape.radius_bottom + (shape.radius_top - shape.radius_bottom) * z / height
+        n_rings = max(1, int(round(radius / dx)))
+        s = radius / n_rings
+        for i in range(n_rings):
+            r = (i + 0.5) * s
+            count = max(1, int(round(2.0 * np.pi * r / s)))
+            phi = 2.0 * np.pi * (np.arange(count) + 0.5 * ((i + k) % 2)) / count
+            pts.append(np.column_stack([shape.base[0] + r * np.cos(phi), shape.base[1] + r * np.sin(phi), np.full(count, shape.base[2] + z)]))
+            vols.append(np.full(count, 2.0 * np.pi * r * s * dz / count))
+    return np.concatenate(pts), np.concatenate(vols)
+
+
+def plate_layers(box, layers, dx):
+    """Dummy layers of a solid box below its top face (a base plate), on a square grid centred on the box."""
+    c = 0.5 * (box.lo + box.hi)
+    axes = []
+    for d in (0, 1):
+        n = int(np.floor((box.hi[d] - box.lo[d]) / dx))
+        axes.append(c[d] + dx * (np.arange(n) - (n - 1) / 2.0))
+    X, Y = np.meshgrid(*axes, indexing="ij")
+    pts, dep = [], []
+    for k in range(min(layers, int(np.floor((box.hi[2] - box.lo[2]) / dx)))):
+        depth = (k + 0.5) * dx
+        pts.append(np.column_stack([X.ravel(), Y.ravel(), np.full(X.size, box.hi[2] - depth)]))
+        dep.append(np.full(X.size, depth))
+    p = np.concatenate(pts)
+    return p, np.tile([0.0, 0.0, 1.0], (len(p), 1)), np.concatenate(dep)
+
+
 def generate(fluid_specs, wall_specs, lo, hi, dx):
     """Fluid and wall particles on the lattice of spacing ``dx`` (m)."""
     points = lattice(np.asarray(lo, float), np.asarray(hi, float), dx)
@@ -143,14 +223,20 @@ def generate(fluid_specs, wall_specs, lo, hi, dx):
     for k, spec in enumerate(wall_specs):
         shape = make_shape(spec)
         d = shape.sdf(points)
-        keep, sign = _wall_mask(shape, spec, d, points, dx)
-        # A point claimed by two walls (a cone standing on a plate) stays in the first.
-        keep &= ~taken
-        taken |= keep
-        p = points[keep]
-        wp.append(p)
-        wn.append(sign * sdf_normal(shape, p, 1e-3 * dx))
-        wd.append(np.abs(d[keep]))
+        if spec.get("placement", "lattice") == "conformal":
+            p, n, depth = plate_layers(shape, spec["layers"], dx) if spec["shape"] == "box" else conformal_shell(shape, spec["layers"], dx)
+            wp.append(p)
+            wn.append(n)
+            wd.append(depth)
+        else:
+            keep, sign = _wall_mask(shape, spec, d, points, dx)
+            # A point claimed by two walls (a cone standing on a plate) stays in the first.
+            keep &= ~taken
+            taken |= keep
+            p = points[keep]
+            wp.append(p)
+            wn.append(sign * sdf_normal(shape, p, 1e-3 * dx))
+            wd.append(np.abs(d[keep]))
         wi.append(np.full(len(p), k, dtype=np.int32))
         # Fluid keeps a quarter spacing clear of every wall surface.
         if spec["mode"] == "solid":
@@ -158,14 +244,22 @@ def generate(fluid_specs, wall_specs, lo, hi, dx):
         else:
             blocked |= (d > -0.25 * dx) & (d <= spec["layers"] * dx)
     fluid_mask = np.zeros(len(points), dtype=bool)
+    rings, ring_vol = [], []
     for spec in fluid_specs:
-        fluid_mask |= (make_shape(spec).sdf(points) < 0.0) & ~blocked
+        if spec.get("placement", "lattice") == "conformal":
+            p, v = conformal_fill(make_shape(spec), dx)
+            rings.append(p)
+            ring_vol.append(v)
+        else:
+            fluid_mask |= (make_shape(spec).sdf(points) < 0.0) & ~blocked
 
     def cat(parts, shape):
         return np.concatenate(parts) if parts else np.zeros(shape)
 
+    fluid = np.concatenate([points[fluid_mask], *rings])
     return Generated(
-        fluid=points[fluid_mask],
+        fluid=fluid,
+        fluid_volume=np.concatenate([np.full(int(fluid_mask.sum()), dx**3), *ring_vol]),
         wall=cat(wp, (0, 3)),
         wall_normal=cat(wn, (0, 3)),
         wall_depth=cat(wd, (0,)),

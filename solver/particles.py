@@ -27,6 +27,7 @@ class Particles:
     depth: np.ndarray  # (N,) depth below the wall surface, m (zero for fluid)
     noslip: np.ndarray  # (N,) 1 on no-slip walls, 0 on free-slip walls and fluid
     gradp: np.ndarray  # (N, 3) pressure gradient of the last corrector, Pa/m
+    wall: np.ndarray  # (N,) int32 index of the [[wall]] table of a dummy particle (-1 for fluid)
 
     def __len__(self):
         return self.x.shape[0]
@@ -36,6 +37,10 @@ class Particles:
         for f in fields(self):
             setattr(self, f.name, np.ascontiguousarray(getattr(self, f.name)[perm]))
 
+    def keep(self, mask):
+        """Keep only the particles where ``mask`` is true (a wall that has left the flow)."""
+        self.permute(np.nonzero(mask)[0])
+
     def arrays(self):
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
@@ -44,11 +49,13 @@ class Particles:
         return cls(**{f.name: np.array(arrays[f.name]) for f in fields(cls)})
 
 
-def build(generated, dx, wall_noslip):
-    """State at rest from :class:`solver.geometry.Generated`.
+def build(generated, dx, wall_noslip, wall_velocity=None):
+    """State from :class:`solver.geometry.Generated`, fluid at rest.
 
     ``wall_noslip`` gives, per ``[[wall]]`` table, 1.0 for no-slip or 0.0 for
-    free-slip. Every particle is assigned the lattice volume dx^3.
+    free-slip and friction walls; ``wall_velocity`` (m/s, one vector per table)
+    the velocity of a moving wall. Fluid particles carry the volumes of the
+    generation (dx^3 on the lattice), dummy particles dx^3.
     """
     nf, nw = len(generated.fluid), len(generated.wall)
     n = nf + nw
@@ -60,11 +67,16 @@ def build(generated, dx, wall_noslip):
     noslip[nf:] = np.asarray(wall_noslip, float)[generated.wall_index] if nw else 0.0
     kind = np.full(n, WALL, dtype=np.int8)
     kind[:nf] = FLUID
+    wall = np.full(n, -1, dtype=np.int32)
+    wall[nf:] = generated.wall_index
+    v = np.zeros((n, 3))
+    if nw and wall_velocity is not None:
+        v[nf:] = np.asarray(wall_velocity, float).reshape(-1, 3)[generated.wall_index]
     return Particles(
         x=np.concatenate([generated.fluid, generated.wall]).astype(np.float64),
-        v=np.zeros((n, 3)),
+        v=v,
         p=np.zeros(n),
-        vol=np.full(n, dx**3),
+        vol=np.concatenate([generated.fluid_volume, np.full(nw, dx**3)]),
         kind=kind,
         tag=np.zeros(n, dtype=np.int32),
         pid=np.arange(n, dtype=np.int64),
@@ -72,4 +84,5 @@ def build(generated, dx, wall_noslip):
         depth=depth,
         noslip=noslip,
         gradp=np.zeros((n, 3)),
+        wall=wall,
     )

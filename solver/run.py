@@ -23,6 +23,7 @@ from . import io, report
 from .particles import FLUID, Particles
 from .projection import SolverDiverged
 from .scene import SceneError
+from .slump import SlumpRecorder
 from .simulation import BlowUp, Simulation
 
 SERIES = "particles.vtkhdf"
@@ -55,6 +56,9 @@ class Runner:
         # Check everything that can fail on user input before anything is written.
         if resume and not (self.out / CHECKPOINT).exists():
             raise SceneError(f"--resume {str(self.out)!r}: no {CHECKPOINT} there to resume from")
+        self.slump = None
+        if scene["template"] == "slump":
+            self.slump = SlumpRecorder(threshold=scene["slump"]["stop_speed"])
         if not resume:
             self.sim = Simulation(scene)
         io.check_writable(self.out)
@@ -67,6 +71,7 @@ class Runner:
             self.diagnostics = []
             self.frames = 0
             self.series.truncate(0)
+            self._measure()
             self._write_frame()
 
     def _resume(self):
@@ -78,6 +83,9 @@ class Runner:
         self.sim.max_acceleration = meta["max_acceleration"]
         self.stats, self.diagnostics, self.frames = meta["stats"], meta["diagnostics"], meta["frames"]
         self.series.truncate(self.frames)
+        if self.slump is not None:
+            st = self.sim.state
+            self.slump.restore(meta["slump"], st.x[st.kind == FLUID], self.sim.dx)
 
     def _write_frame(self):
         sim = self.sim
@@ -86,7 +94,8 @@ class Runner:
         self.series.append(sim.t, points, data)
         self.frames += 1
         meta = {"scene": _jsonable(self.scene), "time_s": sim.t, "frames": self.frames, "stats": self.stats,
-                "diagnostics": self.diagnostics, "max_acceleration": sim.max_acceleration}
+                "diagnostics": self.diagnostics, "max_acceleration": sim.max_acceleration,
+                "slump": self.slump.state() if self.slump is not None else None}
         io.save_checkpoint(self.out / CHECKPOINT, sim.state.arrays(), meta)
         self._write_summary("running")
 
@@ -113,6 +122,8 @@ class Runner:
             "diagnostics": self.diagnostics,
             "files": {"series": SERIES, "checkpoint": CHECKPOINT},
         }
+        if self.slump is not None:  # EN 12350-8: t500_s, final_spread_m, stopped, stop_time_s, spread, ...
+            summary.update(self.slump.summary())
         io.write_json_atomic(self.out / SUMMARY, summary)
         if status != "running":
             report.write(self.out, summary)
@@ -125,10 +136,12 @@ class Runner:
         wall_before = s["wall_time_s"]
         last_print = -math.inf
         t_start = sim.t
-        while sim.t < end * (1 - 1e-12) and s["steps"] < self.scene["run"]["max_steps"]:
+        until_stopped = self.scene["run"]["until_stopped"] and self.slump is not None
+        while sim.t < end * (1 - 1e-12) and s["steps"] < self.scene["run"]["max_steps"] and not (until_stopped and self.slump.stopped):
             next_frame = min(end, self.frames * every)
+            next_sample = self._next_sample()
             try:
-                info = sim.step(dt_cap=next_frame - sim.t)
+                info = sim.step(dt_cap=min(next_frame, next_sample) - sim.t)
             except (BlowUp, SolverDiverged) as err:
                 s["wall_time_s"] = wall_before + time.perf_counter() - start_wall
                 self._write_summary("blew-up", str(err))
@@ -142,6 +155,8 @@ class Runner:
             s["correction_fallbacks_max"] = max(s["correction_fallbacks_max"], info.fallback)
             for key, value in info.effects.items():  # the largest value over the run, e.g. viscous iterations
                 s.setdefault("effects_max", {})[key] = max(s.get("effects_max", {}).get(key, value), value)
+            if sim.t >= next_sample * (1 - 1e-12):
+                self._measure()
             if sim.t >= next_frame * (1 - 1e-12):
                 s["wall_time_s"] = wall_before + time.perf_counter() - start_wall
                 self._write_frame()
@@ -153,6 +168,18 @@ class Runner:
         self._write_summary("finished")
         print(f"finished: t = {sim.t:.6g} s in {s['steps']} steps, {s['wall_time_s']:.1f} s wall; output in {self.out}", file=self.stream)
         return s
+
+    def _next_sample(self):
+        """Simulated time of the next slump measurement (inf without the slump template)."""
+        if self.slump is None:
+            return math.inf
+        last = self.slump.t[-1] if self.slump.t else -math.inf
+        return last + self.scene["slump"]["sample_every"]
+
+    def _measure(self):
+        if self.slump is not None:
+            st = self.sim.state
+            self.slump.record(self.sim.t, st.x[st.kind == FLUID], self.sim.dx)
 
     def _progress(self, info, wall, t_start):
         sim = self.sim

@@ -12,7 +12,7 @@ import tomllib
 from dataclasses import dataclass
 
 REQUIRED = object()
-EFFECT_MODULES = ("gravity", "viscosity", "shifting")  # modules whose effects register themselves
+EFFECT_MODULES = ("gravity", "viscosity", "friction", "shifting")  # modules whose effects register themselves
 
 
 class SceneError(ValueError):
@@ -132,6 +132,7 @@ class Key:
 
 CORE_KEYS = (
     Key("", "effects", ListOf(Text()), [], "-", "physics effects the step composes, in order (see the effect tables)"),
+    Key("", "template", one_of("", "slump"), "", "-", 'a scene that makes its own regions: "slump" (solver.abrams: cone, plate, walls keys)'),
     Key("scene", "name", text, "", "-", "short name of the scene"),
     Key("scene", "description", text, "", "-", "what the scene is for"),
     Key("domain", "lo", vec3, REQUIRED, "m", "lower corner of the domain; the particle lattice starts here"),
@@ -158,6 +159,7 @@ CORE_KEYS = (
     Key("projection", "surface_threshold", Number(0.0, 1.0, lo_open=True), 0.8, "-", "free surface where div r < threshold x its full-support value"),
     Key("run", "end_time", positive, REQUIRED, "s", "simulated time at which the run ends"),
     Key("run", "max_steps", Number(1, integer=True), 10_000_000, "-", "step limit (a safety cap)"),
+    Key("run", "until_stopped", Boolean(), False, "-", "slump template: end the run when the flow stops (run.end_time is then a cap)"),
     Key("output", "every", positive, None, "s", "simulated time between frames and checkpoints (default run.end_time / 20)"),
     Key("output", "progress_every", positive, 5.0, "s", "wall time between progress lines"),
 )
@@ -177,11 +179,20 @@ SHAPE_DOCS = {
     "radius_top": ("m", "cone: radius at the top"),
     "height": ("m", "cylinder, cone: height"),
 }
+FLUID_KEYS = (
+    Key("fluid", "placement", one_of("lattice", "conformal"), "lattice", "-",
+        "particles on the lattice, or a cylinder or cone filled in rings that fit its lateral surface"),
+)
 WALL_KEYS = (
     Key("wall", "mode", one_of("solid", "container"), REQUIRED, "-", "dummy layers inside the shape (a plate) or outside it with the fluid inside (a tank)"),
     Key("wall", "open", ListOf(one_of("top", "bottom")), [], "-", "container: faces left open"),
     Key("wall", "layers", Number(1, integer=True), 4, "-", "dummy particle layers, r0 apart (paper section 6: four)"),
-    Key("wall", "condition", one_of("no-slip", "free-slip"), "no-slip", "-", "velocity condition of the viscous term"),
+    Key("wall", "condition", one_of("no-slip", "free-slip", "friction"), "no-slip", "-",
+        'velocity condition: no-slip, free-slip, or "friction" (free-slip in the viscous term plus the traction of the friction effect)'),
+    Key("wall", "friction_coefficient", nonnegative, 0.0, "Pa s/m", 'friction walls: traction per unit slip velocity, t = -c (v - v_w)_t'),
+    Key("wall", "placement", one_of("lattice", "conformal"), "lattice", "-",
+        'dummy particles on the lattice (staircased curved faces), or conformal: on the lateral surface of an open cylinder or cone container, below the top face of a solid box (a plate)'),
+    Key("wall", "velocity", vec3, [0.0, 0.0, 0.0], "m/s", "velocity of a moving wall (a lifted cone); its particles move with it and leave the scene once clear of the fluid"),
 )
 
 
@@ -195,7 +206,9 @@ def effect_registry():
 
 
 def all_keys():
-    keys = list(CORE_KEYS)
+    from . import abrams
+
+    keys = list(CORE_KEYS) + list(abrams.KEYS)
     for cls in effect_registry().values():
         keys.extend(cls.keys)
     return keys
@@ -231,6 +244,10 @@ def _parse_shape(where, table, extra_keys):
 
 def resolve(raw):
     """Checked scene with defaults filled in, from a parsed TOML document."""
+    if raw.get("template") == "slump":
+        from . import abrams
+
+        raw = abrams.expand(raw)
     keys = all_keys()
     by_section = {}
     for k in keys:
@@ -263,8 +280,19 @@ def resolve(raw):
             raise SceneError(f"effects[{i}] = {_show(e)}: must be one of " + ", ".join(f'"{n}"' for n in registry))
     if not isinstance(fluids, list) or not isinstance(walls, list) or not all(isinstance(t, dict) for t in [*fluids, *walls]):
         raise SceneError("fluid and wall must be arrays of tables: write [[fluid]] and [[wall]]")
-    scene["fluid"] = [_parse_shape(f"fluid[{i}]", t, ()) for i, t in enumerate(fluids)]
+    scene["fluid"] = [_parse_shape(f"fluid[{i}]", t, FLUID_KEYS) for i, t in enumerate(fluids)]
+    for i, f in enumerate(scene["fluid"]):
+        if f["placement"] == "conformal" and f["shape"] == "box":
+            raise SceneError(f'fluid[{i}].placement = "conformal": only for a cylinder or cone (got shape = "box")')
     scene["wall"] = [_parse_shape(f"wall[{i}]", t, WALL_KEYS) for i, t in enumerate(walls)]
+    for i, w in enumerate(scene["wall"]):
+        plate = w["shape"] == "box" and w["mode"] == "solid"
+        shell = w["shape"] != "box" and w["mode"] == "container" and sorted(w["open"]) == ["bottom", "top"]
+        if w["placement"] == "conformal" and not (plate or shell):
+            raise SceneError(f'wall[{i}].placement = "conformal": only for a solid box (a plate) or a cylinder or cone with mode = "container" '
+                             f'and open = ["top", "bottom"] (got shape = {_show(w["shape"])}, mode = {_show(w["mode"])}, open = {_show(w["open"])})')
+        if w["condition"] == "friction" and "friction" not in scene["effects"]:
+            raise SceneError(f'wall[{i}].condition = "friction" needs the "friction" effect: add it to effects')
     if not scene["fluid"]:
         raise SceneError("fluid: the scene declares no [[fluid]] region; at least one is needed")
     res = scene["resolution"]
@@ -343,8 +371,8 @@ def keys_markdown():
         kinds.update(shape_keys)
     for name, (unit, doc) in SHAPE_DOCS.items():
         lines.append(f"| `{name}` | {unit} | {kinds[name].allowed()} | {doc} |")
-    lines += ["", "`[[wall]]` tables take these keys as well:", "", "| key | unit | default | allowed | meaning |", "|---|---|---|---|---|"]
-    for k in WALL_KEYS:
+    lines += ["", "`[[fluid]]` and `[[wall]]` tables take these keys as well:", "", "| key | unit | default | allowed | meaning |", "|---|---|---|---|---|"]
+    for k in (*FLUID_KEYS, *WALL_KEYS):
         row(k.path, k.kind, k.default, k.unit, k.doc)
     lines.append("")
     lines.append("Effects: " + ", ".join(f"`{n}`" for n in effect_registry()) + ".")

@@ -40,6 +40,8 @@ class Context:
     dx: float = 0.0  # initial spacing r0, m
     h: float = 0.0  # smoothing length, m
     kappa: float = 1.0  # lattice renormalisation of the Laplacian
+    drag: tuple = None  # (k (N,) 1/s, normal (N, 3), wall velocity (N, 3) m/s): a drag the implicit viscous solve includes
+    drag_applied: bool = False  # set by the solve that included ctx.drag this step
 
 
 @dataclass
@@ -95,6 +97,7 @@ class Simulation:
             # except along periodic directions, where no mean pressure gradient exists.
             start = self.rho * np.where(self.periodic, 0.0, self.body_acceleration)
             state.gradp[state.kind == particles.FLUID] = start
+        self.moving_walls = [k for k, w in enumerate(scene["wall"]) if any(w["velocity"])]
         ts = scene["timestep"]
         self.alpha_cfl, self.alpha_force, self.dt_max, self.dt_min = ts["cfl"], ts["force"], ts["max"], ts["min"]
         self.max_acceleration = float(np.linalg.norm(self.body_acceleration))
@@ -114,7 +117,7 @@ class Simulation:
                 f"(h = {sc['resolution']['smoothing_ratio']:g} r0)"
             )
         noslip = [1.0 if w["condition"] == "no-slip" else 0.0 for w in sc["wall"]]
-        state = particles.build(gen, self.dx, noslip)
+        state = particles.build(gen, self.dx, noslip, [w["velocity"] for w in sc["wall"]])
         outside = np.any((state.x < self.lo) | (state.x > self.hi), axis=1)
         if outside.any():
             i = int(np.argmax(outside))
@@ -197,10 +200,29 @@ class Simulation:
             st.x[:, d] = self.lo[d] + np.mod(st.x[:, d] - self.lo[d], length)
         self.t += dt
         self.steps += 1
+        self._drop_cleared_walls()
         timings["update"] = time.perf_counter() - t3
         self._check()
         reported = {f"{e.name}.{k}": v for e in self.effects for k, v in e.last_info.items()}
         return StepInfo(dt, info.iterations, info.residual, info.surface, fallback, timings, reported)
+
+    def _drop_cleared_walls(self):
+        """A moving wall (a lifted cone) leaves the scene once it is clear of the fluid.
+
+        Clear: the bounding boxes of its particles and of the fluid are more than
+        a kernel support (plus a spacing) apart along some axis; it then
+        interacts with nothing and would only cost neighbour searches and
+        domain extent.
+        """
+        st = self.state
+        for k in self.moving_walls:
+            mine = st.wall == k
+            if not mine.any():
+                continue
+            fl = st.kind == particles.FLUID
+            gap = np.maximum(st.x[mine].min(axis=0) - st.x[fl].max(axis=0), st.x[fl].min(axis=0) - st.x[mine].max(axis=0))
+            if gap.max() > kernels.SUPPORT * self.h + self.dx:
+                st.keep(~mine)
 
     def _check(self):
         st = self.state

@@ -282,6 +282,18 @@ class SlumpRecorder:
             self.detected_at = self.t[-1] if self.stopped else None
         return s
 
+    def state(self):
+        """JSON-ready state for a checkpoint (the last positions are not kept: :meth:`restore` takes them)."""
+        return {"t": self.t, "samples": [[float(v) for v in s] for s in self.samples], "front": self.front,
+                "stop_time": self.stop_time, "detected_at": self.detected_at, "started": self._started}
+
+    def restore(self, state, x, r0):
+        """Continue from :meth:`state` of a checkpoint, with the checkpoint's fluid positions x and spacing r0."""
+        self.t, self.front = list(state["t"]), list(state["front"])
+        self.samples = [Spread(*s) for s in state["samples"]]
+        self.stop_time, self.detected_at, self._started = state["stop_time"], state["detected_at"], state["started"]
+        self._last = (np.array(x, dtype=float), float(r0))
+
     def summary(self):
         """The summary.json entries: t500_s, final_spread_m, stopped, stop_time_s, spread{t, diameter_m, ...}, extras."""
         col = {f: [float(getattr(s, f)) for s in self.samples] for f in Spread._fields}

@@ -44,7 +44,7 @@ Solvers (``viscosity.solver``):
 import numpy as np
 from numba import njit, prange
 
-from . import correction
+from . import correction, friction
 from .effects import Effect, register
 from .projection import SolverDiverged
 from .sparse import converged, csr_pattern, pcg
@@ -91,8 +91,11 @@ def explicit_increment(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v, 
 
 
 @njit(cache=True, parallel=True)
-def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wall, vstar, mu, kappa, rho, dt, h_min, row_of):
-    """CSR matrix (diagonal first in each row) and the three right-hand sides of the implicit solve."""
+def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wall, vstar, mu, kappa, rho, dt, h_min, row_of, drag, target):
+    """CSR matrix (diagonal first in each row) and the three right-hand sides of the implicit solve.
+
+    ``drag`` (1/s) and ``target`` (m/s) per particle add rho V k dt (u - target) (wall friction).
+    """
     rows, indptr = csr_pattern(start, nbr, row_of)
     nrow = rows.shape[0]
     indices = np.empty(indptr[nrow], dtype=np.int32)
@@ -101,10 +104,10 @@ def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wa
     for i in prange(nrow):
         a = rows[i]
         p = indptr[i]
-        diag = rho * vol[a]
+        diag = rho * vol[a] * (1.0 + drag[a] * dt)
         b3 = np.empty(3)
         for d in range(3):
-            b3[d] = rho * vol[a] * vstar[a, d]
+            b3[d] = rho * vol[a] * (vstar[a, d] + drag[a] * dt * target[a, d])
         indices[p] = i
         p += 1
         for k in range(start[a], start[a + 1]):
@@ -226,9 +229,15 @@ class Viscosity(Effect):
         st, nb = ctx.state, ctx.nb
         row_of = np.full(len(st), -1, dtype=np.int64)
         row_of[ctx.fluid] = np.arange(int(ctx.fluid.sum()))
+        if ctx.drag is not None:  # wall friction, coupled here (solver.friction)
+            k, normal, vw = ctx.drag
+            drag = (k, friction.drag_target(normal, vw, vstar))
+            ctx.drag_applied = True
+        else:
+            drag = (np.zeros(len(st)), np.zeros((len(st), 3)))
         if self.rheology.name == "newtonian" or not self.picard:
             mu, _ = self._viscosity(ctx, st.v)
-            iterations = self._linear_solve(ctx, vstar, mu, vstar, dt, row_of)
+            iterations = self._linear_solve(ctx, vstar, mu, vstar, dt, row_of, drag)
             self.last_info["viscous_iterations"] = iterations
             return
         load = vstar.copy()
@@ -236,7 +245,7 @@ class Viscosity(Effect):
         for k in range(self.nonlinear_max_iterations):
             mu, _ = self._viscosity(ctx, vstar)
             previous = vstar[ctx.fluid].copy()
-            iterations += self._linear_solve(ctx, load, mu, vstar, dt, row_of)
+            iterations += self._linear_solve(ctx, load, mu, vstar, dt, row_of, drag)
             scale = float(np.abs(vstar[ctx.fluid]).max()) if ctx.fluid.any() else 0.0
             change = float(np.abs(vstar[ctx.fluid] - previous).max()) / scale if scale > 0.0 else 0.0
             if change <= self.nonlinear_tolerance:
@@ -245,12 +254,15 @@ class Viscosity(Effect):
         self.last_info["nonlinear_iterations"] = k + 1
         self.last_info["nonlinear_change"] = change
 
-    def _linear_solve(self, ctx, load, mu, out, dt, row_of):
-        """Solve rho V u - dt L(mu) u = rho V load for the fluid rows into ``out`` (from its values); PCG iterations."""
+    def _linear_solve(self, ctx, load, mu, out, dt, row_of, drag):
+        """Solve rho V u - dt L(mu) u + rho V k dt (u - target) = rho V load for the fluid rows into ``out`` (from its values).
+
+        ``drag`` = (k, target) per particle (wall friction, solver.friction). Returns the PCG iterations.
+        """
         st, nb = ctx.state, ctx.nb
         rows, indptr, indices, data, rhs = assemble_implicit(
             nb.start, nb.nbr, nb.dx, ctx.fv, st.vol, st.kind, st.normal, st.depth, st.noslip, st.v, load, mu,
-            self.kappa, self.rho, dt, MIN_HEIGHT * self.r0, row_of)
+            self.kappa, self.rho, dt, MIN_HEIGHT * self.r0, row_of, drag[0], drag[1])
         iterations = 0
         # residuals against the whole vector right-hand side: a component that
         # is round-off (no flow across a channel) cannot be solved relative to itself

@@ -1,0 +1,82 @@
+"""The slump-flow scene (solver/abrams.py, template = "slump"): geometry, the cone holding the concrete, the measurements.
+
+Setup: the EN 12350-8 cone (R = 100 mm, r = 50 mm, H = 300 mm) on a friction
+plate, Mix 1's density, viscosity and yield stress, coarse (about 1,500
+particles). References: the filled volume pi H (R^2 + R r + r^2) / 3 =
+5.498e-3 m^3; at rest in a cone that does not move (a lift speed of 1e-9 m/s)
+the concrete stays inside its walls and comes to rest; the spread at t = 0 is
+the cone's base diameter, 0.2 m, within a spacing, and it never decreases.
+"""
+import json
+import math
+
+import numpy as np
+import pytest
+
+from solver import abrams, scene
+from solver.particles import FLUID
+from solver.run import Runner
+from solver.scene import SceneError
+from solver.simulation import Simulation
+
+MIX1 = {"template": "slump", "effects": ["gravity", "viscosity"],
+        "material": {"density": 2454.0, "plastic_viscosity": 9.77, "yield_stress": 200.0},
+        "viscosity": {"model": "bingham", "solver": "implicit"}, "resolution": {"particles": 1500},
+        "plate": {"size": 0.4}, "run": {"end_time": 0.2}}
+
+
+def _scene(**tables):
+    raw = {k: (dict(v) if isinstance(v, dict) else v) for k, v in MIX1.items()}
+    for name, table in tables.items():
+        raw.setdefault(name, {}).update(table)
+    return scene.resolve(raw)
+
+
+def test_cone_volume_and_walls():
+    sc = _scene()
+    assert abrams.cone_volume(MIX1) == pytest.approx(5.498e-3, rel=1e-3)
+    sim = Simulation(sc)
+    st = sim.state
+    fluid = st.kind == FLUID
+    # the ring fill carries the cone's volume (each particle its ring cell; a layer is the
+    # cylinder of its mid-height radius, the midpoint rule on R(z)^2: 1e-4 here)
+    assert st.vol[fluid].sum() == pytest.approx(abrams.cone_volume(MIX1), rel=1e-3)
+    assert abs(fluid.sum() - 1500) / 1500 < 0.05
+    assert "friction" in sc["effects"]  # walls.* default to the paper's friction
+    assert sc["wall"][1]["velocity"] == [0.0, 0.0, 0.15]
+
+
+def test_template_errors_name_the_key():
+    with pytest.raises(SceneError, match="cone.top_radius"):
+        _scene(cone={"top_radius": 0.2})
+    with pytest.raises(SceneError, match="walls.base"):
+        _scene(walls={"base": "sticky"})
+    with pytest.raises(SceneError, match=r"\[\[fluid\]\]"):
+        scene.resolve(dict(MIX1, fluid=[{"shape": "box", "lo": [0, 0, 0], "hi": [1, 1, 1]}]))
+
+
+@pytest.mark.slow
+def test_cone_at_rest_holds_the_concrete():
+    sim = Simulation(_scene(cone={"lift_speed": 1e-9}))
+    while sim.t < 0.2:
+        sim.step()
+    st = sim.state
+    x = st.x[st.kind == FLUID]
+    r = np.hypot(x[:, 0], x[:, 1])
+    radius = 0.1 - 0.05 * np.clip(x[:, 2], 0.0, 0.3) / 0.3
+    assert (r <= radius + 0.5 * sim.dx).all(), "a particle leaked through the cone"
+    assert (x[:, 2] >= -0.5 * sim.dx).all(), "a particle leaked through the plate"
+    assert np.abs(st.v[st.kind == FLUID]).max() < 1e-3  # at rest: below a thousandth of the 0.15 m/s lift
+
+
+@pytest.mark.slow
+def test_spread_starts_at_the_cone_base_and_never_decreases(tmp_path):
+    sc = _scene(run={"end_time": 0.1}, output={"every": 0.05})
+    Runner(sc, tmp_path / "run", stream=open("/dev/null", "w")).run()
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    spread = summary["spread"]["diameter_m"]
+    r0 = summary["spacing_m"]
+    assert len(spread) == 6  # every slump.sample_every = 0.02 s from t = 0
+    assert spread[0] == pytest.approx(0.2, abs=r0)
+    assert all(b >= a - 1e-12 for a, b in zip(spread, spread[1:]))
+    assert summary["t500_s"] is None and summary["stopped"] is False
