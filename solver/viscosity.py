@@ -145,6 +145,8 @@ class Viscosity(Effect):
             "implicit: mu Picard-iterated within the step, or lagged from the step's start (one solve)"),
         Key("viscosity", "nonlinear_tolerance", positive, 1e-3, "-", "Picard: stop when the velocity changes by less than this times its largest value"),
         Key("viscosity", "nonlinear_max_iterations", Number(1, integer=True), 30, "-", "Picard: iteration limit per step (the last iterate is kept)"),
+        Key("viscosity", "nonlinear_velocity_floor", positive, 1e-6, "m/s",
+            "Picard: the change is measured against the largest speed or this, whichever is larger (a stopped flow converges too)"),
     )
 
     def __init__(self, scene, context):
@@ -158,6 +160,7 @@ class Viscosity(Effect):
         self.tolerance, self.max_iterations = sec["tolerance"], sec["max_iterations"]
         self.picard = sec["nonlinear"] == "picard"
         self.nonlinear_tolerance, self.nonlinear_max_iterations = sec["nonlinear_tolerance"], sec["nonlinear_max_iterations"]
+        self.nonlinear_floor = sec["nonlinear_velocity_floor"]
         self.max_condition = scene["kernel"]["max_condition"]
         self.kappa = context.kappa
         self.r0 = context.dx
@@ -213,11 +216,17 @@ class Viscosity(Effect):
         gamma_dot at the shear rate of u_k: every iterate solves the same kind
         of SPD system, and at convergence u solves the backward-Euler step with
         the viscosity of its own velocity. It stops when max |u_k+1 - u_k|
-        falls below ``nonlinear_tolerance`` times max |u_k+1|, or after
+        falls below ``nonlinear_tolerance`` times max |u_k+1| or times
+        ``nonlinear_velocity_floor``, whichever is larger, or after
         ``nonlinear_max_iterations`` (the last iterate is kept; the step records
         the iterations and the last change). Close to yield the shear rate grows
         by about tau / tau0 per iterate, so a start from rest takes tens of
-        iterates in its first steps and a few once flowing. A Newton iteration
+        iterates in its first steps and a few once flowing. Measured against
+        the largest speed alone, a flow that had stopped (1e-7 m/s) ran to the
+        iteration limit at every step (verification/case_hard_cases.py); the
+        floor, 1e-6 m/s by default, stops it at changes of 1e-9 m/s, under a
+        hundredth of the slowest creep the verification resolves
+        (1.5e-7 m/s, verification/case_yield_holds.py). A Newton iteration
         with the tangent viscosity d tau / d gamma_dot (isotropic, the secant
         remainder explicit) diverged on the channel start-up, undamped and with
         the tangent floored at 0.2 or 0.5 of the secant: the pair operator's
@@ -246,8 +255,8 @@ class Viscosity(Effect):
             mu, _ = self._viscosity(ctx, vstar)
             previous = vstar[ctx.fluid].copy()
             iterations += self._linear_solve(ctx, load, mu, vstar, dt, row_of, drag)
-            scale = float(np.abs(vstar[ctx.fluid]).max()) if ctx.fluid.any() else 0.0
-            change = float(np.abs(vstar[ctx.fluid] - previous).max()) / scale if scale > 0.0 else 0.0
+            scale = max(float(np.abs(vstar[ctx.fluid]).max()) if ctx.fluid.any() else 0.0, self.nonlinear_floor)
+            change = float(np.abs(vstar[ctx.fluid] - previous).max()) / scale
             if change <= self.nonlinear_tolerance:
                 break
         self.last_info["viscous_iterations"] = iterations

@@ -38,10 +38,16 @@ case is a part of this file and its own pytest test (`PARTS`).
   may not rise by more than 1e-6 of its initial value between any two steps.
 - It stops: at the end the kinetic energy is below 1e-4 of its peak for the
   collapses (1e-6 of the initial value for the cube).
-- Solver iterations bounded: the pressure and viscous PCG counts of the
-  second half of the run are at most 1.5 times those of the first half (no
-  growth as the material stiffens into its plug), and the viscous count stays
-  far below its limit (`viscosity.max_iterations` = 5000).
+- Solver iterations bounded: the pressure PCG count, and the viscous PCG
+  count per linear solve (per Picard iterate), of the second half of the run
+  are at most 1.5 times those of the first half (no growth as the material
+  stiffens into its plug: the viscosity contrast does not degrade the AMG-CG),
+  and one viscous solve stays far below its limit (`viscosity.max_iterations`
+  = 5000). The Picard iterates per step are reported: they do grow as a
+  collapse decelerates towards its stop, where the shear rate hovers near
+  yield and the iteration converges slowly (up to its limit of 30 per step,
+  `viscosity.nonlinear_max_iterations`), which is what the viscous cost per
+  step in the table and the figure shows.
 
 **Levels.** Quick (the pytest tests): r0 = 2 cm (225 fluid particles in the
 column), 1 s of collapse, 0.3 s of decay. Full (the page): r0 = 1 cm, 3 s of
@@ -114,7 +120,7 @@ def simulate(part, level):
     viscosity = next(e for e in sim.effects if e.name == "viscosity")
     gravity = np.array([0.0, 0.0, -G]) if kind == "collapse" else np.zeros(3)
     start = sim.state.x[sim.state.kind == FLUID].copy()
-    rec = {k: [] for k in ("t", "ke", "pe", "dt", "pcg", "visc")}
+    rec = {k: [] for k in ("t", "ke", "pe", "dt", "pcg", "visc", "picard")}
     ke, pe = energies(sim, gravity)
     rec["t"].append(0.0), rec["ke"].append(ke), rec["pe"].append(pe)
     mu_max = 0.0
@@ -122,7 +128,7 @@ def simulate(part, level):
         info = sim.step(dt_cap=t_end - sim.t)
         ke, pe = energies(sim, gravity)
         for k, v in (("t", sim.t), ("ke", ke), ("pe", pe), ("dt", info.dt), ("pcg", info.pcg_iterations),
-                     ("visc", info.effects["viscosity.viscous_iterations"])):
+                     ("visc", info.effects["viscosity.viscous_iterations"]), ("picard", info.effects["viscosity.nonlinear_iterations"])):
             rec[k].append(v)
         mu_max = max(mu_max, viscosity.mu_max)
     rec = {k: np.array(v, dtype=float) for k, v in rec.items()}
@@ -141,10 +147,12 @@ def verdict(res, part, s):
     res.check(f"{part}: simulated time reached / end time", s["t"] / s["t_end"], 1.0 - 1e-9, op=">=")
     res.check(f"{part}: fluid particles lost", s["lost"], 0)
     half = len(rec["pcg"]) // 2
-    for key, label in (("pcg", "pressure"), ("visc", "viscous")):
-        first, second = rec[key][:half].max(), rec[key][half:].max()
-        res.check(f"{part}: {label} PCG iterations, second half / first half of the run (max)", second / max(first, 1.0), 1.5)
-    res.check(f"{part}: largest viscous PCG iterations in a step", rec["visc"].max(), 5000)
+    per_solve = rec["visc"] / rec["picard"]  # PCG iterations per linear viscous solve (three components)
+    for values, label in ((rec["pcg"], "pressure PCG iterations"), (per_solve, "viscous PCG iterations per Picard iterate")):
+        first, second = values[:half].max(), values[half:].max()
+        res.check(f"{part}: {label}, second half / first half of the run (max)", second / max(first, 1.0), 1.5)
+    res.check(f"{part}: largest viscous PCG iterations of one solve", per_solve.max(), 5000)
+    res.check(f"{part}: Picard iterates per step, mean", rec["picard"].mean())
     if s["kind"] == "collapse":
         e = rec["ke"] + rec["pe"]
         released = e[0] - e.min()
