@@ -57,19 +57,20 @@ and the control. Full level: N = 10 and 20, a = 1/2 and 0.9, 1 s, and the
 control.
 
 **What the runs show** (full level). The issue's criterion holds everywhere:
-no particle creeps faster than U_c (largest creep speed 0.957-0.999 U_c), no
+no particle creeps faster than U_c (largest creep speed 0.959-1.000 U_c), no
 particle moves by more than 1.5e-4 r0 in 1 s, and the implicit solve holds the
 layer at dt = 4.5-6.4 ms (the force criterion), 6e7 to 8e8 times the explicit
-viscous limit of Eq. (13), in 150-270 PCG iterations per step for the three
+viscous limit of Eq. (13), in 140-250 PCG iterations per step for the three
 components and the 5-9 Picard iterations of the viscosity together (30-35
-with the viscosity lagged, one solve per step). The creep profile follows the exact regularised one within 0.32 %
-(N = 10) and 0.10 % (N = 20) at a = 1/2. Close to yield, at a = 0.9, it misses
-our own tolerances narrowly: 5.4 % at N = 10 and 2.04 % at N = 20 (order 1.4).
+with the viscosity lagged, one solve per step). The creep profile follows the exact regularised one within 0.28 %
+(N = 10) and 0.06 % (N = 20) at a = 1/2. Close to yield, at a = 0.9, it misses
+our own tolerance at N = 10 narrowly (5.2 % against 5 %) and meets it at
+N = 20 (1.8 % against 2 %; order 1.5).
 There the creep rate at the bed, ln(10) / m, is 3.3 times that at a = 1/2 and
 halves within the fifth of the depth next to the bed (ln 10 to ln 3.6), about
 one kernel support at N = 10: the bend of the profile there is resolved as
 coarsely as the Bingham channel's sheared layer, and the SPH creep comes out
-slightly slow (0.96 and 0.98 U_c), on the safe side of the bound. The
+slightly slow (0.96 and 0.99 U_c), on the safe side of the bound. The
 vertical creep is a fifteenth to a thirtieth of U_c. The control flows at
 5.2 cm/s after 0.5 s, 3.4e5 U_c.
 
