@@ -75,9 +75,7 @@ def run(level):
     ns = LEVEL_N[level]
     res = Result("couette", level)
     runs = {n: simulate(n) for n in ns}
-    worst = {n: max(s["l2"] for s in runs[n][0]) for n in ns}
-    cross = max(s["w"] for n in ns for s in runs[n][0]) / U_MAX
-    p = channel.order(ns, [worst[n] for n in ns])
+    worst, cross, p = channel.convergence(runs, ns, U_MAX)
 
     # numbers table
     lines = channel.error_table(ns, runs, TIMES, NU, L)

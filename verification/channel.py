@@ -77,6 +77,13 @@ def order(ns, errs):
     return float(-np.polyfit(np.log(ns), np.log(errs), 1)[0])
 
 
+def convergence(runs, ns, scale):
+    """Worst L2 error over times per N, the largest cross-stream speed / scale, and the observed order."""
+    worst = {n: max(s["l2"] for s in runs[n][0]) for n in ns}
+    cross = max(s["w"] for n in ns for s in runs[n][0]) / scale
+    return worst, cross, order(ns, [worst[n] for n in ns])
+
+
 def bin_profile(z, u, length, n_bins):
     """Mean u in n_bins equal z-bins (one per particle layer at the start)."""
     edges = np.linspace(0.0, length, n_bins + 1)
