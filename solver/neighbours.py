@@ -163,6 +163,73 @@ def _pairs(x, cid, cell_start, ncell, periodic, length, rmax):
     return start, nbr, sep, dist
 
 
+@njit(cache=True, parallel=True)
+def _near(x, source, cid, cell_start, order, ncell, periodic, length, rmax2):
+    n = x.shape[0]
+    out = np.zeros(n, dtype=np.bool_)
+    for i in prange(n):
+        if source[i]:
+            out[i] = True
+            continue
+        dx = np.empty(3)
+        c = cid[i]
+        cz = c % ncell[2]
+        cy = (c // ncell[2]) % ncell[1]
+        cx = c // (ncell[2] * ncell[1])
+        found = False
+        for ox in range(-1, 2):
+            ix = cx + ox
+            if periodic[0]:
+                ix = ix % ncell[0]
+            elif ix < 0 or ix >= ncell[0]:
+                continue
+            for oy in range(-1, 2):
+                iy = cy + oy
+                if periodic[1]:
+                    iy = iy % ncell[1]
+                elif iy < 0 or iy >= ncell[1]:
+                    continue
+                for oz in range(-1, 2):
+                    iz = cz + oz
+                    if periodic[2]:
+                        iz = iz % ncell[2]
+                    elif iz < 0 or iz >= ncell[2]:
+                        continue
+                    cc = (ix * ncell[1] + iy) * ncell[2] + iz
+                    for s in range(cell_start[cc], cell_start[cc + 1]):
+                        j = order[s]
+                        for d in range(3):
+                            dx[d] = x[i, d] - x[j, d]
+                        _min_image(dx, length, periodic)
+                        if dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2] < rmax2:
+                            found = True
+                            break
+                    if found:
+                        break
+                if found:
+                    break
+            if found:
+                break
+        out[i] = found
+    return out
+
+
+def within(x, source, radius, lo, hi, periodic):
+    """Mask of the particles closer than ``radius`` (m) to some ``source`` particle (sources included).
+
+    ``x`` (N, 3) in m, ``source`` (N,) bool; O(N) on cells ``radius`` wide.
+    """
+    periodic = np.asarray(periodic, dtype=np.bool_)
+    lo = np.asarray(lo, dtype=np.float64)
+    hi = np.asarray(hi, dtype=np.float64)
+    origin, width, ncell = _grid(x, radius, lo, hi, periodic)
+    cid = _cell_ids(x, origin, width, ncell, periodic)
+    src = np.nonzero(source)[0]
+    # Only the sources are binned: a cell without one is skipped at once.
+    perm, cell_start = _counting_sort(cid[src], int(np.prod(ncell)))
+    return _near(x, np.asarray(source, dtype=np.bool_), cid, cell_start, src[perm], ncell, periodic, hi - lo, radius * radius)
+
+
 def sort_order(x, h, lo, hi, periodic):
     """Permutation that sorts particles by cell (apply it to every particle array)."""
     periodic = np.asarray(periodic, dtype=np.bool_)

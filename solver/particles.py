@@ -37,6 +37,10 @@ class Particles:
         for f in fields(self):
             setattr(self, f.name, np.ascontiguousarray(getattr(self, f.name)[perm]))
 
+    def take(self, index):
+        """A new state of the particles at ``index`` (copies)."""
+        return Particles(**{f.name: np.ascontiguousarray(getattr(self, f.name)[index]) for f in fields(self)})
+
     def keep(self, mask):
         """Keep only the particles where ``mask`` is true (a wall that has left the flow)."""
         self.permute(np.nonzero(mask)[0])

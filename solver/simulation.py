@@ -7,6 +7,12 @@ The step (paper section 4), with the effects composed once from the scene:
   4. predictor (Eq. (6)): v* = v + dt sum(effects);
   5. free surface, pressure Poisson equation (Eq. (10)) by PCG, corrector (Eq. (11));
   6. positions (Eq. (12)): x += v dt (walls move with their prescribed velocity).
+
+The step works on the fluid, its neighbours and their neighbours: the fluid's
+wall neighbours need their own kernel sums complete (a wall particle's wetness,
+in the free-surface test, is read from its sum). The other dummy particles enter no sum and only
+move with their wall. (A 900 mm slump plate at 23,581 fluid particles has about
+85,000 dummy particles, most of them far from the concrete for most of the run.)
 """
 import math
 import time
@@ -126,9 +132,14 @@ class Simulation:
 
     # --- the step -------------------------------------------------------------
     def prepare(self):
-        """Sort, neighbours and corrected kernels for the current positions."""
-        st, ctx = self.state, self.ctx
-        st.permute(neighbours.sort_order(st.x, self.h, self.lo, self.hi, self.periodic))
+        """Sort, neighbours and corrected kernels of every particle at the current positions."""
+        return self._prepare(self.state)[0]
+
+    def _prepare(self, st):
+        """Sort ``st`` by cell, its neighbours and corrected kernels into the context; returns (fallbacks, permutation)."""
+        ctx = self.ctx
+        perm = neighbours.sort_order(st.x, self.h, self.lo, self.hi, self.periodic)
+        st.permute(perm)
         ctx.nb = neighbours.find_pairs(st.x, self.h, self.lo, self.hi, self.periodic)
         ctx.wv, ctx.fv = correction.kernel_values(ctx.nb.r, self.h)
         ctx.shepard, ctx.wt, ctx.gs, ctx.gw, fallback = correction.corrected_gradients(
@@ -136,7 +147,15 @@ class Simulation:
         )
         ctx.fluid = st.kind == particles.FLUID
         ctx.state = st
-        return int(fallback.sum())
+        return int(fallback.sum()), perm
+
+    def _in_reach(self):
+        """Indices of the fluid, its neighbours, and their neighbours."""
+        st = self.state
+        reach = st.kind == particles.FLUID
+        for _ in range(2):
+            reach = neighbours.within(st.x, reach, kernels.SUPPORT * self.h, self.lo, self.hi, self.periodic)
+        return np.nonzero(reach)[0]
 
     def force_time(self):
         """Force criterion force sqrt(h / a_max) (s); timestep.max when no force acts."""
@@ -146,7 +165,7 @@ class Simulation:
 
     def time_step(self):
         """Eq. (13) with a force criterion and the effects' limits (s)."""
-        v = self.state.v[self.ctx.fluid]
+        v = self.ctx.state.v[self.ctx.fluid]
         vmax = float(np.sqrt((v * v).sum(axis=1).max())) if len(v) else 0.0
         limits = [self.dt_max, self.force_time()]
         if vmax > 0.0:
@@ -158,10 +177,13 @@ class Simulation:
         """Advance one step of at most ``dt_cap`` seconds; returns :class:`StepInfo`."""
         timings = {}
         t0 = time.perf_counter()
-        fallback = self.prepare()
+        index = self._in_reach()
+        st = self.state.take(index)
+        fallback, perm = self._prepare(st)
+        index = index[perm]
         t1 = time.perf_counter()
         timings["neighbours+kernels"] = t1 - t0
-        st, ctx = self.state, self.ctx
+        ctx = self.ctx
         dt_stable = self.time_step()
         if dt_stable < self.dt_min:
             raise BlowUp(
@@ -195,9 +217,7 @@ class Simulation:
         ctx.near_surface = info.near_surface
         for e in self.effects:
             e.correct_positions(ctx, dt)
-        for d in np.nonzero(self.periodic)[0]:
-            length = self.hi[d] - self.lo[d]
-            st.x[:, d] = self.lo[d] + np.mod(st.x[:, d] - self.lo[d], length)
+        self._store(st, index, dt)
         self.t += dt
         self.steps += 1
         self._drop_cleared_walls()
@@ -205,6 +225,18 @@ class Simulation:
         self._check()
         reported = {f"{e.name}.{k}": v for e in self.effects for k, v in e.last_info.items()}
         return StepInfo(dt, info.iterations, info.residual, info.surface, fallback, timings, reported)
+
+    def _store(self, st, index, dt):
+        """Write the stepped particles back; the ones out of reach move with their wall."""
+        full = self.state
+        away = np.ones(len(full), dtype=bool)
+        away[index] = False
+        full.x[away] += full.v[away] * dt
+        for name in ("x", "v", "p", "gradp"):
+            getattr(full, name)[index] = getattr(st, name)
+        for d in np.nonzero(self.periodic)[0]:
+            length = self.hi[d] - self.lo[d]
+            full.x[:, d] = self.lo[d] + np.mod(full.x[:, d] - self.lo[d], length)
 
     def _drop_cleared_walls(self):
         """A moving wall (a lifted cone) leaves the scene once it is clear of the fluid.
@@ -261,6 +293,9 @@ class Simulation:
             "max_speed_m_s": float(np.sqrt(v2.max())) if len(v2) else 0.0,
             "density_error_mean": float(np.abs(ratio - 1.0).mean()) if len(ratio) else 0.0,
             "density_error_max": float(np.abs(ratio - 1.0).max()) if len(ratio) else 0.0,
+            # signed: the volume change of the interior is about minus this
+            "density_change_mean": float((ratio - 1.0).mean()) if len(ratio) else 0.0,
+            "interior_particles": int(interior.sum()),
             "max_pressure_Pa": float(st.p[fl].max()) if fl.any() else 0.0,
         }
 
