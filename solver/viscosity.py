@@ -246,15 +246,16 @@ class Viscosity(Effect):
             drag = (np.zeros(len(st)), np.zeros((len(st), 3)))
         if self.rheology.name == "newtonian" or not self.picard:
             mu, _ = self._viscosity(ctx, st.v)
-            iterations = self._linear_solve(ctx, vstar, mu, vstar, dt, row_of, drag)
+            iterations = self._linear_solve(ctx, vstar, mu, vstar, dt, row_of, drag, {})
             self.last_info["viscous_iterations"] = iterations
             return
         load = vstar.copy()
         iterations, change = 0, np.inf
+        reuse = {}  # the preconditioner of the first iterate serves the step's others (same rows, same pattern)
         for k in range(self.nonlinear_max_iterations):
             mu, _ = self._viscosity(ctx, vstar)
             previous = vstar[ctx.fluid].copy()
-            iterations += self._linear_solve(ctx, load, mu, vstar, dt, row_of, drag)
+            iterations += self._linear_solve(ctx, load, mu, vstar, dt, row_of, drag, reuse)
             scale = max(float(np.abs(vstar[ctx.fluid]).max()) if ctx.fluid.any() else 0.0, self.nonlinear_floor)
             change = float(np.abs(vstar[ctx.fluid] - previous).max()) / scale
             if change <= self.nonlinear_tolerance:
@@ -263,10 +264,11 @@ class Viscosity(Effect):
         self.last_info["nonlinear_iterations"] = k + 1
         self.last_info["nonlinear_change"] = change
 
-    def _linear_solve(self, ctx, load, mu, out, dt, row_of, drag):
+    def _linear_solve(self, ctx, load, mu, out, dt, row_of, drag, reuse):
         """Solve rho V u - dt L(mu) u + rho V k dt (u - target) = rho V load for the fluid rows into ``out`` (from its values).
 
-        ``drag`` = (k, target) per particle (wall friction, solver.friction). Returns the PCG iterations.
+        ``drag`` = (k, target) per particle (wall friction, solver.friction); ``reuse`` holds a
+        preconditioner from an earlier solve on the same rows (filled when empty). Returns the PCG iterations.
         """
         st, nb = ctx.state, ctx.nb
         rows, indptr, indices, data, rhs = assemble_implicit(
@@ -276,7 +278,7 @@ class Viscosity(Effect):
         # residuals against the whole vector right-hand side: a component that
         # is round-off (no flow across a channel) cannot be solved relative to itself
         norm_ref = float(np.linalg.norm(rhs))
-        for d, (x, it, residual) in enumerate(self._solve(indptr, indices, data, rhs, out[rows], norm_ref)):
+        for d, (x, it, residual) in enumerate(self._solve(indptr, indices, data, rhs, out[rows], norm_ref, reuse)):
             if not converged(it, residual, self.tolerance, self.max_iterations):
                 raise SolverDiverged(f"implicit viscous PCG ({'xyz'[d]}) did not reach viscosity.tolerance = {self.tolerance:g} "
                                      f"(limit {self.max_iterations} iterations): relative residual {residual:.2e} after {it}")
@@ -284,12 +286,12 @@ class Viscosity(Effect):
             iterations += it
         return iterations
 
-    def _solve_jacobi(self, indptr, indices, data, rhs, x0, norm_ref):
+    def _solve_jacobi(self, indptr, indices, data, rhs, x0, norm_ref, reuse):
         """The three components by Jacobi-PCG (solver.sparse.pcg), residuals relative to norm_ref."""
         for d in range(3):
             yield pcg(indptr, indices, data, rhs[d], x0[:, d].copy(), self.tolerance, self.max_iterations, norm_ref)
 
-    def _solve_amg(self, indptr, indices, data, rhs, x0, norm_ref):
+    def _solve_amg(self, indptr, indices, data, rhs, x0, norm_ref, reuse):
         """The three components by CG preconditioned with one smoothed-aggregation AMG V-cycle.
 
         The hierarchy is built once per step and serves the three components.
@@ -304,7 +306,9 @@ class Viscosity(Effect):
         n = len(indptr) - 1
         a = sp.csr_matrix((data, indices, indptr), shape=(n, n))
         with threadpool_limits(limits=1, user_api="blas"):
-            m = pyamg.smoothed_aggregation_solver(a, symmetry="symmetric").aspreconditioner(cycle="V")
+            if "amg" not in reuse:
+                reuse["amg"] = pyamg.smoothed_aggregation_solver(a, symmetry="symmetric").aspreconditioner(cycle="V")
+            m = reuse["amg"]
             for d in range(3):
                 b = rhs[d]
                 if not b.any():
