@@ -1,4 +1,4 @@
-"""Neighbour search equals brute force, with and without periodic directions."""
+"""Neighbour search and the reach test (neighbours.within) equal brute force, with and without periodic directions."""
 import numpy as np
 import pytest
 
@@ -53,3 +53,20 @@ def test_sort_order_groups_cells_and_keeps_pairs():
 def test_periodic_direction_too_short_is_refused():
     with pytest.raises(ValueError, match="periodic direction x"):
         neighbours.find_pairs(np.random.default_rng(0).random((50, 3)) * 0.1, 0.02, np.zeros(3), np.full(3, 0.1), (True, False, False))
+
+
+@pytest.mark.parametrize("periodic", [(False, False, False), (True, False, True)])
+def test_within_equals_brute_force(periodic):
+    rng = np.random.default_rng(3)
+    lo, hi = np.zeros(3), np.array([1.0, 0.8, 0.9])
+    x = lo + rng.random((900, 3)) * (hi - lo)
+    source = rng.random(900) < 0.05
+    radius = 0.12
+    d = x[:, None, :] - x[None, source, :]
+    for k in range(3):
+        if periodic[k]:
+            d[..., k] -= (hi[k] - lo[k]) * np.round(d[..., k] / (hi[k] - lo[k]))
+    ref = (np.sqrt((d * d).sum(-1)) < radius).any(axis=1) | source
+    got = neighbours.within(x, source, radius, lo, hi, periodic)
+    assert got.dtype == np.bool_ and (got == ref).all()
+    assert 0 < ref.sum() < len(x)  # the test means something: some in reach, some not
