@@ -19,10 +19,11 @@ from solver.simulation import Simulation
 PERIOD = 8  # periodic box length in spacings: >= 3 kernel supports (2.6 r0 each)
 
 
-def build(n_across, nu, accel=(0.0, 0.0, 0.0), length=1.0, material=None, viscosity=None):
+def build(n_across, nu, accel=(0.0, 0.0, 0.0), length=1.0, material=None, viscosity=None, lower=None):
     """Simulation of the channel with ``n_across`` particles across the gap.
 
-    ``material`` and ``viscosity`` add keys to those tables (a Bingham model).
+    ``material`` and ``viscosity`` add keys to those tables (a Bingham model),
+    ``lower`` to the lower plate's wall table (a friction condition).
     """
     r0 = length / n_across
     big = 10.0 * length
@@ -38,6 +39,9 @@ def build(n_across, nu, accel=(0.0, 0.0, 0.0), length=1.0, material=None, viscos
             {"shape": "box", "lo": [-big, -big, length], "hi": [big, big, big], "mode": "solid", "condition": "no-slip"},
         ],
     }
+    raw["wall"][0].update(lower or {})
+    if raw["wall"][0]["condition"] == "friction":
+        raw["effects"].append("friction")
     if any(accel):
         raw["gravity"] = {"acceleration": list(map(float, accel))}
     raw["material"].update(material or {})
