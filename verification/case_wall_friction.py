@@ -41,6 +41,14 @@ slowest transient, tan(lambda L) = -b lambda, lambda L = 2.03, has decayed to
 4e-6). N = 10, 20, 40 particles across (quick: 10, 20); the slip velocity is
 the intercept of the least-squares line through the particle velocities.
 
+**Observed.** The traction law's plug decays at 0.979-0.980 c at all three
+spacings: the deficit does not shrink with r0 (0.65 % of it is the kernel's
+wetted-area sum under a lattice layer, solver/tests/test_friction.py; the rest
+is the shear the friction leaves within the kernel support next to the
+plate). The per-particle law's rate grows as 1/r0^2, by 14.9 from H/5 to H/20
+against 16 for an exactly rigid plug. The Navier-slip profile converges at
+order 1.4, the slip velocity to 0.17 % of U at N = 40.
+
 **Tolerances** (set before the runs). Part 1: the traction law's c_eff within
 3 % of c at every resolution (the friction acts over the kernel support next
 to the wall, so the plug is not exactly rigid there). Part 2: the L2 relative
