@@ -286,16 +286,24 @@ class Simulation:
         near_surface = np.zeros(len(st), dtype=bool)
         near_surface[rows[surface[nb.nbr]]] = True
         interior = fl & ~surface & ~near_surface
-        ratio = self.ctx.shepard[interior] / kernels.lattice_sum(self.scene["resolution"]["smoothing_ratio"])
+        full = kernels.lattice_sum(self.scene["resolution"]["smoothing_ratio"])
+        ratio = self.ctx.shepard[interior] / full
+        # Bulk: interior fluid whose support holds no dummy particle either. Next to a wall the
+        # sum also reads the fluid's offset against the dummy lattice (a slump's bottom layers:
+        # -0.4 % and -1.8 % in the first two at 1 s), not its density.
+        near_wall = np.zeros(len(st), dtype=bool)
+        near_wall[rows[st.kind[nb.nbr] != particles.FLUID]] = True
+        bulk = interior & ~near_wall
+        bulk_ratio = self.ctx.shepard[bulk] / full
         return {
             "time_s": self.t,
             "kinetic_energy_J": float(0.5 * self.rho * (st.vol[fl] * v2).sum()),
             "max_speed_m_s": float(np.sqrt(v2.max())) if len(v2) else 0.0,
             "density_error_mean": float(np.abs(ratio - 1.0).mean()) if len(ratio) else 0.0,
             "density_error_max": float(np.abs(ratio - 1.0).max()) if len(ratio) else 0.0,
-            # signed: the volume change of the interior is about minus this
-            "density_change_mean": float((ratio - 1.0).mean()) if len(ratio) else 0.0,
-            "interior_particles": int(interior.sum()),
+            # signed, over the bulk: the volume change there is about minus this
+            "density_change_mean": float((bulk_ratio - 1.0).mean()) if len(bulk_ratio) else 0.0,
+            "bulk_particles": int(bulk.sum()),
             "max_pressure_Pa": float(st.p[fl].max()) if fl.any() else 0.0,
         }
 
