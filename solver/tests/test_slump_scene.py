@@ -4,18 +4,15 @@ Setup: the EN 12350-8 cone (R = 100 mm, r = 50 mm, H = 300 mm) on a friction
 plate, Mix 1's density, viscosity and yield stress, coarse (about 1,500
 particles). References: the filled volume pi H (R^2 + R r + r^2) / 3 =
 5.498e-3 m^3; at rest in a cone that does not move (a lift speed of 1e-9 m/s)
-the concrete stays inside its walls and comes to rest; the spread at t = 0 is
-the cone's base diameter, 0.2 m, within a spacing, and it never decreases.
+the concrete stays inside its walls and comes to rest; leaving out the dummy
+particles out of reach changes nothing. (The spread and the volume through a
+run: validation/test_coarse_slump.py.)
 """
-import json
-import math
-
 import numpy as np
 import pytest
 
 from solver import abrams, scene
 from solver.particles import FLUID
-from solver.run import Runner
 from solver.scene import SceneError
 from solver.simulation import Simulation
 
@@ -55,6 +52,21 @@ def test_template_errors_name_the_key():
         scene.resolve(dict(MIX1, fluid=[{"shape": "box", "lo": [0, 0, 0], "hi": [1, 1, 1]}]))
 
 
+def test_particles_out_of_reach_change_nothing():
+    # The step leaves out the dummy particles that are neither the fluid's neighbours nor
+    # theirs (solver.simulation); taking every particle instead must give the same flow,
+    # to the solvers' tolerances (relative residuals 1e-8 on speeds of 0.1-1 m/s).
+    reach, every = (Simulation(_scene(plate={"size": 0.9})) for _ in range(2))
+    every._in_reach = lambda: np.arange(len(every.state))
+    for _ in range(3):
+        reach.step()
+        every.step()
+    assert len(reach.ctx.state) < 0.5 * len(every.ctx.state)  # most of the plate is out of reach
+    a, b = (np.argsort(s.state.pid) for s in (reach, every))
+    assert np.abs(reach.state.x[a] - every.state.x[b]).max() < 1e-8
+    assert np.abs(reach.state.v[a] - every.state.v[b]).max() < 1e-6
+
+
 @pytest.mark.slow
 def test_cone_at_rest_holds_the_concrete():
     sim = Simulation(_scene(cone={"lift_speed": 1e-9}))
@@ -67,16 +79,3 @@ def test_cone_at_rest_holds_the_concrete():
     assert (r <= radius + 0.5 * sim.dx).all(), "a particle leaked through the cone"
     assert (x[:, 2] >= -0.5 * sim.dx).all(), "a particle leaked through the plate"
     assert np.abs(st.v[st.kind == FLUID]).max() < 1e-3  # at rest: below a thousandth of the 0.15 m/s lift
-
-
-@pytest.mark.slow
-def test_spread_starts_at_the_cone_base_and_never_decreases(tmp_path):
-    sc = _scene(run={"end_time": 0.1}, output={"every": 0.05})
-    Runner(sc, tmp_path / "run", stream=open("/dev/null", "w")).run()
-    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
-    spread = summary["spread"]["diameter_m"]
-    r0 = summary["spacing_m"]
-    assert len(spread) == 6  # every slump.sample_every = 0.02 s from t = 0
-    assert spread[0] == pytest.approx(0.2, abs=r0)
-    assert all(b >= a - 1e-12 for a, b in zip(spread, spread[1:]))
-    assert summary["t500_s"] is None and summary["stopped"] is False

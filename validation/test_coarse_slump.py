@@ -1,0 +1,96 @@
+"""A coarse slump-flow run of Mix 1: what must hold of every run, checked on one.
+
+Setup: validation/scenes/mix1.toml (the paper's set-up: the cone lifted at
+0.15 m/s, friction on cone and plate, tau0 = 200 Pa) at about 5,000 particles
+instead of 23,581, for the first second, frames every 0.05 s, the spread
+measured every 0.02 s (solver.slump). One run serves every test below.
+
+References, each a property of the physical test, not of the paper's numbers:
+- the spread starts at the cone's base diameter, 0.2 m (within a spacing: the
+  measure adds half a spacing beyond the outermost particle centres) and never
+  decreases: concrete that has touched the plate stays there (the measure
+  counts the two lowest layers and ignores detached groups of up to three
+  particles). "Never" is read to a hundredth of a spacing (0.1 mm here, a
+  hundredth of the EN reading step): a front particle settles by the solvers'
+  noise (the one decrease measured: 0.018 mm, at 0.04 s, while the lifted cone
+  slides past the front);
+- the mix is homogeneous and the set-up axisymmetric, so the largest diameter
+  and the one at 90 degrees to it agree within 5 % (EN 12350-8 rejects a test
+  whose two diameters differ by more than 50 mm, 10 % at 500 mm);
+- the concrete is incompressible: its bulk number density (the kernel sum of
+  the particles whose support holds neither a free surface nor a wall,
+  against a full lattice's of the spacing r0, whose volume per particle is the
+  filled cone's volume over the particle count) is within 1 % of the
+  lattice's at every frame where the bulk holds at least 400 particles: the
+  per-particle sums scatter by about 2 % in a disordered set, so the mean of
+  400 is good to 0.1 %, a tenth of the tolerance. Measured: +0.61 % at t = 0
+  (the ring fill), within 0.41 % from 0.05 s on. Why the bulk: next to the
+  plate the sum also reads the fluid's offset against the dummy lattice (over
+  every particle without a free surface in its support, the two bottom layers
+  read -0.4 % and -1.8 % at 1 s). Why the lattice and not the first frame:
+  the ring fill starts 0.6 % above the lattice's sum and the projection's
+  density relaxation brings it there within 0.05 s, so against t = 0 the
+  largest change is 1.02 %, most of it that first rearrangement. The layer
+  thins below a kernel support after about 0.4 s here and the bulk empties:
+  the check covers the collapse, not the thin spread;- no particle passes through the plate.
+"""
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from solver import io, scene
+from solver.particles import FLUID
+from solver.run import CHECKPOINT, Runner
+
+MIX1 = Path(__file__).parent / "scenes" / "mix1.toml"
+COARSE = ["resolution.particles=5000", "run.end_time=1.0", "output.every=0.05"]
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("mix1_coarse")
+    with open(out / "progress.log", "w") as log:
+        Runner(scene.load(MIX1, COARSE), out / "run", stream=log).run()
+    summary = json.loads((out / "run" / "summary.json").read_text())
+    arrays, _ = io.load_checkpoint(out / "run" / CHECKPOINT)
+    return summary, arrays
+
+
+@pytest.mark.slow
+def test_spread_starts_at_the_cone_base_and_never_decreases(run):
+    summary, _ = run
+    d, r0 = summary["spread"]["diameter_m"], summary["spacing_m"]
+    assert len(d) == 51  # every 0.02 s from t = 0 to 1 s
+    assert d[0] == pytest.approx(0.2, abs=r0)
+    assert all(b >= a - 0.01 * r0 for a, b in zip(d, d[1:]))
+    assert d[-1] > 0.2 + 2 * r0  # it flowed
+    assert summary["t500_s"] is None or summary["t500_s"] <= 1.0
+    assert summary["stopped"] is False
+
+
+@pytest.mark.slow
+def test_perpendicular_diameters_agree(run):
+    summary, _ = run
+    sp = summary["spread"]
+    gap = np.abs(np.subtract(sp["d1_m"], sp["d2_m"])) / np.asarray(sp["diameter_m"])
+    assert gap.max() <= 0.05
+
+
+@pytest.mark.slow
+def test_volume_is_conserved(run):
+    summary, _ = run
+    frames = [d for d in summary["diagnostics"] if d["bulk_particles"] >= 400]
+    assert frames[0]["time_s"] == 0.0 and len(frames) >= 4  # the collapse, frames every 0.05 s
+    change = np.array([d["density_change_mean"] for d in frames])
+    assert np.abs(change).max() <= 0.01
+
+
+@pytest.mark.slow
+def test_no_particle_passes_through_the_plate(run):
+    summary, arrays = run
+    x = arrays["x"][arrays["kind"] == FLUID]
+    r0 = summary["spacing_m"]
+    assert (x[:, 2] >= -0.5 * r0).all()
+    assert len(x) == summary["particles"]["fluid"]
