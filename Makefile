@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 export NUMBA_CACHE_DIR := $(CURDIR)/$(VENV)/numba-cache
 
-.PHONY: demo test bench docs clean verify verify-quick
+.PHONY: demo test bench bench-headline docs clean verify verify-quick
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -30,6 +30,10 @@ verify-quick: $(STAMP)  ## verification cases at the CI (pytest) size, pages und
 bench: $(STAMP)  ## per-step benchmark, saved under benchmarks/results/
 	$(BIN)/python -m pytest benchmarks -q --benchmark-only \
 	  --benchmark-storage=file://benchmarks/results --benchmark-save=step
+
+bench-headline: $(STAMP)  ## whole Mix 1 slump runs at the paper's resolution, timed (hours; resumes), JSON under benchmarks/results/
+	SCC_HEADLINE=1 $(BIN)/python -m pytest benchmarks/test_headline.py -q --benchmark-only \
+	  --benchmark-storage=file://benchmarks/results --benchmark-save=headline
 
 docs: $(STAMP)  ## regenerate the scene-key reference from its one source
 	$(BIN)/scc-sph keys > docs/scene-keys.md

@@ -1,0 +1,70 @@
+"""The headline runs: whole slump-flow runs of Mix 1 at the paper's resolution, timed.
+
+The paper (section 9) took 40 h for 2.2 s of Mix 1 on 23,581 particles and
+stopped at 17 s, before the concrete stopped. These benchmarks time the same
+runs here, with validation/scenes/mix1.toml as it reads when they run:
+
+  test_mix1_paper_run   2.2 s, the paper's 40 h run (target: under 10 minutes on
+                        the 2-core machine, issue 4)
+  test_mix1_to_stop     until the flow stops (run.until_stopped, run.end_time = 60 s
+                        a cap): what a run to the end costs against its first seconds
+
+They take hours, so they are opt-in: ``make bench-headline`` (SCC_HEADLINE=1);
+``make bench`` skips them. Each run is a normal run in runs/headline/<name>/: an
+interrupted benchmark resumes from its checkpoint when started again, and the
+wall time recorded (``extra_info.wall_time_s``, from the run's summary.json) is
+that of all its segments together; the benchmark's own timing is the last
+segment only. ``extra_info`` also holds the steps, the time-step range, the PCG
+totals, the slump measurements and the particle counts.
+"""
+import json
+import os
+import platform
+from pathlib import Path
+
+import pytest
+
+from solver import scene
+from solver.run import CHECKPOINT, SUMMARY, Runner
+
+ROOT = Path(__file__).resolve().parents[1]
+MIX1 = ROOT / "validation" / "scenes" / "mix1.toml"
+OUT = ROOT / "runs" / "headline"
+RUNS = {
+    "mix1_paper_run": ["run.end_time=2.2", "output.every=0.1"],
+    "mix1_to_stop": ["run.end_time=60", "run.until_stopped=true", "output.every=0.5"],
+}
+
+pytestmark = pytest.mark.skipif(os.environ.get("SCC_HEADLINE") != "1", reason="hours: run with make bench-headline (SCC_HEADLINE=1)")
+
+
+def _run(name):
+    out = OUT / name
+    resume = (out / CHECKPOINT).exists()
+    with open(OUT / f"{name}.log", "a") as log:
+        Runner(scene.load(MIX1, RUNS[name]), out, resume=resume, stream=log).run()
+    return json.loads((out / SUMMARY).read_text())
+
+
+@pytest.mark.parametrize("name", sorted(RUNS))
+def test_headline(benchmark, name):
+    OUT.mkdir(parents=True, exist_ok=True)
+    summary = benchmark.pedantic(_run, args=(name,), rounds=1, iterations=1)
+    wall = summary["wall_time_s"]
+    benchmark.extra_info.update({
+        "overrides": RUNS[name],
+        "particles": summary["particles"],
+        "simulated_s": summary["time_s"],
+        "wall_time_s": wall,
+        "wall_per_simulated_s": wall / summary["time_s"] if summary["time_s"] else None,
+        "paper_wall_time_s": 40 * 3600 if name == "mix1_paper_run" else None,
+        "steps": summary["steps"],
+        "dt_s": summary["dt_s"],
+        "pcg_iterations": summary["pcg_iterations"],
+        "effects_max": summary["effects_max"],
+        "t500_s": summary.get("t500_s"), "final_spread_m": summary.get("final_spread_m"),
+        "stopped": summary.get("stopped"), "stop_time_s": summary.get("stop_time_s"),
+        "threads": {k: os.environ.get(k) for k in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS")},
+        "machine": f"{platform.machine()}, {os.cpu_count()} CPUs",
+    })
+    assert summary["status"] == "finished"
