@@ -10,7 +10,12 @@ tables: they are made from the keys below.
 - The cone is lifted straight up at ``cone.lift_speed`` from t = 0 (the paper:
   0.15 and 1 m/s): its dummy particles move with it, the concrete touching it
   feels its wall condition (paper Fig. 3d), the rest is a free surface, and the
-  cone leaves the scene once it is a kernel support clear of the concrete.
+  cone leaves the scene once it is a kernel support clear of the concrete, or
+  once lifted ``cone.lift_height`` (default its height: 2 s at 0.15 m/s, within
+  EN 12350-8's 1-3 s), as the operator takes it away. Without that, concrete
+  that a friction cone carries up (the paper's coefficient pulls more than the
+  concrete's weight, reports/verification/wall_friction.md) would ride with it
+  out of the domain: a 2,000-particle Mix 1 run stopped so at 3.5 s.
 - The base plate, ``plate.size`` square (EN 12350-8: at least 900 mm), has four
   dummy layers below its top face z = 0.
 - ``walls.base`` and ``walls.cone`` choose each wall's condition; "friction"
@@ -36,6 +41,7 @@ KEYS = (
     Key("cone", "top_radius", positive, 0.05, "m", "slump template: cone radius at the top (50 mm)"),
     Key("cone", "height", positive, 0.3, "m", "slump template: cone height (300 mm)"),
     Key("cone", "lift_speed", positive, 0.15, "m/s", "slump template: speed at which the cone is lifted from t = 0 (paper: 0.15 and 1)"),
+    Key("cone", "lift_height", positive, None, "m", "slump template: the cone is taken away once lifted this far, concrete still on it or not (default: cone.height)"),
     Key("plate", "size", positive, 1.0, "m", "slump template: side of the square base plate (EN 12350-8: at least 0.9 m)"),
     Key("walls", "base", CONDITIONS, "friction", "-", "slump template: condition of the base plate"),
     Key("walls", "cone", CONDITIONS, "friction", "-", "slump template: condition of the cone"),
@@ -72,7 +78,8 @@ def expand(raw):
         {"shape": "box", "lo": [-half, -half, -1.0], "hi": [half, half, 0.0], "mode": "solid", "placement": "conformal",
          "condition": v["walls.base"], "friction_coefficient": friction},
         dict(cone, mode="container", open=["top", "bottom"], placement="conformal", condition=v["walls.cone"],
-             friction_coefficient=friction, velocity=[0.0, 0.0, v["cone.lift_speed"]]),
+             friction_coefficient=friction, velocity=[0.0, 0.0, v["cone.lift_speed"]],
+             travel=v["cone.lift_height"] if v["cone.lift_height"] is not None else height),
     ]
     margin = 0.05 * size
     out.setdefault("domain", {"lo": [-half - margin, -half - margin, -0.1], "hi": [half + margin, half + margin, 2.5 * height]})

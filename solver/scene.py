@@ -193,6 +193,7 @@ WALL_KEYS = (
     Key("wall", "placement", one_of("lattice", "conformal"), "lattice", "-",
         'dummy particles on the lattice (staircased curved faces), or conformal: on the lateral surface of an open cylinder or cone container, below the top face of a solid box (a plate)'),
     Key("wall", "velocity", vec3, [0.0, 0.0, 0.0], "m/s", "velocity of a moving wall (a lifted cone); its particles move with it and leave the scene once clear of the fluid"),
+    Key("wall", "travel", positive, None, "m", "moving wall: it leaves the scene after moving this far, fluid still touching it or not (default: only once clear)"),
 )
 
 

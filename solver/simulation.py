@@ -239,17 +239,22 @@ class Simulation:
             full.x[:, d] = self.lo[d] + np.mod(full.x[:, d] - self.lo[d], length)
 
     def _drop_cleared_walls(self):
-        """A moving wall (a lifted cone) leaves the scene once it is clear of the fluid.
+        """A moving wall (a lifted cone) leaves the scene once it is clear of the fluid, or has moved wall.travel.
 
         Clear: the bounding boxes of its particles and of the fluid are more than
         a kernel support (plus a spacing) apart along some axis; it then
         interacts with nothing and would only cost neighbour searches and
-        domain extent.
+        domain extent. After its travel it leaves whatever still touches it
+        (the operator takes the cone away).
         """
         st = self.state
         for k in self.moving_walls:
             mine = st.wall == k
             if not mine.any():
+                continue
+            travel = self.scene["wall"][k]["travel"]
+            if travel is not None and self.t * np.linalg.norm(self.scene["wall"][k]["velocity"]) >= travel * (1 - 1e-12):
+                st.keep(~mine)
                 continue
             fl = st.kind == particles.FLUID
             gap = np.maximum(st.x[mine].min(axis=0) - st.x[fl].max(axis=0), st.x[fl].min(axis=0) - st.x[mine].max(axis=0))

@@ -67,6 +67,17 @@ def test_particles_out_of_reach_change_nothing():
     assert np.abs(reach.state.v[a] - every.state.v[b]).max() < 1e-6
 
 
+def test_cone_is_taken_away_after_its_lift_height():
+    # lifted 20 mm at 1 m/s, the cone still touches the concrete, and leaves all the same
+    sim = Simulation(_scene(cone={"lift_speed": 1.0, "lift_height": 0.02}))
+    cone = sim.state.wall == 1
+    assert cone.any() and sim.scene["wall"][1]["travel"] == 0.02
+    while sim.t < 0.02 * (1 - 1e-12):
+        sim.step(dt_cap=0.02 - sim.t)
+    assert not (sim.state.wall == 1).any()
+    assert _scene()["wall"][1]["travel"] == 0.3  # by default the cone's height
+
+
 @pytest.mark.slow
 def test_cone_at_rest_holds_the_concrete():
     sim = Simulation(_scene(cone={"lift_speed": 1e-9}))
