@@ -12,7 +12,7 @@ import tomllib
 from dataclasses import dataclass
 
 REQUIRED = object()
-EFFECT_MODULES = ("gravity", "viscosity", "friction", "shifting")  # modules whose effects register themselves
+EFFECT_MODULES = ("gravity", "viscosity", "friction", "shifting", "smoothing")  # modules whose effects register themselves
 
 
 class SceneError(ValueError):
@@ -203,7 +203,8 @@ def effect_registry():
 
     for module in EFFECT_MODULES:
         importlib.import_module(f"solver.{module}")
-    return REGISTRY
+    # in EFFECT_MODULES order, whatever order the modules were first imported in
+    return dict(sorted(REGISTRY.items(), key=lambda item: EFFECT_MODULES.index(item[1].__module__.rsplit(".", 1)[-1])))
 
 
 def all_keys():
