@@ -85,7 +85,8 @@ def expand(raw):
     out.setdefault("domain", {"lo": [-half - margin, -half - margin, -0.1], "hi": [half + margin, half + margin, 2.5 * height]})
     effects = list(raw.get("effects", []))
     if "friction" in (v["walls.base"], v["walls.cone"]) and "friction" not in effects:
-        effects.append("friction")
+        # next to the viscosity it couples into, ahead of anything that must act last (smoothing)
+        effects.insert(effects.index("viscosity") + 1 if "viscosity" in effects else len(effects), "friction")
     out["effects"] = effects
     return out
 
