@@ -98,13 +98,12 @@ def _min_image(dx, length, periodic):
 
 
 @njit(cache=True, inline="always")
-def _visit(i, x, cid, cell_start, ncell, periodic, length, rmax2, k, nbr, sep, dist, store):
-    """Scan the 27 cells around particle i; store pairs from slot k when asked."""
-    c = cid[i]
+def _around(c, ncell, periodic, cells):
+    """The cells of the 3 x 3 x 3 block around cell c (c included) into ``cells``; returns how many (27, fewer at an open edge)."""
     cz = c % ncell[2]
     cy = (c // ncell[2]) % ncell[1]
     cx = c // (ncell[2] * ncell[1])
-    dx = np.empty(3)
+    m = 0
     for ox in range(-1, 2):
         ix = cx + ox
         if periodic[0]:
@@ -123,21 +122,32 @@ def _visit(i, x, cid, cell_start, ncell, periodic, length, rmax2, k, nbr, sep, d
                     iz = iz % ncell[2]
                 elif iz < 0 or iz >= ncell[2]:
                     continue
-                cc = (ix * ncell[1] + iy) * ncell[2] + iz
-                for j in range(cell_start[cc], cell_start[cc + 1]):
-                    if j == i:
-                        continue
+                cells[m] = (ix * ncell[1] + iy) * ncell[2] + iz
+                m += 1
+    return m
+
+
+@njit(cache=True, inline="always")
+def _visit(i, x, cid, cell_start, ncell, periodic, length, rmax2, k, nbr, sep, dist, store):
+    """Scan the 27 cells around particle i; store pairs from slot k when asked."""
+    dx = np.empty(3)
+    cells = np.empty(27, dtype=np.int64)
+    for q in range(_around(cid[i], ncell, periodic, cells)):
+        cc = cells[q]
+        for j in range(cell_start[cc], cell_start[cc + 1]):
+            if j == i:
+                continue
+            for d in range(3):
+                dx[d] = x[i, d] - x[j, d]
+            _min_image(dx, length, periodic)
+            r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]
+            if r2 < rmax2:
+                if store:
+                    nbr[k] = j
                     for d in range(3):
-                        dx[d] = x[i, d] - x[j, d]
-                    _min_image(dx, length, periodic)
-                    r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]
-                    if r2 < rmax2:
-                        if store:
-                            nbr[k] = j
-                            for d in range(3):
-                                sep[k, d] = dx[d]
-                            dist[k] = np.sqrt(r2)
-                        k += 1
+                        sep[k, d] = dx[d]
+                    dist[k] = np.sqrt(r2)
+                k += 1
     return k
 
 
@@ -165,6 +175,7 @@ def _pairs(x, cid, cell_start, ncell, periodic, length, rmax):
 
 @njit(cache=True, parallel=True)
 def _near(x, source, cid, cell_start, order, ncell, periodic, length, rmax2):
+    """Whether each particle is a source or closer than sqrt(rmax2) to one (``order``: the sources by cell)."""
     n = x.shape[0]
     out = np.zeros(n, dtype=np.bool_)
     for i in prange(n):
@@ -172,41 +183,17 @@ def _near(x, source, cid, cell_start, order, ncell, periodic, length, rmax2):
             out[i] = True
             continue
         dx = np.empty(3)
-        c = cid[i]
-        cz = c % ncell[2]
-        cy = (c // ncell[2]) % ncell[1]
-        cx = c // (ncell[2] * ncell[1])
+        cells = np.empty(27, dtype=np.int64)
         found = False
-        for ox in range(-1, 2):
-            ix = cx + ox
-            if periodic[0]:
-                ix = ix % ncell[0]
-            elif ix < 0 or ix >= ncell[0]:
-                continue
-            for oy in range(-1, 2):
-                iy = cy + oy
-                if periodic[1]:
-                    iy = iy % ncell[1]
-                elif iy < 0 or iy >= ncell[1]:
-                    continue
-                for oz in range(-1, 2):
-                    iz = cz + oz
-                    if periodic[2]:
-                        iz = iz % ncell[2]
-                    elif iz < 0 or iz >= ncell[2]:
-                        continue
-                    cc = (ix * ncell[1] + iy) * ncell[2] + iz
-                    for s in range(cell_start[cc], cell_start[cc + 1]):
-                        j = order[s]
-                        for d in range(3):
-                            dx[d] = x[i, d] - x[j, d]
-                        _min_image(dx, length, periodic)
-                        if dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2] < rmax2:
-                            found = True
-                            break
-                    if found:
-                        break
-                if found:
+        for q in range(_around(cid[i], ncell, periodic, cells)):
+            cc = cells[q]
+            for s in range(cell_start[cc], cell_start[cc + 1]):
+                j = order[s]
+                for d in range(3):
+                    dx[d] = x[i, d] - x[j, d]
+                _min_image(dx, length, periodic)
+                if dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2] < rmax2:
+                    found = True
                     break
             if found:
                 break
