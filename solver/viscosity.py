@@ -307,7 +307,13 @@ class Viscosity(Effect):
         a = sp.csr_matrix((data, indices, indptr), shape=(n, n))
         with threadpool_limits(limits=1, user_api="blas"):
             if "amg" not in reuse:
-                reuse["amg"] = pyamg.smoothed_aggregation_solver(a, symmetry="symmetric").aspreconditioner(cycle="V")
+                # One forward Gauss-Seidel sweep before and one backward after keep the
+                # V-cycle symmetric (CG needs that) at half the fine-level sweeps of
+                # pyamg's default symmetric pre- and post-smoothing: on Mix 1 at
+                # 23,581 particles 16 % more iterations, 11 % less time (benchmarks/README.md).
+                reuse["amg"] = pyamg.smoothed_aggregation_solver(
+                    a, symmetry="symmetric", presmoother=("gauss_seidel", {"sweep": "forward"}),
+                    postsmoother=("gauss_seidel", {"sweep": "backward"})).aspreconditioner(cycle="V")
             m = reuse["amg"]
             for d in range(3):
                 b = rhs[d]
