@@ -5,7 +5,9 @@ and in the declared order, ``accelerate(ctx, vstar, dt)`` in the predictor
 (Eq. (6)), ``correct_velocity(ctx, v, dt)`` on the projected velocity before
 the position update (an implicit solve that must see the pressure),
 ``correct_positions(ctx, dt)`` after the position update (Eq. (12))
-and ``dt_limit(ctx)`` when choosing the time step; ``body_acceleration``
+and ``dt_limit(ctx)`` when choosing the time step; before the first step, on
+the generated particles of a new run, ``populate(state, rng)`` (particles that
+represent something other than the bulk: aggregates, fibre ends); ``body_acceleration``
 is the uniform acceleration it applies everywhere (gravity), which the wall
 condition of the pressure equation needs. Undeclared effects are never
 constructed, so they cost nothing; an effect owns the scene keys of its table.
@@ -42,6 +44,10 @@ class Effect:
 
     def correct_positions(self, ctx, dt):
         """Move fluid positions after Eq. (12) (in place on ctx.state.x)."""
+
+    def populate(self, state, rng):
+        """Change the generated particles of a new run (tags, volumes, inserted particles), in place on
+        :class:`solver.particles.Particles`; ``rng`` is the run's numpy Generator (``resolution.seed``)."""
 
     def dt_limit(self, ctx):
         """Largest stable time step this effect allows (s)."""

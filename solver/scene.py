@@ -12,7 +12,7 @@ import tomllib
 from dataclasses import dataclass
 
 REQUIRED = object()
-EFFECT_MODULES = ("gravity", "viscosity", "friction", "shifting", "smoothing")  # modules whose effects register themselves
+EFFECT_MODULES = ("gravity", "viscosity", "friction", "shifting", "smoothing", "aggregates")  # modules whose effects register themselves
 
 
 class SceneError(ValueError):
@@ -140,6 +140,7 @@ CORE_KEYS = (
     Key("domain", "periodic", bool3, [False, False, False], "-", "periodic directions x, y, z (domain length >= 3 supports)"),
     Key("resolution", "spacing", positive, None, "m", "initial particle spacing r0 (give this or resolution.particles)"),
     Key("resolution", "particles", Number(1, integer=True), None, "-", "target number of fluid particles; sets the spacing"),
+    Key("resolution", "seed", Number(0, integer=True), 0, "-", "seed of the random generator of the particle generation (the same seed gives the same particles)"),
     Key("resolution", "smoothing_ratio", Number(1.0, 2.0), 1.3, "-", "smoothing length h over spacing r0 (h = 1.3 r0: about 70 neighbours)"),
     Key("material", "density", positive, REQUIRED, "kg/m^3", "density rho of the continuum"),
     Key("material", "plastic_viscosity", nonnegative, 0.0, "Pa s", "plastic (Newtonian) viscosity eta"),

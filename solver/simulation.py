@@ -87,7 +87,8 @@ class Simulation:
         self.dx = spacing(scene)
         self.h = scene["resolution"]["smoothing_ratio"] * self.dx
         self.rho = scene["material"]["density"]
-        if state is None:
+        fresh = state is None
+        if fresh:
             state = self._initial_state()
         self.state = state
         self.t = time_
@@ -97,6 +98,10 @@ class Simulation:
         self.ctx = Context(state=state, dx=self.dx, h=self.h, kappa=self.projection.kappa)
         registry = effect_registry()
         self.effects = [registry[name](scene, self.ctx) for name in scene["effects"]]
+        if fresh:  # aggregates, fibre ends: what the declared effects make of the generated fluid
+            rng = np.random.default_rng(scene["resolution"]["seed"])
+            for e in self.effects:
+                e.populate(state, rng)
         self.body_acceleration = sum((e.body_acceleration for e in self.effects), np.zeros(3))
         if not state.gradp.any():
             # The wall ghosts lag the tangential pressure gradient: start hydrostatic,
