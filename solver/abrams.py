@@ -5,7 +5,8 @@ tables: they are made from the keys below.
 
 - The Abrams cone, a frustum of base radius 100 mm, top radius 50 mm and height
   300 mm standing on the plate (filled volume pi H (R^2 + R r + r^2) / 3 =
-  5.498e-3 m^3), is filled with the concrete in rings (conformal fill) and has
+  5.498e-3 m^3), is filled with the concrete in rings (conformal fill) or, as
+  the paper did, at random (``cone.placement``, packed by ``resolution.packing``), and has
   four dummy layers on its lateral surface (conformal), open at both ends.
 - The cone is lifted straight up at ``cone.lift_speed`` from t = 0 (the paper:
   0.15 and 1 m/s): its dummy particles move with it, the concrete touching it
@@ -42,6 +43,8 @@ KEYS = (
     Key("cone", "height", positive, 0.3, "m", "slump template: cone height (300 mm)"),
     Key("cone", "lift_speed", positive, 0.15, "m/s", "slump template: speed at which the cone is lifted from t = 0 (paper: 0.15 and 1)"),
     Key("cone", "lift_height", positive, None, "m", "slump template: the cone is taken away once lifted this far, concrete still on it or not (default: cone.height)"),
+    Key("cone", "placement", OneOf("conformal", "random"), "conformal", "-",
+        "slump template: the concrete in rings that fit the cone, or drawn at random (the paper's; pack it with resolution.packing)"),
     Key("plate", "size", positive, 1.0, "m", "slump template: side of the square base plate (EN 12350-8: at least 0.9 m)"),
     Key("walls", "base", CONDITIONS, "friction", "-", "slump template: condition of the base plate"),
     Key("walls", "cone", CONDITIONS, "friction", "-", "slump template: condition of the cone"),
@@ -72,7 +75,7 @@ def expand(raw):
     cone = {"shape": "cone", "base": [0.0, 0.0, 0.0], "radius_bottom": r1, "radius_top": r2, "height": height}
     friction = v["walls.friction_coefficient"]
     out = dict(raw)
-    out["fluid"] = [dict(cone, placement="conformal")]
+    out["fluid"] = [dict(cone, placement=v["cone.placement"])]
     half = size / 2
     out["wall"] = [
         {"shape": "box", "lo": [-half, -half, -1.0], "hi": [half, half, 0.0], "mode": "solid", "placement": "conformal",

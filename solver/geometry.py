@@ -14,7 +14,8 @@ cone), where a container may be ``open`` at its top and/or bottom; an open
 cylinder or cone may instead have its layers placed ``conformal`` to its
 lateral surface (:func:`conformal_shell`), and a solid box its layers below its
 top face on a grid centred on the box (:func:`plate_layers`); a cylinder or cone
-of fluid may be filled in rings (:func:`conformal_fill`). Each dummy
+of fluid may be filled in rings (:func:`conformal_fill`) or at random
+(:func:`random_fill`, to be packed by solver.packing). Each dummy
 particle stores its depth below the wall surface and the unit normal of the
 surface pointing into the fluid, which the boundary conditions use.
 """
@@ -78,6 +79,10 @@ class Frustum:
     @property
     def zrange(self):
         return self.base[2], self.base[2] + self.height
+
+    def bounds(self):
+        r = max(self.radius_bottom, self.radius_top)
+        return self.base - [r, r, 0.0], self.base + [r, r, self.height]
 
     def volume(self):
         r1, r2 = self.radius_bottom, self.radius_top
@@ -197,6 +202,25 @@ def conformal_fill(shape, dx):
     return np.concatenate(pts), np.concatenate(vols)
 
 
+def random_fill(shape, dx, rng, margin=0.5):
+    """round(V / dx^3) fluid particles drawn uniformly at random inside ``shape``, at least
+    ``margin`` dx inside its surface, each carrying V / count (m, m^3).
+
+    Random positions cluster and leave holes: the fill is meant to be packed
+    (solver.packing, ``resolution.packing``) before a run.
+    """
+    count = max(1, int(round(shape.volume() / dx**3)))
+    lo, hi = shape.bounds()
+    found = []
+    total = 0
+    while total < count:
+        trial = lo + (hi - lo) * rng.random((2 * (count - total) + 16, 3))
+        trial = trial[shape.sdf(trial) < -margin * dx]
+        found.append(trial)
+        total += len(trial)
+    return np.concatenate(found)[:count], np.full(count, shape.volume() / count)
+
+
 def plate_layers(box, layers, dx):
     """Dummy layers of a solid box below its top face (a base plate), on a square grid centred on the box."""
     c = 0.5 * (box.lo + box.hi)
@@ -214,8 +238,8 @@ def plate_layers(box, layers, dx):
     return p, np.tile([0.0, 0.0, 1.0], (len(p), 1)), np.concatenate(dep)
 
 
-def generate(fluid_specs, wall_specs, lo, hi, dx):
-    """Fluid and wall particles on the lattice of spacing ``dx`` (m)."""
+def generate(fluid_specs, wall_specs, lo, hi, dx, rng=None):
+    """Fluid and wall particles of spacing ``dx`` (m); ``rng`` (a numpy Generator) draws random fills."""
     points = lattice(np.asarray(lo, float), np.asarray(hi, float), dx)
     blocked = np.zeros(len(points), dtype=bool)
     taken = np.zeros(len(points), dtype=bool)
@@ -246,8 +270,10 @@ def generate(fluid_specs, wall_specs, lo, hi, dx):
     fluid_mask = np.zeros(len(points), dtype=bool)
     rings, ring_vol = [], []
     for spec in fluid_specs:
-        if spec.get("placement", "lattice") == "conformal":
-            p, v = conformal_fill(make_shape(spec), dx)
+        placement = spec.get("placement", "lattice")
+        if placement in ("conformal", "random"):
+            shape = make_shape(spec)
+            p, v = conformal_fill(shape, dx) if placement == "conformal" else random_fill(shape, dx, rng if rng is not None else np.random.default_rng(0))
             rings.append(p)
             ring_vol.append(v)
         else:

@@ -141,6 +141,8 @@ CORE_KEYS = (
     Key("resolution", "spacing", positive, None, "m", "initial particle spacing r0 (give this or resolution.particles)"),
     Key("resolution", "particles", Number(1, integer=True), None, "-", "target number of fluid particles; sets the spacing"),
     Key("resolution", "seed", Number(0, integer=True), 0, "-", "seed of the random generator of the particle generation (the same seed gives the same particles)"),
+    Key("resolution", "packing", Number(0, integer=True), 0, "-",
+        "iterations of the packing that evens out the generated fluid's kernel sums before the run (solver.packing): random fills and aggregates need it"),
     Key("resolution", "smoothing_ratio", Number(1.0, 2.0), 1.3, "-", "smoothing length h over spacing r0 (h = 1.3 r0: about 70 neighbours)"),
     Key("material", "density", positive, REQUIRED, "kg/m^3", "density rho of the continuum"),
     Key("material", "plastic_viscosity", nonnegative, 0.0, "Pa s", "plastic (Newtonian) viscosity eta"),
@@ -181,8 +183,9 @@ SHAPE_DOCS = {
     "height": ("m", "cylinder, cone: height"),
 }
 FLUID_KEYS = (
-    Key("fluid", "placement", one_of("lattice", "conformal"), "lattice", "-",
-        "particles on the lattice, or a cylinder or cone filled in rings that fit its lateral surface"),
+    Key("fluid", "placement", one_of("lattice", "conformal", "random"), "lattice", "-",
+        "particles on the lattice, or a cylinder or cone filled in rings that fit its lateral surface, or drawn "
+        "uniformly at random in it (resolution.seed; pack them with resolution.packing)"),
 )
 WALL_KEYS = (
     Key("wall", "mode", one_of("solid", "container"), REQUIRED, "-", "dummy layers inside the shape (a plate) or outside it with the fluid inside (a tank)"),
@@ -285,8 +288,8 @@ def resolve(raw):
         raise SceneError("fluid and wall must be arrays of tables: write [[fluid]] and [[wall]]")
     scene["fluid"] = [_parse_shape(f"fluid[{i}]", t, FLUID_KEYS) for i, t in enumerate(fluids)]
     for i, f in enumerate(scene["fluid"]):
-        if f["placement"] == "conformal" and f["shape"] == "box":
-            raise SceneError(f'fluid[{i}].placement = "conformal": only for a cylinder or cone (got shape = "box")')
+        if f["placement"] in ("conformal", "random") and f["shape"] == "box":
+            raise SceneError(f'fluid[{i}].placement = "{f["placement"]}": only for a cylinder or cone (got shape = "box")')
     scene["wall"] = [_parse_shape(f"wall[{i}]", t, WALL_KEYS) for i, t in enumerate(walls)]
     for i, w in enumerate(scene["wall"]):
         plate = w["shape"] == "box" and w["mode"] == "solid"

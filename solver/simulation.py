@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import correction, geometry, kernels, neighbours, particles
+from . import correction, geometry, kernels, neighbours, packing, particles
 from .projection import Projection
 from .scene import SceneError, effect_registry
 
@@ -88,8 +88,9 @@ class Simulation:
         self.h = scene["resolution"]["smoothing_ratio"] * self.dx
         self.rho = scene["material"]["density"]
         fresh = state is None
+        rng = np.random.default_rng(scene["resolution"]["seed"])  # one stream: random fill, then what the effects draw
         if fresh:
-            state = self._initial_state()
+            state = self._initial_state(rng)
         self.state = state
         self.t = time_
         self.steps = step
@@ -98,8 +99,8 @@ class Simulation:
         self.ctx = Context(state=state, dx=self.dx, h=self.h, kappa=self.projection.kappa)
         registry = effect_registry()
         self.effects = [registry[name](scene, self.ctx) for name in scene["effects"]]
+        self.packing = []
         if fresh:  # aggregates, fibre ends: what the declared effects make of the generated fluid
-            rng = np.random.default_rng(scene["resolution"]["seed"])
             for e in self.effects:
                 e.populate(state, rng)
         self.body_acceleration = sum((e.body_acceleration for e in self.effects), np.zeros(3))
@@ -115,10 +116,12 @@ class Simulation:
         kc = scene["kernel"]
         self.correct, self.max_condition = kc["correction"], kc["max_condition"]
         self.w0 = kernels.w(0.0, self.h)
+        if fresh and scene["resolution"]["packing"]:
+            self.packing = packing.relax(self, scene["resolution"]["packing"])
 
-    def _initial_state(self):
+    def _initial_state(self, rng):
         sc, dom = self.scene, self.scene["domain"]
-        gen = geometry.generate(sc["fluid"], sc["wall"], dom["lo"], dom["hi"], self.dx)
+        gen = geometry.generate(sc["fluid"], sc["wall"], dom["lo"], dom["hi"], self.dx, rng)
         need = minimum_fluid_particles(sc["resolution"]["smoothing_ratio"])
         if len(gen.fluid) < need:
             res = sc["resolution"]
