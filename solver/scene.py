@@ -12,7 +12,7 @@ import tomllib
 from dataclasses import dataclass
 
 REQUIRED = object()
-EFFECT_MODULES = ("gravity", "viscosity", "friction", "shifting", "smoothing", "aggregates")  # modules whose effects register themselves
+EFFECT_MODULES = ("gravity", "viscosity", "friction", "shifting", "smoothing", "aggregates", "fibres")  # modules whose effects register themselves
 
 
 class SceneError(ValueError):
