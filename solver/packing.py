@@ -27,12 +27,14 @@ the region's volume. ``resolution.packing`` sets the number of iterations (0:
 none, the default; the generation's positions are used as they are).
 
 Tags and volumes do not change; only fluid positions do, before the run's
-first step and its first frame.
+first step and its first frame. Fibre ends (solver.fibres) stay where they
+were placed, at their exact length: the particles around them make the room.
 """
 import numpy as np
 from numba import njit, prange
 
 from . import geometry
+from .fibres import FIBRE_TAG0
 from .particles import FLUID
 
 BETA = 0.5  # of the move -beta h^2 grad C (h^2 grad C ~ h dC: half the sum's excess over a smoothing length)
@@ -90,7 +92,7 @@ def relax(sim, iterations):
         if it == iterations:
             break
         st, ctx = sim.state, sim.ctx
-        fluid = st.kind == FLUID
+        fluid = (st.kind == FLUID) & (st.tag < FIBRE_TAG0)
         g = concentration_gradient(ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.fv, st.vol, st.kind)[fluid]
         move = -BETA * sim.h * sim.h * g
         length = np.linalg.norm(move, axis=1)

@@ -11,7 +11,7 @@ below 10 %, moving only fluid positions and keeping them inside the region.
 import numpy as np
 import pytest
 
-from solver import geometry, packing, scene
+from solver import fibres, geometry, scene
 from solver.particles import FLUID
 from solver.simulation import Simulation
 
@@ -74,6 +74,21 @@ def test_packing_makes_room_for_aggregates():
     d, _ = cKDTree(st.x[fl]).query(st.x[fl], k=2)
     tag = st.tag[fl]
     assert d[tag == 1, 1].mean() > d[tag == 0, 1].mean()
+
+
+def test_packing_keeps_fibre_ends_and_their_length():
+    over = ["resolution.particles=2000", "cone.placement=random", "resolution.packing=10",
+            'effects=["gravity", "viscosity", "fibres"]', "fibres.volume_fraction=0.025"]
+    raw, packed = (Simulation(scene.load(MIX1, over[:2] + over[3:])), Simulation(scene.load(MIX1, over)))
+    ends = [s.state.tag >= fibres.FIBRE_TAG0 for s in (raw, packed)]
+    assert ends[1].sum() == 2 * 50
+    # the same fibres at the same places, at their exact length, while the rest moved
+    key = [np.argsort(s.state.tag[e] * 2**20 + s.state.pid[e]) for s, e in zip((raw, packed), ends)]
+    assert np.array_equal(raw.state.x[ends[0]][key[0]], packed.state.x[ends[1]][key[1]])
+    first, second = fibres.pairs(packed.state.tag)
+    L = np.linalg.norm(packed.state.x[second] - packed.state.x[first], axis=1)
+    assert np.abs(L / 0.03 - 1).max() < 1e-12
+    assert packed.packing[-1][0] < 0.5 * packed.packing[0][0]
 
 
 def test_random_fill_needs_a_cylinder_or_cone():
