@@ -7,7 +7,10 @@ the position update (an implicit solve that must see the pressure),
 ``correct_positions(ctx, dt)`` after the position update (Eq. (12))
 and ``dt_limit(ctx)`` when choosing the time step; before the first step, on
 the generated particles of a new run, ``populate(state, rng)`` (particles that
-represent something other than the bulk: aggregates, fibre ends); ``body_acceleration``
+represent something other than the bulk: aggregates, fibre ends); and
+``accept(ctx, dt)`` at the end of the step, where an effect that iterates a
+constraint through the whole step (the paper's fibre penalty, section 8) may
+ask for the step again from its start; ``body_acceleration``
 is the uniform acceleration it applies everywhere (gravity), which the wall
 condition of the pressure equation needs. Undeclared effects are never
 constructed, so they cost nothing; an effect owns the scene keys of its table.
@@ -48,6 +51,11 @@ class Effect:
     def populate(self, state, rng):
         """Change the generated particles of a new run (tags, volumes, inserted particles), in place on
         :class:`solver.particles.Particles`; ``rng`` is the run's numpy Generator (``resolution.seed``)."""
+
+    def accept(self, ctx, dt):
+        """Keep the step just taken (True), or take it again from its start (False) with what this
+        effect changed for the next attempt; an effect that never accepts must stop the run itself."""
+        return True
 
     def dt_limit(self, ctx):
         """Largest stable time step this effect allows (s)."""

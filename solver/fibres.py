@@ -66,10 +66,11 @@ Constraint (``correct_positions``, after the position update x += v dt, Eq. (12)
 the paper's Steps 1-4). The paper checks |L_{n+1} - L0| after the update (Step 1)
 and, where it exceeds 1e-5 (Step 2), adds equal and opposite penalty forces
 along the link to the predictor, Eq. (6), and re-solves Eqs. (6, 7, 10, 11, 12)
-(Step 3) until every fibre satisfies it (Step 4). ``fibres.constraint =
-"projection"`` (the only method so far; the penalty iteration is to come)
-enforces the same condition directly, for every fibre: with d = x2 - x1,
-L = |d|, e = d / L,
+(Step 3) until every fibre satisfies it (Step 4): ``fibres.constraint =
+"penalty"`` (:class:`_Penalty`, through Effect.accept; every attempt costs a
+whole step, projection and viscous solve included). The default,
+``"projection"``, enforces the same condition directly, for every fibre, in
+one pass after Eq. (12): with d = x2 - x1, L = |d|, e = d / L,
 
     x1 -= (L0 - L) / 2 e,    x2 += (L0 - L) / 2 e          (midpoint kept)
     w   = (v2 - v1) . e / 2,  v1 += w e,  v2 -= w e          (no stretching rate)
@@ -268,8 +269,11 @@ class Fibres(Effect):
         Key("fibres", "length", positive, 0.03, "m", "fibre length L0, kept between the two end particles (paper: 30 mm)"),
         Key("fibres", "density", positive, 7800.0, "kg/m^3",
             "steel density rho_s; an end's assigned volume is half a fibre's steel mass over material.density"),
-        Key("fibres", "constraint", one_of("projection"), "projection", "-",
-            'how the length is enforced after Eq. (12): "projection" moves both ends along the link, midpoint and momentum kept'),
+        Key("fibres", "constraint", one_of("projection", "penalty"), "projection", "-",
+            'how the length is held: "projection" moves both ends along the link after Eq. (12), midpoint and momentum kept; '
+            '"penalty" is the paper\'s Steps 1-4, forces along the links in Eq. (6) and the step solved again until the tolerance holds'),
+        Key("fibres", "max_iterations", Number(1, integer=True), 30, "-",
+            'penalty: attempts at a step before the run stops (the paper\'s Step 4 has no limit)'),
         Key("fibres", "tolerance", positive, 1e-5, "-",
             "largest |L - L0| / L0 after the correction (paper section 8: 1e-5); above it the run stops"),
         Key("fibres", "margin", nonnegative, None, "m",
@@ -282,6 +286,7 @@ class Fibres(Effect):
         f = scene["fibres"]
         self.volume_fraction, self.length, self.density = f["volume_fraction"], f["length"], f["density"]
         self.tolerance = f["tolerance"]
+        self.method = _Projection(self) if f["constraint"] == "projection" else _Penalty(self, f["max_iterations"])
         self.dx = context.dx
         self.margin = DEFAULT_MARGIN * self.dx if f["margin"] is None else f["margin"]
         dom = scene["domain"]
@@ -348,17 +353,111 @@ class Fibres(Effect):
                        "moved_max_m": float(np.max(np.linalg.norm(points - tree.data[np.searchsorted(bulk, chosen)], axis=1)))}
         self.last_info["fibres"] = n
 
+    def accelerate(self, ctx, vstar, dt):
+        self.method.accelerate(ctx, vstar, dt)
+
     def correct_positions(self, ctx, dt):
-        st = ctx.state
+        self.method.correct_positions(ctx, dt)
+
+    def accept(self, ctx, dt):
+        return self.method.accept(ctx, dt)
+
+
+def _link_vectors(x, first, second, period):
+    d = x[second] - x[first]
+    return d - period * np.round(d / np.where(period > 0.0, period, 1.0))
+
+
+class _Projection:
+    """fibres.constraint = "projection": every link set to L0 after Eq. (12), in one pass."""
+
+    def __init__(self, fibres):
+        self.f = fibres
+
+    def accelerate(self, ctx, vstar, dt):
+        pass
+
+    def accept(self, ctx, dt):
+        return True
+
+    def correct_positions(self, ctx, dt):
+        f, st = self.f, ctx.state
         first, second = pairs(st.tag)
         if len(first) == 0:
-            self.last_info.update({"fibres": 0, "length_error_before": 0.0, "length_error_after": 0.0, "over_tolerance": 0})
+            f.last_info.update({"fibres": 0, "length_error_before": 0.0, "length_error_after": 0.0, "over_tolerance": 0})
             return
-        before, after, over = project(st.x, st.v, first, second, self.length, self.period, self.tolerance)
-        self.last_info.update({"fibres": len(first), "length_error_before": float(before), "length_error_after": float(after),
-                               "over_tolerance": int(over)})
-        if after > self.tolerance:
+        before, after, over = project(st.x, st.v, first, second, f.length, f.period, f.tolerance)
+        f.last_info.update({"fibres": len(first), "length_error_before": float(before), "length_error_after": float(after),
+                            "over_tolerance": int(over)})
+        if after > f.tolerance:
             from .simulation import BlowUp
 
-            raise BlowUp(f"fibre length error {after:.3g} > fibres.tolerance = {self.tolerance:g} after the projection "
+            raise BlowUp(f"fibre length error {after:.3g} > fibres.tolerance = {f.tolerance:g} after the projection "
                          f"(a fibre whose ends coincide has no direction to keep)")
+
+
+class _Penalty:
+    """fibres.constraint = "penalty": the paper's Steps 1-4 (section 8).
+
+    Step 1: after Eq. (12), the length error D_k = L_k - L0 of every fibre k.
+    Step 2: where |D_k| / L0 exceeds the tolerance, equal and opposite
+    accelerations g_k e_k and -g_k e_k on the two ends along the link (e_k its
+    direction at the step's start, from the first end to the second) enter the
+    predictor, Eq. (6). Step 3: the step is solved again from its start
+    (Effect.accept; projection and viscous solve included). Step 4: until every
+    fibre is within the tolerance. The paper says only that the forces are
+    proportional to |L - L0|; here each g_k is the secant root of D_k(g_k),
+    which the whole linear step makes nearly linear: the first guess is
+    D_k / (2 dt^2), what would close the gap of two free particles, the next
+    ones from the slope that the last two attempts measured.
+    """
+
+    def __init__(self, fibres, max_iterations):
+        self.f, self.max_iterations = fibres, max_iterations
+        self.attempt = 0
+
+    def accelerate(self, ctx, vstar, dt):
+        st = ctx.state
+        first, second = pairs(st.tag)
+        if self.attempt == 0:  # a new step: no force yet, the links as the step found them
+            self.direction = _link_vectors(st.x, first, second, self.f.period)
+            self.direction /= np.linalg.norm(self.direction, axis=1)[:, None]
+            self.g = np.zeros(len(first))
+            self.slope = np.full(len(first), -2.0 * dt * dt)
+            self.previous = None
+            self.first_errors = None
+        push = (self.g * dt)[:, None] * self.direction
+        vstar[first] += push
+        vstar[second] -= push
+
+    def correct_positions(self, ctx, dt):
+        pass
+
+    def accept(self, ctx, dt):
+        f, st = self.f, ctx.state
+        first, second = pairs(st.tag)
+        gap = np.linalg.norm(_link_vectors(st.x, first, second, f.period), axis=1) - f.length
+        worst = float(np.abs(gap).max()) / f.length if len(gap) else 0.0
+        if self.first_errors is None:
+            self.first_errors = (worst, int((np.abs(gap) > f.tolerance * f.length).sum()))
+        if worst <= f.tolerance:
+            f.last_info.update({"fibres": len(first), "length_error_before": self.first_errors[0], "length_error_after": worst,
+                                "over_tolerance": self.first_errors[1], "iterations": self.attempt + 1})
+            self.attempt = 0
+            return True
+        self.attempt += 1
+        if self.attempt >= self.max_iterations:
+            from .simulation import BlowUp
+
+            self.attempt = 0
+            raise BlowUp(f"fibre penalty: length error {worst:.3g} > fibres.tolerance = {f.tolerance:g} after "
+                         f"fibres.max_iterations = {self.max_iterations} attempts at the step")
+        if self.previous is not None:
+            g0, gap0 = self.previous
+            dg = self.g - g0
+            measured = np.divide(gap - gap0, dg, out=np.zeros_like(dg), where=dg != 0.0)
+            ok = (dg != 0.0) & (measured < 0.0)  # closing force, closing gap: a usable slope
+            self.slope[ok] = measured[ok]
+        self.previous = (self.g.copy(), gap)
+        self.g = self.g - gap / self.slope
+        return False

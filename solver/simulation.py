@@ -6,7 +6,9 @@ The step (paper section 4), with the effects composed once from the scene:
   3. time step from Eq. (13), the force criterion and each effect's limit;
   4. predictor (Eq. (6)): v* = v + dt sum(effects);
   5. free surface, pressure Poisson equation (Eq. (10)) by PCG, corrector (Eq. (11));
-  6. positions (Eq. (12)): x += v dt (walls move with their prescribed velocity).
+  6. positions (Eq. (12)): x += v dt (walls move with their prescribed velocity);
+  7. steps 4 to 6 again from the step's start while an effect does not accept
+     the result (Effect.accept: the paper's fibre penalty iteration, section 8).
 
 The step works on the fluid, its neighbours and their neighbours: the fluid's
 wall neighbours need their own kernel sums complete (a wall particle's wetness,
@@ -202,37 +204,55 @@ class Simulation:
         # less than two stable steps away, take it in two equal halves.
         dt = dt_cap / 2 if dt_stable < dt_cap < 2 * dt_stable else min(dt_stable, dt_cap)
         relax_time = self.force_time()
+        initial = {name: getattr(st, name).copy() for name in ("x", "v", "p", "gradp")}
+        attempt = 0
+        while True:  # once, unless an effect iterates a constraint through the step (Effect.accept)
+            attempt += 1
+            info = self._advance(st, dt, relax_time, timings, measure_force=attempt == 1)
+            if all([e.accept(ctx, dt) for e in self.effects]):
+                break
+            for name, value in initial.items():
+                setattr(st, name, value.copy())
+        t5 = time.perf_counter()
+        self._store(st, index, dt)
+        self.t += dt
+        self.steps += 1
+        self._drop_cleared_walls()
+        timings["update"] += time.perf_counter() - t5
+        self._check()
+        reported = {f"{e.name}.{k}": v for e in self.effects for k, v in e.last_info.items()}
+        return StepInfo(dt, info.iterations, info.residual, info.surface, fallback, timings, reported)
+
+    def _advance(self, st, dt, relax_time, timings, measure_force):
+        """Predictor, projection, velocity corrections and positions of one attempt at the step (in place on ``st``)."""
+        ctx = self.ctx
+        t1 = time.perf_counter()
         vstar = st.v.copy()
         for e in self.effects:
             e.accelerate(ctx, vstar, dt)
-        # Force criterion from the physical forces of the predictor; the pressure
-        # impulse is excluded, since it does not scale with dt near a wall.
-        force = np.linalg.norm(vstar[ctx.fluid] - st.v[ctx.fluid], axis=1)
-        self.max_acceleration = float(force.max()) / dt if len(force) else 0.0
+        if measure_force:
+            # Force criterion from the physical forces of the predictor; the pressure
+            # impulse is excluded, since it does not scale with dt near a wall.
+            force = np.linalg.norm(vstar[ctx.fluid] - st.v[ctx.fluid], axis=1)
+            self.max_acceleration = float(force.max()) / dt if len(force) else 0.0
         t2 = time.perf_counter()
-        timings["effects"] = t2 - t1
+        timings["effects"] = timings.get("effects", 0.0) + t2 - t1
         surface = self.projection.free_surface(st, ctx.nb, ctx.fv, ctx.shepard, self.dx)
         div = correction.fluid_divergence(ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.gs, st.vol, st.kind, vstar, self.max_condition)
         v, info = self.projection.solve(st, ctx.nb, ctx.fv, ctx.gw, ctx.shepard, div, vstar, dt, surface, self.dx, self.body_acceleration, relax_time)
         t3 = time.perf_counter()
+        timings["pressure"] = timings.get("pressure", 0.0) + t3 - t2
         for e in self.effects:
             e.correct_velocity(ctx, v, dt)
-        timings["pressure"] = t3 - t2
-        timings["effects"] += time.perf_counter() - t3
-        t3 = time.perf_counter()
+        t4 = time.perf_counter()
+        timings["effects"] += t4 - t3
         st.v = v
         st.x += v * dt  # Eq. (12)
         ctx.near_surface = info.near_surface
         for e in self.effects:
             e.correct_positions(ctx, dt)
-        self._store(st, index, dt)
-        self.t += dt
-        self.steps += 1
-        self._drop_cleared_walls()
-        timings["update"] = time.perf_counter() - t3
-        self._check()
-        reported = {f"{e.name}.{k}": v for e in self.effects for k, v in e.last_info.items()}
-        return StepInfo(dt, info.iterations, info.residual, info.surface, fallback, timings, reported)
+        timings["update"] = timings.get("update", 0.0) + time.perf_counter() - t4
+        return info
 
     def _store(self, st, index, dt):
         """Write the stepped particles back; the ones out of reach move with their wall."""

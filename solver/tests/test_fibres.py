@@ -407,11 +407,42 @@ def test_step_holds_the_length(boxes):
     assert fibres.link_errors(sim.state.x, first, second, 0.03, np.zeros(3)).max() < 1e-12
 
 
+def _spinning(raw, **fibre_keys):
+    raw = dict(raw, effects=["gravity", "fibres"], projection={"density_relaxation": 0.0})
+    raw["fibres"] = dict(raw["fibres"], **fibre_keys)
+    sim = Simulation(scene.resolve(raw))
+    rel = sim.state.x - 0.08
+    sim.state.v[:] = 10.0 * np.column_stack([-rel[:, 1], rel[:, 0], np.zeros(len(sim.state))])
+    return sim
+
+
+def test_penalty_holds_the_length(boxes):
+    """The same spinning box with the paper's penalty iteration (fibres.constraint = "penalty").
+
+    Reference: the paper's Step 4 criterion, |L - L0| / L0 <= 1e-5 for every fibre at the end of
+    the step. Verdict: met after the secant iteration's attempts (more than one: the first attempt
+    is the unconstrained step, which stretches the links by 4.4e-5), the first attempt's error
+    recorded as in the projection, and a step limit that stops the run with the key named.
+    """
+    _, _, raw = boxes
+    sim = _spinning(raw, constraint="penalty")
+    info = sim.step()
+    e = info.effects
+    assert e["fibres.length_error_before"] == pytest.approx(math.sqrt(1 + (10.0 * info.dt) ** 2) - 1, rel=0.05)
+    assert e["fibres.length_error_after"] <= 1e-5 and e["fibres.iterations"] >= 2
+    first, second = fibres.pairs(sim.state.tag)
+    assert fibres.link_errors(sim.state.x, first, second, 0.03, np.zeros(3)).max() <= 1e-5
+    from solver.simulation import BlowUp
+
+    with pytest.raises(BlowUp, match=r"fibres\.max_iterations = 1 attempts"):
+        _spinning(raw, constraint="penalty", max_iterations=1).step()
+
+
 # --- scene errors -------------------------------------------------------------------
 
 @pytest.mark.parametrize("key, value", [
     ("volume_fraction", 0.0), ("volume_fraction", -0.01), ("volume_fraction", 0.2), ("length", 0.0), ("density", -7800.0),
-    ("constraint", "penalty"), ("tolerance", 0.0), ("margin", -0.001),
+    ("constraint", "shake"), ("tolerance", 0.0), ("margin", -0.001), ("max_iterations", 0),
 ])
 def test_bad_keys(key, value):
     with pytest.raises(scene.SceneError, match=rf"^fibres\.{key} = "):
