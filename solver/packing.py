@@ -39,6 +39,7 @@ from .particles import FLUID
 
 BETA = 0.5  # of the move -beta h^2 grad C (h^2 grad C ~ h dC: half the sum's excess over a smoothing length)
 CAP = 0.1  # largest move per iteration, in r0
+RECORD_EVERY = 10  # iterations between two records of the kernel-sum error
 MARGIN = 0.5  # particles are kept this far (in r0) inside their region's surface
 
 
@@ -82,16 +83,22 @@ def relax(sim, iterations):
     """Pack the fluid of ``sim`` (a :class:`solver.simulation.Simulation` before its first step) in place.
 
     Returns the history of mean and largest |C_a / C_lattice - 1| over the fluid whose support holds
-    no free-surface particle, one entry per iteration and one for the final state.
+    no free-surface particle, every ``RECORD_EVERY`` iterations and for the final state.
     """
     shapes = [geometry.make_shape(spec) for spec in sim.scene["fluid"]]
     history = []
     for it in range(iterations + 1):
-        d = sim.diagnostics()  # neighbours, kernel sums, free surface of the current positions
-        history.append((d["density_error_mean"], d["density_error_max"]))
+        if it % RECORD_EVERY == 0 or it == iterations:
+            d = sim.diagnostics()  # neighbours, kernel sums, free surface of the current positions
+            history.append((d["density_error_mean"], d["density_error_max"]))
         if it == iterations:
             break
-        st, ctx = sim.state, sim.ctx
+        # as the step does: only the fluid and the dummy particles within two supports of it
+        index = sim.in_reach()
+        st = sim.state.take(index)
+        _, perm = sim.prepare_part(st)
+        index = index[perm]
+        ctx = sim.ctx
         fluid = (st.kind == FLUID) & (st.tag < FIBRE_TAG0)
         g = concentration_gradient(ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.fv, st.vol, st.kind)[fluid]
         move = -BETA * sim.h * sim.h * g
@@ -101,4 +108,5 @@ def relax(sim, iterations):
         x = st.x[fluid] + move
         _put_back(x, shapes, MARGIN * sim.dx)
         st.x[fluid] = x
+        sim.state.x[index] = st.x
     return history

@@ -143,9 +143,9 @@ class Simulation:
     # --- the step -------------------------------------------------------------
     def prepare(self):
         """Sort, neighbours and corrected kernels of every particle at the current positions."""
-        return self._prepare(self.state)[0]
+        return self.prepare_part(self.state)[0]
 
-    def _prepare(self, st):
+    def prepare_part(self, st):
         """Sort ``st`` by cell, its neighbours and corrected kernels into the context; returns (fallbacks, permutation)."""
         ctx = self.ctx
         perm = neighbours.sort_order(st.x, self.h, self.lo, self.hi, self.periodic)
@@ -159,7 +159,7 @@ class Simulation:
         ctx.state = st
         return int(fallback.sum()), perm
 
-    def _in_reach(self):
+    def in_reach(self):
         """Indices of the fluid, its neighbours, and their neighbours."""
         st = self.state
         reach = st.kind == particles.FLUID
@@ -187,9 +187,9 @@ class Simulation:
         """Advance one step of at most ``dt_cap`` seconds; returns :class:`StepInfo`."""
         timings = {}
         t0 = time.perf_counter()
-        index = self._in_reach()
+        index = self.in_reach()
         st = self.state.take(index)
-        fallback, perm = self._prepare(st)
+        fallback, perm = self.prepare_part(st)
         index = index[perm]
         t1 = time.perf_counter()
         timings["neighbours+kernels"] = t1 - t0

@@ -38,6 +38,7 @@ def test_packing_evens_the_kernel_sums():
     raw, packed = _cone(), _cone(iterations=30)
     before = raw.diagnostics()
     first, last = packed.packing[0], packed.packing[-1]
+    assert len(packed.packing) == 4  # at iterations 0, 10, 20 and 30
     assert first[0] == pytest.approx(before["density_error_mean"], rel=1e-12)  # the same fill, before its first move
     assert first[0] > 0.3  # a random draw: clusters and holes
     assert last[0] < 0.1 * first[0] and last[1] < 0.1

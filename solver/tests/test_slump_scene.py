@@ -57,7 +57,7 @@ def test_particles_out_of_reach_change_nothing():
     # theirs (solver.simulation); taking every particle instead must give the same flow,
     # to the solvers' tolerances (relative residuals 1e-8 on speeds of 0.1-1 m/s).
     reach, every = (Simulation(_scene(plate={"size": 0.9})) for _ in range(2))
-    every._in_reach = lambda: np.arange(len(every.state))
+    every.in_reach = lambda: np.arange(len(every.state))
     for _ in range(3):
         reach.step()
         every.step()
