@@ -26,3 +26,22 @@ def test_mix_scene_matches_table_1(n):
     assert sc["resolution"]["particles"] == 23581
     assert sc["cone"]["lift_speed"] == 0.15
     assert (sc["walls"]["base"], sc["walls"]["cone"]) == ("friction", "friction")
+    # fibres: the fibre mixes follow theirs as the paper did (Table 3), the others have none
+    assert ("fibres" in sc["effects"]) == (mix.fibre_volume_fraction > 0)
+    if mix.fibre_volume_fraction:
+        assert sc["fibres"]["volume_fraction"] == mix.fibre_volume_fraction
+        assert sc["fibres"]["length"] == mix.fibre.length and sc["fibres"]["density"] == mix.fibre.density
+
+
+def test_mix4_scene_holds_table_3():
+    # The random fill holds the paper's 23,581 particles exactly, and so Table 3's
+    # fibres: 590 of them, 1,180 ends of 381.51 mm^3 (printed 381.52: solver/fibres.py).
+    # Built without its packing, which moves no fibre end (solver/tests/test_packing.py).
+    from solver import fibres
+    from solver.simulation import Simulation
+
+    st = Simulation(scene.load(SCENES / "mix4.toml", ["resolution.packing=0"])).state
+    ends = st.tag >= fibres.FIBRE_TAG0
+    assert int((st.kind == 0).sum()) == 23581
+    assert int(ends.sum()) == 1180 and len(set(st.tag[ends])) == 590
+    assert round(float(st.vol[ends][0]) * 1e9, 2) == 381.51
