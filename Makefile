@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 export NUMBA_CACHE_DIR := $(CURDIR)/$(VENV)/numba-cache
 
-.PHONY: demo test bench bench-headline docs clean verify verify-quick
+.PHONY: demo test bench bench-headline docs clean verify verify-quick validate validate-quick
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -26,6 +26,12 @@ verify: $(STAMP)  ## verification cases at full resolution: pages under reports/
 
 verify-quick: $(STAMP)  ## verification cases at the CI (pytest) size, pages under runs/verification-quick/
 	$(BIN)/python -m verification --quick --out runs/verification-quick
+
+validate: $(STAMP)  ## validation cases (the paper's tables and figures) at full resolution, pages under reports/validation/
+	$(BIN)/python -m validation
+
+validate-quick: $(STAMP)  ## validation cases at the CI (pytest) size, pages under runs/validation-quick/
+	$(BIN)/python -m validation --quick --out runs/validation-quick
 
 bench: $(STAMP)  ## per-step benchmark, saved under benchmarks/results/
 	$(BIN)/python -m pytest benchmarks -q --benchmark-only \

@@ -1,6 +1,8 @@
-"""The verification layer: discovery of case files, results, report pages.
+"""The case framework of the verification and validation layers: discovery of case files, results, report pages.
 
-A case is one file ``verification/case_<name>.py``. Its module docstring is the
+A case is one file ``verification/case_<name>.py`` (or ``validation/case_<name>.py``: the
+validation layer uses the same framework, ``python -m validation``, pages under
+reports/validation/). Its module docstring is the
 page's prose (Markdown); it defines ``run(level) -> Result`` with ``level`` one
 of ``"quick"`` (the pytest size, run by ``make test``) or ``"full"`` (the report
 size, run by ``make verify``). A case declares its tolerances through
@@ -87,13 +89,12 @@ class Result:
 
 
 # --- discovery ----------------------------------------------------------------
-def discover():
-    """Name -> module of every ``verification/case_*.py`` that defines ``run``."""
-    here = Path(__file__).resolve().parent
+def discover(layer="verification"):
+    """Name -> module of every ``<layer>/case_*.py`` that defines ``run``."""
     found = {}
-    for info in sorted(pkgutil.iter_modules([str(here)]), key=lambda m: m.name):
+    for info in sorted(pkgutil.iter_modules([str(ROOT / layer)]), key=lambda m: m.name):
         if info.name.startswith("case_"):
-            module = importlib.import_module(f"verification.{info.name}")
+            module = importlib.import_module(f"{layer}.{info.name}")
             if callable(getattr(module, "run", None)):
                 found[info.name[len("case_"):]] = module
     return found
@@ -121,7 +122,7 @@ def provenance():
             return ""
 
     commit = git("rev-parse", "HEAD") or "unknown"
-    dirty = " (working tree modified)" if git("status", "--porcelain", "--", "solver", "verification") else ""
+    dirty = " (working tree modified)" if git("status", "--porcelain", "--", "solver", "verification", "validation") else ""
     return {
         "git commit": commit + dirty,
         "python": platform.python_version(),
@@ -172,7 +173,7 @@ def write_page(result, module, out=REPORTS, prov=None):
         parts += [f"![{name}]({name})", ""]
     parts += ["## Provenance", "", f"- level: `{result.level}`", f"- wall time: {result.wall_s:.1f} s"]
     parts += [f"- {k}: {v}" for k, v in prov.items()]
-    parts.append(f"- source: `verification/case_{result.case}.py`")
+    parts.append(f"- source: `{module.__name__.replace('.', '/')}.py`")
     page = Path(out) / f"{result.case}.md"
     _atomic_write(page, "\n".join(parts) + "\n")
     return page
@@ -189,14 +190,14 @@ def _kept_rows(index, run_now):
     return rows
 
 
-def write_index(results, out=REPORTS, prov=None):
+def write_index(results, out=REPORTS, prov=None, layer="verification"):
     prov = prov or provenance()
     kept = _kept_rows(Path(out) / "index.md", {r.case for r in results})
     ok = all(r.passed for r in results) and not any("| FAIL" in row for row in kept)
     lines = [
-        "# Verification",
+        f"# {layer.capitalize()}",
         "",
-        f"Overall: **{'PASS' if ok else 'FAIL'}**. Written by `python -m verification"
+        f"Overall: **{'PASS' if ok else 'FAIL'}**. Written by `python -m {layer}"
         f"{' --quick' if results and results[0].level == 'quick' else ''}`; one page per case.",
         "",
         "| case | quantity | value | tolerance | verdict | wall time |",
@@ -217,18 +218,18 @@ def write_index(results, out=REPORTS, prov=None):
     _atomic_write(Path(out) / "index.md", "\n".join(lines) + "\n")
 
 
-def main(argv=None):
+def main(argv=None, layer="verification"):
     import argparse
 
     import matplotlib.pyplot as plt
 
-    ap = argparse.ArgumentParser(prog="python -m verification", description="Run the verification cases and write their pages.")
+    ap = argparse.ArgumentParser(prog=f"python -m {layer}", description=f"Run the {layer} cases and write their pages.")
     ap.add_argument("--quick", action="store_true", help="the CI (pytest) size instead of the full resolution")
     ap.add_argument("--case", action="append", help="run only this case (repeatable)")
-    ap.add_argument("--out", default=str(REPORTS), help="folder of the pages (default reports/verification)")
+    ap.add_argument("--out", default=str(ROOT / "reports" / layer), help=f"folder of the pages (default reports/{layer})")
     args = ap.parse_args(argv)
     level = "quick" if args.quick else "full"
-    cases = discover()
+    cases = discover(layer)
     if args.case:
         unknown = [c for c in args.case if c not in cases]
         if unknown:
@@ -237,15 +238,15 @@ def main(argv=None):
     prov = provenance()
     results = []
     for name, module in cases.items():
-        print(f"[verification] {name} ({level}) ...", flush=True)
+        print(f"[{layer}] {name} ({level}) ...", flush=True)
         result = run_case(name, module, level)
         page = write_page(result, module, args.out, prov)
         plt.close("all")
         results.append(result)
-        print(f"[verification] {name}: {'PASS' if result.passed else 'FAIL'} in {result.wall_s:.1f} s -> {page}", flush=True)
+        print(f"[{layer}] {name}: {'PASS' if result.passed else 'FAIL'} in {result.wall_s:.1f} s -> {page}", flush=True)
         for r in result.failures:
             print(f"    FAIL {r.quantity}: {_fmt(r.value)} (tolerance {r.op} {_fmt(r.tolerance)})", flush=True)
-    write_index(results, args.out, prov)
+    write_index(results, args.out, prov, layer)
     return 0 if all(r.passed for r in results) else 1
 
 

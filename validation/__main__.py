@@ -1,0 +1,5 @@
+import sys
+
+from verification.framework import main
+
+sys.exit(main(layer="validation"))
