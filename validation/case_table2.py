@@ -12,9 +12,9 @@ sum phi_k).
 **Setup.** Mix 1: rho = 2454 kg/m^3, N = 23,581 particles in the Abrams cone,
 V = pi H (R^2 + R r + r^2) / 3 = 5.4978e-3 m^3; 10 mm and 8 mm limestone at
 2800 kg/m^3, 15 % and 11 % by volume (section 7, from the sieve analysis).
-At the full level the scene itself is built too (`validation/scenes/mix1.toml`
-with the `aggregates` effect and the random fill, which holds N exactly) and
-its particles are counted.
+At the full level the scene itself is built too (`validation/scenes/mix1.toml`:
+the `aggregates` effect and the random fill, which holds N exactly; built
+without its packing, which moves no tag) and its particles are counted.
 
 **Reference.** Table 2 as printed: 19,750 paste particles of 195.79 mm^3 at
 2332.4 kg/m^3, 1,575 of 597.42 mm^3 and 2,256 of 305.88 mm^3.
@@ -34,8 +34,6 @@ from verification.framework import Result
 PARTICLES = 23581
 PRINTED = [(19750, 195.79), (1575, 597.42), (2256, 305.88)]  # paste, 10 mm, 8 mm
 PASTE_DENSITY = 2332.4
-OVERRIDES = ['effects=["gravity", "viscosity", "aggregates"]', "cone.placement=random", "resolution.packing=0",
-             "aggregates.diameters=[0.010, 0.008]", "aggregates.densities=[2800.0, 2800.0]", "aggregates.volume_fractions=[0.15, 0.11]"]
 
 
 def run(level):
@@ -57,7 +55,7 @@ def run(level):
         from solver import scene
         from solver.simulation import Simulation
 
-        st = Simulation(scene.load("validation/scenes/mix1.toml", OVERRIDES)).state
+        st = Simulation(scene.load("validation/scenes/mix1.toml", ["resolution.packing=0"])).state
         fluid = st.kind == 0
         counted = [int((fluid & (st.tag == k)).sum()) for k in range(3)]
         lines += ["", f"In the scene (Mix 1 with the aggregates, random fill): {counted[0]:,} paste, {counted[1]:,} of 10 mm and "

@@ -3,7 +3,10 @@
 Setup: validation/scenes/mix1.toml (the paper's set-up: the cone lifted at
 0.15 m/s, friction on cone and plate, tau0 = 200 Pa) at about 5,000 particles
 instead of 23,581, for the first second, frames every 0.05 s, the spread
-measured every 0.02 s (solver.slump). One run serves every test below.
+measured every 0.02 s (solver.slump), homogeneous and in the ring fill: the
+aggregates of the scene need 20,508 particles to be resolved (section 7), and
+the ring fill is the one these numbers were measured on. One run serves every
+test below.
 
 References, each a property of the physical test, not of the paper's numbers:
 - the spread starts at the cone's base diameter, 0.2 m (within a spacing: the
@@ -32,7 +35,8 @@ References, each a property of the physical test, not of the paper's numbers:
   density relaxation brings it there within 0.05 s, so against t = 0 the
   largest change is 1.02 %, most of it that first rearrangement. The layer
   thins below a kernel support after about 0.4 s here and the bulk empties:
-  the check covers the collapse, not the thin spread;- no particle passes through the plate.
+  the check covers the collapse, not the thin spread;
+- no particle passes through the plate.
 """
 import json
 from pathlib import Path
@@ -45,7 +49,8 @@ from solver.particles import FLUID
 from solver.run import CHECKPOINT, Runner
 
 MIX1 = Path(__file__).parent / "scenes" / "mix1.toml"
-COARSE = ["resolution.particles=5000", "run.end_time=1.0", "output.every=0.05"]
+COARSE = ["resolution.particles=5000", "run.end_time=1.0", "output.every=0.05",
+          'effects=["gravity", "viscosity"]', "cone.placement=conformal", "resolution.packing=0"]
 
 
 @pytest.fixture(scope="module")

@@ -26,6 +26,11 @@ def test_mix_scene_matches_table_1(n):
     assert sc["resolution"]["particles"] == 23581
     assert sc["cone"]["lift_speed"] == 0.15
     assert (sc["walls"]["base"], sc["walls"]["cone"]) == ("friction", "friction")
+    # aggregates: Mix 1's classes are Table 2's (the others have none in Table 2)
+    assert ("aggregates" in sc["effects"]) == bool(mix.aggregates)
+    if mix.aggregates:
+        got = list(zip(sc["aggregates"]["diameters"], sc["aggregates"]["densities"], sc["aggregates"]["volume_fractions"]))
+        assert got == [(a.diameter, a.density, a.volume_fraction) for a in mix.aggregates]
     # fibres: the fibre mixes follow theirs as the paper did (Table 3), the others have none
     assert ("fibres" in sc["effects"]) == (mix.fibre_volume_fraction > 0)
     if mix.fibre_volume_fraction:

@@ -19,7 +19,7 @@ MIX1 = "validation/scenes/mix1.toml"
 
 
 def _cone(seed=0, iterations=0, placement="random"):
-    return Simulation(scene.load(MIX1, [f"resolution.particles=2000", f"cone.placement={placement}",
+    return Simulation(scene.load(MIX1, ["resolution.particles=2000", 'effects=["gravity", "viscosity"]', f"cone.placement={placement}",
                                          f"resolution.seed={seed}", f"resolution.packing={iterations}"]))
 
 
