@@ -25,15 +25,16 @@ For Mix 1 (N = 23,581, rho = 2454 kg/m^3; 10 mm and 8 mm limestone at
 paste 195.80 mm^3.
 
 Which particles represent aggregates is drawn at random from the generated
-fluid (``resolution.seed``); class k carries ``tag = k + 1`` in the order of
-the scene's lists, the paste tag 0. Everything else about them is the paste's
-(section 7: "the same continuum properties except for their assigned
-volumes"): the same density in the momentum equation, so gravity and pressure
+fluid (``resolution.seed``); the i-th class of the scene's lists (i = 0, 1,
+...) carries ``tag = i + 1``, the paste tag 0. Everything else about them is
+the paste's (section 7: "the same continuum properties except for their
+assigned volumes"): the same density in the momentum equation, so gravity and pressure
 accelerate them as the paste, and any segregation can only come from how the
 different volumes enter the kernel sums. The particles keep the positions of
 the generation, so a particle of 2.6 times the paste's volume starts where a
-paste particle would: the kernel sums Sum_b V_b W_ab start uneven, and the
-density relaxation of the projection evens them out in the first steps.
+paste particle would: the kernel sums Sum_b V_b W_ab start uneven (Mix 1 in the
+ring fill: 8.3 % mean error against 0.34 % without aggregates), which packing
+evens out before the run (solver/packing.py, ``resolution.packing``).
 
 A class whose sphere is smaller than the resolution volume V / N cannot be
 told apart from the paste (section 7: why the paper models only aggregates of
