@@ -38,8 +38,9 @@ two methods at 0.15 m/s: the spread at the end and the fluid velocities
 how much the penalty's forces disturb the flow that the fibres only mark.
 
 **What the full level showed** (3,000 particles, 0.3 s; the table below). At
-1 m/s, 3 of the 150 fibre ends, and 10 of the 2,850 other particles, are
-stray at the end by both methods: at z = 0.18-0.28 m and r = 0.07-0.09 m,
+1 m/s, 3 of the 150 fibre ends are stray at the end by both methods, with 10
+(projection) and 7 (penalty) of the 2,850 other particles: the ends (projection
+run) at z = 0.18-0.28 m and r = 0.07-0.09 m,
 where the lifted cone's wall was. The paper's friction, read as a traction,
 carries concrete up with the cone (reports/verification/wall_friction.md: the
 lifted cone pulls 312 N against the concrete's 132 N), and what it held is
