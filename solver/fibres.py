@@ -110,7 +110,7 @@ from scipy.spatial import cKDTree
 from . import geometry
 from .effects import Effect, register
 from .particles import FLUID
-from .scene import Key, Number, SceneError, _show, effect_registry, nonnegative, one_of, positive
+from .scene import Key, Number, SceneError, _show, nonnegative, one_of, positive, require_last
 
 FIBRE_TAG0 = 1_000_000  # fibre j's two ends carry tag FIBRE_TAG0 + j
 SEPARATION = 0.5  # least distance between ends of different fibres at placement, in r0
@@ -247,17 +247,6 @@ def link_errors(x, first, second, length, period):
     return out
 
 
-def _check_order(effects):
-    """Refuse a scene that moves positions after "fibres" (the length would not hold at the end of the step)."""
-    registry = effect_registry()
-    first = effects.index("fibres")
-    for name in effects[first + 1:]:
-        if registry[name].correct_positions is not Effect.correct_positions:
-            listed = "[" + ", ".join(f'"{e}"' for e in effects) + "]"
-            raise SceneError(f'effects = {listed}: "fibres" must come after "{name}", which also moves the particles '
-                             f"after Eq. (12) (the fibre length is enforced last)")
-
-
 @register
 class Fibres(Effect):
     """Fibre ends: tagged pairs of fluid particles kept at the fibre length (paper section 8)."""
@@ -282,7 +271,8 @@ class Fibres(Effect):
 
     def __init__(self, scene, context):
         super().__init__(scene, context)
-        _check_order(list(scene["effects"]))
+        require_last(list(scene["effects"]), "fibres", "correct_positions",
+                     "moves the particles after Eq. (12) (the fibre length is enforced last)")
         f = scene["fibres"]
         self.volume_fraction, self.length, self.density = f["volume_fraction"], f["length"], f["density"]
         self.tolerance = f["tolerance"]

@@ -211,6 +211,20 @@ def effect_registry():
     return dict(sorted(REGISTRY.items(), key=lambda item: EFFECT_MODULES.index(item[1].__module__.rsplit(".", 1)[-1])))
 
 
+def require_last(effects, name, hook, what):
+    """Refuse an ``effects`` list in which an effect that overrides Effect.<hook> comes after ``name``.
+
+    ``what`` says what such an effect does and why ``name`` must act after it (the error's end).
+    """
+    from .effects import Effect
+
+    registry = effect_registry()
+    for other in effects[effects.index(name) + 1:]:
+        if getattr(registry[other], hook) is not getattr(Effect, hook):
+            listed = "[" + ", ".join(f'"{e}"' for e in effects) + "]"
+            raise SceneError(f'effects = {listed}: "{name}" must come after "{other}", which also {what}')
+
+
 def all_keys():
     from . import abrams
 

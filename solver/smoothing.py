@@ -81,7 +81,7 @@ from numba import njit, prange
 
 from . import kernels
 from .effects import Effect, register
-from .scene import Key, Number, SceneError, effect_registry
+from .scene import Key, Number, require_last
 from .viscosity import MIN_HEIGHT, _beta
 
 
@@ -125,19 +125,6 @@ def smooth(start, nbr, dx, wt, vol, kind, normal, depth, noslip, shepard, w0, v,
     return change.max() if n else 0.0
 
 
-def _check_order(effects):
-    """Refuse a scene that lists an effect acting on the projected velocity after "smoothing"."""
-    registry = effect_registry()
-    first = effects.index("smoothing")
-    for name in effects[first + 1:]:
-        if registry[name].correct_velocity is not Effect.correct_velocity:
-            listed = "[" + ", ".join(f'"{e}"' for e in effects) + "]"
-            raise SceneError(
-                f'effects = {listed}: "smoothing" must come after "{name}", which also acts on the projected velocity '
-                f"(Eq. (21) smooths the velocity that moves the particles)"
-            )
-
-
 @register
 class Smoothing(Effect):
     """v <- (1 - s) v + s sum_b V_b v_b W~_ab on the projected velocity (paper Eq. (21))."""
@@ -151,7 +138,8 @@ class Smoothing(Effect):
 
     def __init__(self, scene, context):
         super().__init__(scene, context)
-        _check_order(list(scene["effects"]))
+        require_last(list(scene["effects"]), "smoothing", "correct_velocity",
+                     "acts on the projected velocity (Eq. (21) smooths the velocity that moves the particles)")
         self.strength = scene["smoothing"]["strength"]
         self.h_min = MIN_HEIGHT * context.dx
         self.w0 = kernels.w(0.0, context.h)
