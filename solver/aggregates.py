@@ -21,7 +21,7 @@ For Mix 1 (N = 23,581, rho = 2454 kg/m^3; 10 mm and 8 mm limestone at
 2800 kg/m^3, 15 % and 11 %) in the cone's volume pi H (R^2 + R r + r^2) / 3 =
 5.4978e-3 m^3 this is Table 2: 19,750 paste particles of 195.79 mm^3 at
 2332.4 kg/m^3, 1,575 of 597.42 mm^3 and 2,256 of 305.88 mm^3
-(validation/test_mixes.py). The paper's rounded 5.498e-3 m^3 would give the
+(validation/case_table2.py). The paper's rounded 5.498e-3 m^3 would give the
 paste 195.80 mm^3.
 
 Which particles represent aggregates is drawn at random from the generated

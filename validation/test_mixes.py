@@ -5,8 +5,6 @@ import tomllib
 
 import pytest
 
-from solver.abrams import cone_volume
-from solver.aggregates import classes
 from validation.mixes import DEFAULT_PATH, MixError, fibre_viscosity, load, recomputed_viscosity
 
 MIXES = load()
@@ -51,18 +49,6 @@ def test_table2_mix1_aggregates():
     for a in big:
         assert math.pi / 6 * a.diameter**3 * a.density / 2454.0 == pytest.approx(a.assigned_volume, rel=1e-4)
     assert MIXES["mix3"].aggregates == ()
-
-
-def test_table2_regenerated():
-    # solver.aggregates from Mix 1's classes, the cone's volume pi H (R^2 + R r + r^2) / 3
-    # = 5.4978e-3 m^3 and the paper's 23,581 particles: Table 2 to its printed digits.
-    # (With the rounded 5.498e-3 m^3 of section 7 the paste gets 195.796 mm^3, printed 195.80.)
-    m = MIXES["mix1"]
-    paste, *big = classes(cone_volume({}), m.aggregates[0].particles + m.aggregates[1].particles + 19750, m.density,
-                          [a.diameter for a in m.aggregates], [a.density for a in m.aggregates], [a.volume_fraction for a in m.aggregates])
-    assert [c.particles for c in (paste, *big)] == [19750, 1575, 2256]
-    assert [round(c.assigned_volume * 1e9, 2) for c in (paste, *big)] == [195.79, 597.42, 305.88]
-    assert round(paste.density, 1) == 2332.4 and paste.volume_fraction == pytest.approx(0.74)
 
 
 def test_rheology_used():
