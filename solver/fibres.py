@@ -73,9 +73,19 @@ whole step, projection and viscous solve included). The default,
 one pass after Eq. (12): with d = x2 - x1, L = |d|, e = d / L,
 
     x1 -= (L0 - L) / 2 e,    x2 += (L0 - L) / 2 e          (midpoint kept)
-    w   = (v2 - v1) . e / 2,  v1 += w e,  v2 -= w e          (no stretching rate)
 
-The two ends carry equal masses, so the pair's momentum and centre of mass are
+and leaves the ends' velocities as the flow made them: the fibres are passive
+markers (section 8: their effect on the flow is already in the plastic
+viscosity, Eq. (1)), so they must not act on the flow a second time.
+``"rigid"`` also removes the link's stretching rate,
+
+    w   = (v2 - v1) . e / 2,  v1 += w e,  v2 -= w e
+
+which makes each fibre a rigid body that the fluid drags along: it puts a
+force dipole (a stresslet) into the flow, as a real rigid fibre does, and the
+penalty's forces do too. verification/case_fibre_shear.py measures the
+difference in Couette flow (why "projection" is the default). Either way the
+two ends carry equal masses, so the pair's momentum and centre of mass are
 unchanged; the direction of the link, which the flow chose in the step, is
 kept, and so is the relative velocity across it (the fibre's rotation). Each
 particle belongs to one fibre at most, so one pass is exact to round-off.
@@ -183,10 +193,10 @@ def pairs(tag):
 
 
 @njit(cache=True)
-def project(x, v, first, second, length, period, tol):
-    """Set every link first[k]-second[k] to ``length`` (m), midpoint kept, stretching rate removed.
+def project(x, v, first, second, length, period, tol, rigid):
+    """Set every link first[k]-second[k] to ``length`` (m), midpoint kept; with ``rigid`` the stretching rate removed too.
 
-    In place on x (m) and v (m/s); ``period`` (m) is the domain length along
+    In place on x (m) and, with ``rigid``, v (m/s); ``period`` (m) is the domain length along
     periodic directions and 0 elsewhere (minimum-image links). Returns the
     largest |L - L0| / L0 before and after the correction and the number of
     links above ``tol`` before it.
@@ -211,15 +221,17 @@ def project(x, v, first, second, length, period, tol):
             after = max(after, 1.0)
             continue
         half = 0.5 * (length - L) / L
-        w = 0.0
-        for c in range(3):
-            w += (v[j, c] - v[i, c]) * d[c]
-        w *= 0.5 / (L * L)
         for c in range(3):
             x[i, c] -= half * d[c]
             x[j, c] += half * d[c]
-            v[i, c] += w * d[c]
-            v[j, c] -= w * d[c]
+        if rigid:
+            w = 0.0
+            for c in range(3):
+                w += (v[j, c] - v[i, c]) * d[c]
+            w *= 0.5 / (L * L)
+            for c in range(3):
+                v[i, c] += w * d[c]
+                v[j, c] -= w * d[c]
         L2 = 0.0
         for c in range(3):
             e = x[j, c] - x[i, c]
@@ -258,8 +270,9 @@ class Fibres(Effect):
         Key("fibres", "length", positive, 0.03, "m", "fibre length L0, kept between the two end particles (paper: 30 mm)"),
         Key("fibres", "density", positive, 7800.0, "kg/m^3",
             "steel density rho_s; an end's assigned volume is half a fibre's steel mass over material.density"),
-        Key("fibres", "constraint", one_of("projection", "penalty"), "projection", "-",
-            'how the length is held: "projection" moves both ends along the link after Eq. (12), midpoint and momentum kept; '
+        Key("fibres", "constraint", one_of("projection", "rigid", "penalty"), "projection", "-",
+            'how the length is held: "projection" moves both ends along the link after Eq. (12), midpoint and momentum kept, '
+            'velocities left to the flow (passive fibres); "rigid" also removes the stretching rate (the fibres act on the flow); '
             '"penalty" is the paper\'s Steps 1-4, forces along the links in Eq. (6) and the step solved again until the tolerance holds'),
         Key("fibres", "max_iterations", Number(1, integer=True), 30, "-",
             'penalty: attempts at a step before the run stops (the paper\'s Step 4 has no limit)'),
@@ -276,7 +289,9 @@ class Fibres(Effect):
         f = scene["fibres"]
         self.volume_fraction, self.length, self.density = f["volume_fraction"], f["length"], f["density"]
         self.tolerance = f["tolerance"]
-        self.method = _Projection(self) if f["constraint"] == "projection" else _Penalty(self, f["max_iterations"])
+        methods = {"projection": lambda: _Projection(self, rigid=False), "rigid": lambda: _Projection(self, rigid=True),
+                   "penalty": lambda: _Penalty(self, f["max_iterations"])}
+        self.method = methods[f["constraint"]]()
         self.dx = context.dx
         self.margin = DEFAULT_MARGIN * self.dx if f["margin"] is None else f["margin"]
         dom = scene["domain"]
@@ -359,10 +374,10 @@ def _link_vectors(x, first, second, period):
 
 
 class _Projection:
-    """fibres.constraint = "projection": every link set to L0 after Eq. (12), in one pass."""
+    """fibres.constraint = "projection" or "rigid": every link set to L0 after Eq. (12), in one pass."""
 
-    def __init__(self, fibres):
-        self.f = fibres
+    def __init__(self, fibres, rigid):
+        self.f, self.rigid = fibres, rigid
 
     def accelerate(self, ctx, vstar, dt):
         pass
@@ -376,7 +391,7 @@ class _Projection:
         if len(first) == 0:
             f.last_info.update({"fibres": 0, "length_error_before": 0.0, "length_error_after": 0.0, "over_tolerance": 0})
             return
-        before, after, over = project(st.x, st.v, first, second, f.length, f.period, f.tolerance)
+        before, after, over = project(st.x, st.v, first, second, f.length, f.period, f.tolerance, self.rigid)
         f.last_info.update({"fibres": len(first), "length_error_before": float(before), "length_error_after": float(after),
                             "over_tolerance": int(over)})
         if after > f.tolerance:

@@ -15,7 +15,9 @@ leaves the concrete, and nothing becomes NaN.
   every fibre is within 1e-5. The force per fibre is the secant root of its
   length error (solver/fibres.py).
 - `"projection"` (the default): after Eq. (12) both ends move along their link
-  to L0, midpoint kept, stretching velocity removed; one pass, no re-solve.
+  to L0, midpoint kept, velocities left to the flow; one pass, no re-solve.
+  (`"rigid"` also removes the stretching velocity; reports/verification/fibre_shear.md
+  shows that this makes the fibres act on the flow.)
 
 **Reference.** The paper's criterion, |L - L0| / L0 <= 1e-5 for every fibre at
 the end of every step, and its cost: the fibre runs took 15-20 % longer than

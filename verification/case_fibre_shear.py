@@ -3,8 +3,9 @@
 **What it checks.** The `fibres` effect (`solver/fibres.py`, paper section 8)
 inside the real SPH step. A fibre is two fluid particles, its ends, carried by
 the flow like any other; after the position update, Eq. (12), every link is
-projected back to its length L0 (midpoint kept, the ends' relative velocity
-along the link removed). Three questions: (1) is the length held to the
+projected back to its length L0 (midpoint kept; `fibres.constraint =
+"projection"`, the default, leaves the ends' velocities to the flow, "rigid"
+also removes their relative velocity along the link). Three questions: (1) is the length held to the
 paper's 1e-5, and what does one step of the flow do to it; (2) do the fibres
 turn as Jeffery's orbit of a slender fibre, that is as material lines of the
 flow; (3) do they leave the flow alone, as the paper's "passive markers"
@@ -57,15 +58,16 @@ particles) (Table 3's rule n = round(phi_f N)) and `fibres.density` = 2
 is V / N, the bulk's: the ends carry no mass excess into the kernel sums (the
 steel's, 1.6 times the bulk's at Mix 4, is a different question: it adds a
 density-relaxation transient, solver/fibres.py). `fibres.constraint =
-"projection"`. Run to gamma t = 4 (a fibre at 45 degrees turns to 11), sampled
+"projection"` (the default). Run to gamma t = 4 (a fibre at 45 degrees turns to 11), sampled
 every 0.25. Full level: N = 12, 18, 24; quick: N = 12 to gamma t = 2.
 
 Variants at N = 12 (full level): dt / 2 (`timestep.cfl` and `timestep.viscous`
 halved); 12 and 48 fibres (the first 12, and 48, of the same draw); the
-default density relaxation 1; no fibres (control); and two diagnostics that
-replace the link correction inside this case only: "positions only" (lengths
-projected, the ends' velocities left as the flow made them) and "tracers" (no
-correction: the ends are fluid particles like the rest, also at N = 24).
+default density relaxation 1; no fibres (control); `fibres.constraint =
+"rigid"` (the stretching rate removed from the ends' velocities too); and a
+diagnostic that replaces the link correction inside this case only,
+"tracers" (no correction: the ends are fluid particles like the rest, also at
+N = 24).
 
 **Comparison.** (1) The largest |L - L0| / L0 of the step before the projection
 (`last_info["length_error_before"]`: what the flow did) and after it, over all
@@ -92,77 +94,76 @@ after exploratory runs, with other fibres, had given 2-3 degrees at N = 12 and
 | observed order of the mean angle error | >= 1 | the ends sit off the lattice, where the SPH velocity is at best first order |
 | bulk L2 relative error of u, N = 24 | <= 1 % | the Couette case's tolerance (issue 3) |
 | bulk cross-stream speed, N = 24 | <= 5e-3 U | the Couette case's |
-| quick level | measured plus a third | regression bounds: 2.9 degrees (2.16), L2 0.0126 (0.00947), cross 0.0107 U (0.0080) |
+| quick level | measured plus a third | regression bounds: 1.65 degrees (1.24), L2 0.0072 (0.00543), cross 0.0054 U (0.00403) |
 
-**Results** (full level; the tables below give every run).
+**Results** (full level; the tables below give every run). The shipped
+constraint is `"projection"`, which leaves the ends' velocities to the flow.
+An earlier version of this page ran what is now `"rigid"` as the default and
+failed two tolerances (1.46 degrees, 0.89 % of U across the flow at N = 24);
+the cause it found, below, is why the default changed.
 
 | N | length error after | first-step stretch / linear | steady stretch / (gamma dt) | mean / worst angle error at gamma t = 4 (deg) | bulk L2 | bulk cross-stream / U | layer means / U |
 |---|---|---|---|---|---|---|---|
-| 12 | 6.7e-16 | 0.9953 | 0.097 | 2.98 / 10.3 | 0.0095 | 0.0094 | 0.0099 |
-| 18 | 6.7e-16 | 0.9974 | 0.133 | 1.96 / 8.4 | 0.0059 | 0.0080 | 0.0051 |
-| 24 | 6.7e-16 | 0.9994 | 0.148 | 1.46 / 5.0 | 0.0046 | 0.0089 | 0.0040 |
+| 12 | 6.7e-16 | 0.9953 | 0.478 | 1.92 / 4.4 | 0.0065 | 0.0058 | 0.0033 |
+| 18 | 6.7e-16 | 0.9974 | 0.475 | 0.70 / 2.3 | 0.0034 | 0.0036 | 0.0014 |
+| 24 | 6.7e-16 | 0.9994 | 0.476 | 0.66 / 2.2 | 0.0020 | 0.0023 | 0.00048 |
 | 24, tracers | — | — | — | 0.46 / 2.1 | 0.0013 | 0.0014 | 0.00036 |
+| 12, rigid | 6.7e-16 | 0.9953 | 0.097 | 2.98 / 10.3 | 0.0095 | 0.0094 | 0.0099 |
 
 (1) The length holds to round-off, 7.8e-16 at worst, at every step of every
-run: the paper's 1e-5 is met by eight orders of magnitude. The first step
+run: the paper's 1e-5 is met by ten orders of magnitude. The first step
 stretches the links as the linear field does, to 0.5 % at N = 12 and 0.06 % at
 N = 24 (1 - ratio: 4.7e-3, 2.6e-3, 5.9e-4), and half as much at dt / 2
 (0.00216 against 0.00431): one step of the flow is gamma dt p_x p_z, first
-order in dt. After it the per-step stretch is only 0.10-0.15 gamma dt, and it
-is second order in dt (0.097 at dt, 0.0495 at dt / 2: order 1.97): the
-projection removed the ends' stretching velocity, and within one step the
-fluid gives back a fraction of it proportional to dt. With the velocities left
-alone ("positions only") the per-step stretch is the flow's, 0.478 gamma dt
-(max p_x p_z = 0.5).
+order in dt. Every later step stretches them as much again, 0.475-0.478
+gamma dt (max p_x p_z = 0.5; first order in dt: 1.02), since the ends keep
+the flow's velocity and the projection only undoes each step's stretch; 97 to
+100 % of the fibre-steps exceed 1e-5 before it. With the stretching rate
+removed ("rigid") the per-step stretch is only 0.097 gamma dt: within one
+step the fluid gives back a fraction of the removed velocity proportional to
+dt (second order: 1.97 on the earlier page).
 
 (2) The fibres turn with their material lines: the mean angle error at
-gamma t = 4 is 2.98, 1.96 and 1.46 degrees at N = 12, 18, 24, first order
-(observed 1.03), the worst 10.3, 8.4, 5.0. It is noise, not a slower or faster
-turn: gamma_eff is 1.010, 0.998, 0.998 on average, with a spread of 0.25,
-0.078, 0.077. It is not the time step (2.97 degrees at dt / 2). At N = 24 it
-misses the 1 degree: FAIL. Most of it comes from the fibres themselves: the
-ends as plain tracers, the same particles off the lattice without the
-correction, are off by 1.08 and 0.46 degrees at N = 12 and 24 (order 1.2), a
-third of the fibres' error; the error grows with the number of fibres (1.73,
-2.98, 4.18 degrees with 12, 24, 48 at N = 12), and drops to 1.92 degrees
-with the positions-only correction.
+gamma t = 4 is 1.92, 0.70 and 0.66 degrees at N = 12, 18, 24 (observed order
+1.59), the worst 4.4, 2.3, 2.2; within the 1 degree at N = 24. It is noise,
+not a slower or faster turn: gamma_eff is 0.969, 0.983, 0.987 on average, with
+a spread of 0.17, 0.062, 0.053, and not the time step (1.84 degrees at
+dt / 2). The same ends as plain tracers, without any correction, are off by
+1.08 and 0.46 degrees at N = 12 and 24: the projection adds little to the
+error of an SPH particle off the lattice at N = 24 (0.66 against 0.46). The
+error grows with the number of fibres (1.46, 1.92, 2.73 degrees with 12, 24,
+48 at N = 12); with "rigid" it is 2.98 degrees at N = 12, 1.5 times more.
 
-(3) The fibres are not passive. The bulk's L2 error is 0.46 % at N = 24
-(within the 1 %), but its largest cross-stream speed is 0.89 % of U, against
-the Couette case's 5e-3 (FAIL) and its measured 1.5e-3, and the layer means
-bend (figure) by 0.40 % of U (the no-fibre control: 0.04 % at N = 12; the
-Couette page's steady profile 0.1 %): the flow is faster than U z / L in the
-lower half of the fibre layer and slower in the upper, a smaller shear rate in
-the middle of the gap, where the fibres are, and a larger one near the plates. The bending scales with the number of fibres (0.31 %,
-0.99 %, 1.77 % of U with 12, 24, 48 at N = 12) and shrinks with resolution
-(0.99 %, 0.51 %, 0.40 %). The ends themselves move at up to 5 % of U across
-the flow (the velocity taken out of the stretching, w e, has y and z parts).
-The cause is the velocity half of the projection: removing the stretching
-rate makes each fibre a rigid body that the fluid must drag along, so each
-fibre puts a force dipole (a stresslet) into the flow, as a real rigid fibre
-does. Without it ("positions only") the cross-stream speeds drop from 4.9 %
-to 0.58 % of U and the layer means from 0.99 % to 0.33 %, close to the
-tracers' 0.52 % and 0.24 %; the tracers' own disturbance, the particles put
-off the lattice by the placement, falls to 0.14 % and 0.036 % at N = 24, the
-Couette case's accuracy. The default density relaxation (1) makes it worse:
-its first step stretches the links 3.55 times more than the flow (it moves
-the ends off their kernel-sum error), the angle error at gamma t = 4 is 4.34
-degrees and the bulk's cross-stream speed 1.9 % of U.
+(3) The fibres nearly leave the flow alone, as the paper's passive markers
+should (their effect is in the plastic viscosity, Eq. (1)): at N = 24 the
+bulk's L2 error is 0.20 % and its largest cross-stream speed 0.23 % of U,
+within the Couette case's 1 % and 0.5 %, and close to the tracers' 0.13 % and
+0.14 %; the layer means are off by 0.048 % of U (tracers 0.036 %, the
+Couette page's steady profile 0.1 %). What is left shrinks with resolution
+(cross-stream 0.58, 0.36, 0.23 % of U at N = 12, 18, 24) and grows with the
+number of fibres (0.35, 0.58, 0.90 % with 12, 24, 48 at N = 12): each
+projection moves two particles by a fraction of the step's stretch, a small
+position noise that the pressure equation then evens out. "Rigid" is what
+disturbs the flow: removing the stretching rate makes each fibre a rigid body
+that the fluid must drag along, so each fibre puts a force dipole (a
+stresslet) into the flow, as a real rigid fibre does. At N = 12 its ends move
+at up to 4.9 % of U across the flow (the velocity taken out of the
+stretching, w e, has y and z parts), the bulk at 0.94 % and its layer means
+bend by 0.99 % of U (the default: 0.58 % and 0.33 %): the flow is faster than
+U z / L in the lower half of the fibre layer and slower in the upper, a
+smaller shear rate in the middle of the gap, where the fibres are. The
+default density relaxation (1) also disturbs it: its first step stretches the
+links 3.55 times more than the flow (it moves the ends off their kernel-sum
+error), and the bulk's cross-stream speed is 1.5 % of U at N = 12.
 
-**Verdict: FAIL.** Two tolerances fail, the mean angle error at N = 24 and
-the bulk's cross-stream speed; the length, the first step, the order of the
-angle error, the bulk's L2 error and the control pass. The constraint does
-what the paper asks of it, to round-off. The fibres follow Jeffery's orbit,
-converging at first order in the spacing, but at 1.5 degrees on average at
-N = 24 (L0 = 6 r0), and they disturb the flow well beyond the Couette case's
-accuracy: the shipped projection, by taking the stretching rate out of the
-ends' velocities, makes them act on the fluid, which the paper's model
-(passive markers whose effect is already in the plastic viscosity) does not
-intend, and which would count the fibres twice. Whether the ends should keep
-the flow's velocity (a positions-only projection: 0.58 % of U across the flow
-and 1.9 degrees here at N = 12) or act on it is a modelling decision for
-solver/fibres.py, not for this case; the paper's penalty iteration, forces
-along the links added to Eq. (6), would act on the flow too.
+**Verdict: PASS.** Every tolerance holds with the shipped constraint: the
+length to round-off, the first step as the linear field's, the fibres on
+Jeffery's orbit to 0.66 degrees at N = 24 and converging, the flow within the
+Couette case's accuracy. The modelling choice this page settled: the paper's
+fibres are passive markers whose effect on the flow is already in the plastic
+viscosity, so the default projection leaves the ends' velocities to the flow;
+`fibres.constraint = "rigid"` (and the paper's `"penalty"`, whose forces act
+on the flow too) makes them act on it, which would count the fibres twice.
 """
 import contextlib
 import math
@@ -187,7 +188,7 @@ SAMPLE = 0.25  # gamma t between samples
 LEVELS = {"quick": {"ns": [12], "end": 2.0, "variants": False}, "full": {"ns": [12, 18, 24], "end": 4.0, "variants": True}}
 LOOSE = 1e-5  # paper section 8: |L - L0| <= 1e-5 (fibres.tolerance)
 SEED = 1  # of the case's own draw of the fibres
-QUICK = {"angle": 2.9, "l2_bulk": 0.0126, "cross_bulk": 0.0107}  # the quick level's measured 2.16 deg, 0.00947, 0.00800 plus a third
+QUICK = {"angle": 1.65, "l2_bulk": 0.0072, "cross_bulk": 0.0054}  # the quick level's measured 1.24 deg, 0.00543, 0.00403 plus a third
 
 
 def fibre_set(count, separation=0.5 * L / 12):
@@ -208,12 +209,12 @@ ENDS = fibre_set(2 * FIBRES)
 
 
 # --- the scene -----------------------------------------------------------------
-def build(n, n_fibres=FIBRES, relaxation=0.0, dt_factor=1.0):
+def build(n, n_fibres=FIBRES, relaxation=0.0, dt_factor=1.0, method="projection"):
     """The Couette channel of verification/channel.py (box BOX x BOX x L, n across) with ``n_fibres`` fibres.
 
     channel.build takes no fibres table, so the scene is written out here with
     the same plates, domain and material; the viscous step and the CFL number
-    are scaled by ``dt_factor``. The fluid starts on the steady profile
+    are scaled by ``dt_factor``; ``method`` is ``fibres.constraint``. The fluid starts on the steady profile
     u = U z / L (the fibre ends too), the upper plate's dummy particles at U.
     """
     r0 = L / n
@@ -236,7 +237,7 @@ def build(n, n_fibres=FIBRES, relaxation=0.0, dt_factor=1.0):
     if n_fibres:
         n_fluid = period * period * n
         raw["fibres"] = {"volume_fraction": n_fibres / n_fluid, "length": L0, "density": STEEL_RATIO * 1.0,
-                         "margin": MARGIN, "constraint": "projection"}
+                         "margin": MARGIN, "constraint": method}
     shipped = fibres.place
     fibres.place = lambda n, *args: ENDS[:n].copy()  # populate replaces bulk particles by these ends, as by its own draw
     try:
@@ -254,22 +255,19 @@ def build(n, n_fibres=FIBRES, relaxation=0.0, dt_factor=1.0):
 
 
 @contextlib.contextmanager
-def constraint(mode):
-    """Diagnostic variants of the link correction: "solver" (as shipped), "positions" (the ends' velocities
-    left as the flow made them: no removal of the stretching rate), "none" (no correction: the ends are tracers)."""
-    if mode == "solver":
+def tracers(on):
+    """The diagnostic "tracers": no link correction at all, the ends are fluid particles like the rest
+    (the link errors are still measured and recorded)."""
+    if not on:
         yield
         return
     shipped = fibres.project
 
-    def project(x, v, first, second, length, period, tol):
-        x0, v0 = x.copy(), v.copy()
-        before, after, over = shipped(x, v, first, second, length, period, tol)
-        v[:] = v0
-        if mode == "none":
-            x[:] = x0
-            after = 0.0
-        return before, after, over
+    def project(x, v, first, second, length, period, tol, rigid):
+        x0 = x.copy()
+        before, _, over = shipped(x, v, first, second, length, period, tol, False)
+        x[:] = x0
+        return before, 0.0, over
 
     fibres.project = project
     try:
@@ -329,11 +327,14 @@ def profile(st, n):
             "layer": (zc, uc - U * zm / L), "layer_max": float(np.abs(uc - U * zm / L).max()) / U}
 
 
-def simulate(n, end, n_fibres=FIBRES, relaxation=0.0, dt_factor=1.0, mode="solver"):
-    """One run to gamma t = ``end``; returns per-step length errors and per-sample orientation and profile."""
+def simulate(n, end, n_fibres=FIBRES, relaxation=0.0, dt_factor=1.0, mode="projection"):
+    """One run to gamma t = ``end``; returns per-step length errors and per-sample orientation and profile.
+
+    ``mode`` is a ``fibres.constraint`` ("projection", "rigid") or "none" (the tracers diagnostic).
+    """
     t0 = time.perf_counter()
-    with constraint(mode):
-        sim, box = build(n, n_fibres, relaxation, dt_factor)
+    with tracers(mode == "none"):
+        sim, box = build(n, n_fibres, relaxation, dt_factor, "projection" if mode == "none" else mode)
         effect = next((e for e in sim.effects if e.name == "fibres"), None)
         out = {"n": n, "fibres": n_fibres, "relaxation": relaxation, "dt_factor": dt_factor, "mode": mode, "box": box,
                "steps": [], "samples": [], "placed": dict(effect.placed) if effect else {}}
@@ -406,7 +407,7 @@ def run(level):
         variants["12 fibres"] = simulate(n, end, n_fibres=FIBRES // 2)
         variants["48 fibres"] = simulate(n, end, n_fibres=2 * FIBRES)
         variants["density relaxation 1 (default)"] = simulate(n, end, relaxation=1.0)
-        variants["positions only (diagnostic)"] = simulate(n, end, mode="positions")
+        variants["rigid (stretching rate removed)"] = simulate(n, end, mode="rigid")
         variants["no correction: tracers (diagnostic)"] = simulate(n, end, mode="none")
         variants["no fibres (control)"] = simulate(n, end, n_fibres=0)
         finest_tracers = simulate(ns[-1], end, mode="none")
@@ -526,7 +527,7 @@ def figures(res, series, variants, ns, end):
         zc, du = series[n]["samples"][-1]["layer"]
         ax.plot(du / U, zc, "-o", color=f"C{i}", ms=3, label=f"N = {n}, {FIBRES} fibres")
     for j, (k, r) in enumerate(variants.items()):
-        if k in ("12 fibres", "48 fibres", "positions only (diagnostic)", "no fibres (control)"):
+        if k in ("12 fibres", "48 fibres", "rigid (stretching rate removed)", "no fibres (control)"):
             zc, du = r["samples"][-1]["layer"]
             ax.plot(du / U, zc, "--", color=f"C{len(ns) + j}", lw=1, label=f"N = {ns[0]}, {k}")
     ax.axhspan(0, MARGIN, color="0.9")

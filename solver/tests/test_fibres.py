@@ -175,8 +175,10 @@ def _pairs_state(rng, n_fibres=50, n_bulk=150, L0=0.03, jitter=0.1):
     return _state(x[order], v[order], tag[order]), where
 
 
-def test_projection_exact_and_conservative():
-    """After a random 10 % perturbation: L = L0 to round-off, midpoint, momentum and the rotation rate kept, no stretching rate.
+@pytest.mark.parametrize("constraint", ["projection", "rigid"])
+def test_projection_exact_and_conservative(constraint):
+    """After a random 10 % perturbation: L = L0 to round-off, midpoint, momentum and the rotation rate kept;
+    "projection" leaves the velocities alone, "rigid" removes the stretching rate and nothing else.
 
     Round-off: coordinates ~1 m, so |L - L0| / L0 and the direction carry ~eps / 0.03 = 7e-15 (asserted < 1e-12
     and 1e-13, the velocity along and across it 1e-13 of the relative speed); midpoints and momenta, sums
@@ -187,7 +189,7 @@ def test_projection_exact_and_conservative():
     x0, v0, tag0 = st.x.copy(), st.v.copy(), st.tag.copy()
     d0 = x0[where[:, 1]] - x0[where[:, 0]]
     error0 = np.abs(np.linalg.norm(d0, axis=1) / 0.03 - 1.0)
-    effect = _effect(_raw())
+    effect = _effect(_raw(constraint=constraint))
 
     effect.correct_positions(SimpleNamespace(state=st), 1e-3)
 
@@ -199,11 +201,14 @@ def test_projection_exact_and_conservative():
     assert np.abs(e - d0 / np.linalg.norm(d0, axis=1)[:, None]).max() < 1e-13  # direction kept
     assert np.abs((st.x[a] + st.x[b]) - (x0[a] + x0[b])).max() < 10 * EPS
     assert np.abs((st.v[a] + st.v[b]) - (v0[a] + v0[b])).max() < 10 * EPS
-    dv, dv0 = st.v[b] - st.v[a], v0[b] - v0[a]
-    scale = np.abs(dv0).max()  # the direction's round-off (above) times the relative speed
-    assert np.abs(np.einsum("ij,ij->i", dv, e)).max() < 1e-13 * scale
-    perp = dv0 - np.einsum("ij,ij->i", dv0, e)[:, None] * e
-    assert np.abs(dv - perp).max() < 1e-13 * scale
+    if constraint == "projection":
+        assert np.array_equal(st.v, v0)
+    else:
+        dv, dv0 = st.v[b] - st.v[a], v0[b] - v0[a]
+        scale = np.abs(dv0).max()  # the direction's round-off (above) times the relative speed
+        assert np.abs(np.einsum("ij,ij->i", dv, e)).max() < 1e-13 * scale
+        perp = dv0 - np.einsum("ij,ij->i", dv0, e)[:, None] * e
+        assert np.abs(dv - perp).max() < 1e-13 * scale
     bulk = tag0 == 0
     assert np.array_equal(st.x[bulk], x0[bulk]) and np.array_equal(st.v[bulk], v0[bulk]) and np.array_equal(st.tag, tag0)
     info = effect.last_info
