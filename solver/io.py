@@ -170,6 +170,24 @@ class VTKHDFSeries:
         with h5py.File(self.path, "r") as f:
             return [float(t) for t in f["VTKHDF/Steps/Values"][()]]
 
+    def read(self, step) -> tuple[float, np.ndarray, dict[str, np.ndarray]]:
+        """Time (s), points (N, 3) in m and point arrays of stored step ``step`` (negative counts from the end)."""
+        with h5py.File(self.path, "r") as f:
+            root = f["VTKHDF"]
+            steps = root["Steps"]
+            total = int(steps.attrs["NSteps"])
+            if not -total <= step < total:
+                raise IndexError(f"step {step} of '{self.path}', which has {total}")
+            step %= total
+            n = int(root["NumberOfPoints"][step])
+            start = int(steps["PointOffsets"][step])
+            points = root["Points"][start:start + n]
+            arrays = {}
+            for name, ds in root["PointData"].items():
+                first = int(steps[f"PointDataOffsets/{name}"][step])
+                arrays[name] = ds[first:first + n]
+            return float(steps["Values"][step]), points, arrays
+
     def append(self, time, points, point_data) -> None:
         """Append one time step atomically.
 

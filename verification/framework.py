@@ -11,7 +11,10 @@ needed: :func:`discover` finds the file, ``verification/test_cases.py`` tests
 it and ``python -m verification`` writes its page. A case made of independent
 parts (the hard cases) lists their names in ``PARTS`` and accepts
 ``run(level, part=name)``: each part is then its own pytest test, and the page
-runs them all.
+runs them all. A case built on whole simulation runs declares them in
+``RUNS(level)`` (a list of ``validation.sweep.Run``): the command line runs the
+runs of every case it was asked for first, together, through Dask, and reuses
+finished ones (validation/sweep.py).
 """
 import importlib
 import math
@@ -227,6 +230,10 @@ def main(argv=None, layer="verification"):
     ap.add_argument("--quick", action="store_true", help="the CI (pytest) size instead of the full resolution")
     ap.add_argument("--case", action="append", help="run only this case (repeatable)")
     ap.add_argument("--out", default=str(ROOT / "reports" / layer), help=f"folder of the pages (default reports/{layer})")
+    ap.add_argument("--scheduler", help="address of a running Dask scheduler for the cases' runs (default: "
+                    "SCC_DASK_SCHEDULER, else a local cluster)")
+    ap.add_argument("--workers", type=int, help="local cluster: worker processes (default: one per core)")
+    ap.add_argument("--fresh", action="store_true", help="run the cases' runs again even where finished ones are stored")
     args = ap.parse_args(argv)
     level = "quick" if args.quick else "full"
     cases = discover(layer)
@@ -236,6 +243,11 @@ def main(argv=None, layer="verification"):
             ap.error(f"unknown case {unknown[0]!r}: cases are {', '.join(cases)}")
         cases = {c: cases[c] for c in args.case}
     prov = provenance()
+    runs = [r for module in cases.values() if callable(getattr(module, "RUNS", None)) for r in module.RUNS(level)]
+    if runs:  # the case matrix first, all at once (validation/sweep.py); the cases then read their runs
+        from validation import sweep
+
+        sweep.execute(runs, level, scheduler=args.scheduler, workers=args.workers, fresh=args.fresh)
     results = []
     for name, module in cases.items():
         print(f"[{layer}] {name} ({level}) ...", flush=True)

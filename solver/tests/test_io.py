@@ -88,6 +88,23 @@ def test_series_with_varying_particle_count_reads_back_in_pyvista(tmp_path):
     np.testing.assert_array_equal(first.points, written[0][1])
 
 
+def test_read_gives_each_step_as_written(tmp_path):
+    """VTKHDFSeries.read: every step's time, points and arrays, bit for bit (what pyvista reads, without VTK)."""
+    path = tmp_path / "particles.vtkhdf"
+    written = write_series(path, [10, 12, 7])
+    series = VTKHDFSeries(path)
+    for k, (t, points, data) in enumerate(written):
+        t_read, p_read, d_read = series.read(k)
+        assert t_read == t
+        np.testing.assert_array_equal(p_read, points)
+        assert set(d_read) == set(data)
+        for name, values in data.items():
+            np.testing.assert_array_equal(d_read[name], values, err_msg=name)
+    assert series.read(-1)[0] == written[-1][0]
+    with pytest.raises(IndexError, match="step 3 .* which has 3"):
+        series.read(3)
+
+
 def test_truncate_then_append_reads_back(tmp_path):
     path = tmp_path / "particles.vtkhdf"
     written = write_series(path, [10, 12, 7])

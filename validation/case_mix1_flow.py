@@ -1,0 +1,56 @@
+"""# Figs. 6-8: the slump flow of Mix 1 at 0.2 s, at 500 mm and at 17 s, both lift speeds
+
+**What the paper shows** (section 9.1). Mix 1 (Table 1: tau0 = 200 Pa, eta =
+9.77 Pa s, rho = 2454 kg/m^3) in the Abrams cone at 23,581 particles, its
+coarse aggregates of 10 and 8 mm as particles of their own (Table 2), the
+cone lifted at 0.15 and at 1 m/s. Figs. 6, 7 and 8 show the flow from above
+and from the side after 0.2 s, when the spread reaches 500 mm, and after 17 s,
+the aggregates coloured by size. The text says: the spread reached 500 mm in
+2.2 s, "exactly as in the slump cone test in the laboratory" (Table 1: t500 =
+2.2 s, final spread 805 mm); the faster lift gives a slightly larger diameter
+at 0.2 s, an effect that fades after a few seconds; after 17 s the spread is
+"just over 600 mm" and still moving; the aggregates stay homogeneously
+distributed at all times.
+
+**How it is regenerated.** `validation/scenes/mix1.toml` as it ships (the
+paper's particle count, drawn at random and packed, Table 2's aggregates,
+friction on cone and plate, no velocity smoothing: the paper's runs used
+Eq. (21), `reports/verification/velocity_smoothing.md` says what it changes),
+with `cone.lift_speed` = 0.15 and 1 m/s, to 17 s. The runs are shared with the
+results table (`case_results.py`) through the sweep (`validation/sweep.py`).
+The pictures are drawn by `validation/render.py` (paste translucent grey,
+10 mm red, 8 mm blue; the circle is the plate's 500 mm mark). Level `quick`:
+1,000 particles, 0.25 s, no aggregates (validation/slumpcase.py).
+
+**Comparison and tolerances.**
+
+| quantity | tolerance | why |
+|---|---|---|
+| each run finishes | no blow-up | |
+| the spread never decreases | by 1 mm | concrete that touched the plate stays; read to a tenth of EN 12350-8's 10 mm step (a front particle settles by a fraction of a millimetre: 0.30 mm, 0.02 spacing, in a 2,000-particle trial) |
+| the two perpendicular diameters differ by | at most 50 mm | EN 12350-8 repeats a test whose two diameters differ by more |
+| spread at 0.2 s, 1 m/s against 0.15 m/s | larger | the paper's text (section 9.1) |
+| spread at 17 s, 1 m/s against 0.15 m/s | within 50 mm | "the effect diminishes after a few seconds"; the EN reading's bound |
+
+t500 and the spread at 17 s against the paper and Table 1 are compared, for
+all four mixes at once, on the results page (`case_results.py`), which uses
+these same runs.
+
+No constant is tuned to these numbers: the friction coefficient is the
+paper's (walls.friction_coefficient, reports/validation/ and
+`reports/verification/wall_friction.md` for how 0.55 N s/m maps to it).
+"""
+
+from . import slumpcase
+
+SCENE = "mix1.toml"
+TIMES = (0.2, "t500", 17.0)  # Figs. 6, 7 and 8
+PAPER = [(2.2, 500.0, "paper and Table 1: 500 mm at 2.2 s"), (17.0, 600.0, "paper: just over 600 mm")]
+
+
+def RUNS(level):
+    return slumpcase.runs(SCENE, level)
+
+
+def run(level):
+    return slumpcase.figure_case("mix1_flow", SCENE, TIMES, level, paper=PAPER)

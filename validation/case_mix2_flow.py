@@ -1,0 +1,47 @@
+"""# Figs. 11-13: the slump flow of Mix 2 (0.5 % steel fibres) at 0.2 s, 3 s and 17 s, both lift speeds
+
+**What the paper shows** (section 9.2). Mix 2 (Table 1: tau0 = 200 Pa, eta =
+42.1 Pa s, rho = 2480.7 kg/m^3, 0.5 % of Dramix fibres 30 mm long) at 23,581
+particles, 118 fibres as pairs of end particles held at their length (Table 3,
+section 8), the cone lifted at 0.15 and 1 m/s. Figs. 11, 12 and 13 show the
+flow from above and from the side after 0.2 s, 3 s and 17 s, the fibres drawn
+as segments. The text says: t500 = 3 s "matches exactly" the laboratory's
+(Table 1); the fibres "stay homogeneously distributed at all times"; the lift
+speed changes the shape at 0.2 s, but the difference in the flow diameters at
+the two rates is negligible.
+
+**How it is regenerated.** `validation/scenes/mix2.toml` as it ships (random
+fill, packed; the fibres placed at random with both ends inside the cone,
+`fibres.constraint = "projection"`: the ends keep the flow's velocity and the
+length is restored on positions after every step, reports/verification/fibre_shear.md),
+`cone.lift_speed` 0.15 and 1 m/s, to 17 s; the runs are shared with
+`case_results.py`. Pictures by `validation/render.py` (fibres black). Level
+`quick`: 1,000 particles, 0.25 s, 5 fibres (validation/slumpcase.py).
+
+**Comparison and tolerances.** What holds of every slump run and the
+lift-speed effect, as for Mix 1 (`case_mix1_flow.py`: no blow-up, the spread
+never decreases by more than 1 mm, the two diameters within EN 12350-8's
+50 mm, the faster lift ahead at 0.2 s, within 50 mm at 17 s). Homogeneity of
+the fibres: the distances of the fibre ends from the axis against the matrix
+particles', two-sample Kolmogorov-Smirnov; the placement already thins the
+ends next to the cone's wall (both ends must be inside), so what is checked is
+that the flow does not segregate them further: the KS distance grows from the
+first frame to the last by at most the critical value at the 1 % level
+(validation/slumpcase.py, fibre_checks). The
+orientation tensor over time and the out-of-plane angles are reported. t500
+against Table 1 is on the results page.
+"""
+
+from . import slumpcase
+
+SCENE = "mix2.toml"
+TIMES = (0.2, 3.0, 17.0)  # Figs. 11, 12 and 13
+PAPER = [(3.0, 500.0, "paper and Table 1: 500 mm at 3 s")]
+
+
+def RUNS(level):
+    return slumpcase.runs(SCENE, level)
+
+
+def run(level):
+    return slumpcase.figure_case("mix2_flow", SCENE, TIMES, level, paper=PAPER, fibre_set=True)

@@ -1,0 +1,89 @@
+"""# Results: t500, the spread at 17 s, the final spread and the stop time of Mixes 1-4, both lift speeds
+
+**What the paper reports.** Table 1 gives each mix's measured t500 and final
+spread (Mix 1: 2.2 s and 805 mm; Mix 2: 3 s, 760 mm; Mix 3: 3 s, 910 mm;
+Mix 4: 3 s, 850 mm). The paper simulated Mixes 1, 2 and 4 at 23,581 particles
+and both lift speeds and says that the simulated t500 "matches exactly" the
+laboratory's: 2.2 s for Mix 1 (section 9.1) and 3 s for Mixes 2 and 4 (section
+9.2). It stopped every run at 17 s, when Mix 1 had "only spread to a diameter
+of just over 600 mm" and was still flowing; it gives no final spread and no
+stop time of a simulation. Mix 3, the fibre-free counterpart of Mix 4, it did
+not simulate.
+
+**How it is regenerated.** The eight runs of the figure cases (each mix's
+scene in `validation/scenes/`, `cone.lift_speed` 0.15 and 1 m/s, to 17 s;
+`case_mix1_flow.py` and its siblings draw them): the sweep runs each once.
+The measurements are EN 12350-8's as `solver/slump.py` takes them: the spread
+is the mean of the largest diameter and the one at 90 degrees to it, t500 the
+time from the start of the lift to the first touch of the 500 mm circle. A run
+that has not stopped by 17 s has no final spread or stop time here, as in the
+paper (run.until_stopped runs on; the results of such runs are the headline
+benchmark's, benchmarks/test_headline.py).
+
+**Comparison and tolerances.** t500 against Table 1, within 0.5 s: Table 1
+prints the t500 of Mixes 2-4 to the second ("3"), a reading good to half a
+second. Mix 1's spread at 17 s against the paper's "just over 600 mm", within
+50 mm, the difference of two diameters for which EN 12350-8 repeats a test. A
+final spread (only where the run stopped) against Table 1's, within the same
+50 mm. And one fact of the physics at every level: with the same yield stress
+and 5.6 times its plastic viscosity (54.3 against 9.77 Pa s), Mix 4 has spread
+less than Mix 1 at 2.2 s (or at the end of a shorter run) at either lift speed.
+The quick level (1,000 particles, 0.25 s: validation/slumpcase.py) reaches
+none of the paper's numbers; it reports the table.
+"""
+import math
+
+from . import case_mix1_flow, case_mix2_flow, case_mix3_flow, case_mix4_flow, mixes, slumpcase, sweep
+
+FIGURE_CASES = (case_mix1_flow, case_mix2_flow, case_mix3_flow, case_mix4_flow)
+T500_READING = 0.5  # s: Table 1 prints t500 of Mixes 2-4 to the second
+EN_DIAMETERS = slumpcase.EN_DIAMETERS  # m
+PAPER_17S = {"mix1": 0.6}  # m: "just over 600 mm after 17 s" (section 9.1)
+PAPER_T500 = {"mix1": 2.2, "mix2": 3.0, "mix4": 3.0}  # s: the paper's simulations, "exactly" Table 1's
+
+
+def RUNS(level):
+    return [r for case in FIGURE_CASES for r in case.RUNS(level)]
+
+
+def _mm(x):
+    return "—" if x is None or not math.isfinite(x) else f"{1000 * x:.0f}"
+
+
+def _s(x):
+    return "—" if x is None else f"{x:.2f}"
+
+
+def run(level):
+    from verification.framework import Result
+
+    res = Result("results", level)
+    table1 = mixes.load()
+    summaries = sweep.results(RUNS(level), level)
+    lines = ["| run | particles | simulated to (s) | t500 (s) | Table 1 t500 (s) | paper's simulated t500 (s) | spread at 17 s (mm) | "
+             "paper at 17 s (mm) | final spread (mm) | Table 1 spread (mm) | stopped at (s) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for label, s in summaries.items():
+        mix = label.split("-")[0]
+        m = table1[mix]
+        t5, done = s.get("t500_s"), s["time_s"] >= 17.0 - 1e-9
+        at17 = sweep.spread_at(s, 17.0)
+        final = s["final_spread_m"] if s.get("stopped") else None
+        lines.append(f"| {label} | {s['particles']['fluid']} | {s['time_s']:.2f} | {_s(t5)} | {m.t500_s:g} | {_s(PAPER_T500.get(mix))} | "
+                     f"{_mm(at17)} | {_mm(PAPER_17S.get(mix))} | {_mm(final)} | {m.spread_mm:g} | {_s(s.get('stop_time_s'))} |")
+        res.check(f"{label}: simulated to (s)", s["time_s"])
+        if done:
+            res.check(f"{label}: abs(t500 minus Table 1's {m.t500_s:g} s) (s)", abs(t5 - m.t500_s) if t5 is not None else math.inf,
+                      T500_READING)
+            if mix in PAPER_17S:
+                res.check(f"{label}: abs(spread at 17 s minus the paper's {1000 * PAPER_17S[mix]:.0f} mm) (m)",
+                          abs(at17 - PAPER_17S[mix]), EN_DIAMETERS)
+        if final is not None:
+            res.check(f"{label}: abs(final spread minus Table 1's {m.spread_mm:g} mm) (m)", abs(final - m.spread), EN_DIAMETERS)
+    for speed in slumpcase.SPEEDS:  # the same tau0, 5.6 times the plastic viscosity: Mix 4 must spread later than Mix 1
+        thin, thick = summaries[f"mix1-lift{speed:g}"], summaries[f"mix4-lift{speed:g}"]
+        t = min(2.2, thin["time_s"], thick["time_s"])
+        res.check(f"lift {speed:g} m/s: spread of Mix 1 minus Mix 4 at {t:g} s (m)", sweep.spread_at(thin, t) - sweep.spread_at(thick, t),
+                  0.0, op=">=")
+    res.markdown("## The table\n\n" + "\n".join(lines))
+    return res

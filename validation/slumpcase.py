@@ -1,0 +1,211 @@
+"""What the slump-flow figure cases share: their runs, the paper's comparisons, the figures.
+
+A figure case (``case_mix1_flow.py`` and its siblings) names a mix scene of
+``validation/scenes/`` and the flow times of the paper's figures; this module
+gives it the two runs (lift at 0.15 and 1 m/s, paper section 9) at either level,
+the checks that hold of every slump run and the lift-speed effect the paper
+describes, and the figures: top and side views at the figure times
+(validation/render.py) and the spread against time for both lift speeds.
+
+Levels. ``full``: the scene as it is (the paper's 23,581 particles, to 17 s).
+``quick`` (pytest, ``make validate-quick``): 1,000 particles on a 0.5 m plate,
+to 0.25 s, without the aggregates, which need 20,508 particles to be resolved
+(solver/aggregates.py); the fibre mixes keep their fibres (5 and 25). The
+quick runs check the machinery and what holds of any run; they cannot reach
+500 mm, and the comparison with the paper is the full level's.
+"""
+import math
+
+import numpy as np
+
+from solver.io import VTKHDFSeries
+from solver.particles import FLUID
+
+from . import sweep
+
+SPEEDS = (0.15, 1.0)  # m/s, the paper's two cone-lift rates
+QUICK = ("resolution.particles=1000", "plate.size=0.5", "run.end_time=0.25", "output.every=0.05")
+EN_DIAMETERS = 0.05  # m: EN 12350-8 repeats a test whose two diameters differ by more than 50 mm
+PAPER_PARTICLES = 23581
+STEADY_DECREASE = 1e-3  # m: the spread "never decreases", read to a tenth of EN 12350-8's 10 mm reading step
+
+
+def runs(scene, level):
+    """The two runs (0.15 and 1 m/s) of ``scene`` (a file of validation/scenes/) at ``level``."""
+    from solver import scene as scenes
+
+    mix = scene.removesuffix(".toml")
+    extra = ()
+    if level == "quick":
+        effects = [e for e in scenes.load(sweep.SCENES / scene)["effects"] if e != "aggregates"]
+        extra = QUICK + ("effects=[" + ", ".join(f'"{e}"' for e in effects) + "]",)
+    return [sweep.Run(f"{mix}-lift{speed:g}", scene, extra + (f"cone.lift_speed={speed:g}",)) for speed in SPEEDS]
+
+
+def frame_near(summary, t):
+    """(time, points, arrays) of the stored frame nearest ``t`` (s)."""
+    series = VTKHDFSeries(f"{summary['folder']}/particles.vtkhdf")
+    times = np.array(series.times())
+    return series.read(int(np.argmin(np.abs(times - t))))
+
+
+def moments(summary, times):
+    """The figure times: a number is a flow time (s), "t500" the time the spread reached 500 mm (the last frame if never)."""
+    out = []
+    for t in times:
+        if t == "t500":
+            t5 = summary.get("t500_s")
+            out.append(("at 500 mm" if t5 is not None else f"500 mm not reached, t = {summary['time_s']:.2f} s",
+                        t5 if t5 is not None else summary["time_s"]))
+        else:
+            out.append((f"t = {min(t, summary['time_s']):g} s", min(t, summary["time_s"])))
+    return out
+
+
+def checks(res, summaries):
+    """What holds of every slump run, and the lift-speed effect the paper describes (section 9.1)."""
+    for label, s in summaries.items():
+        res.check(f"{label}: the run finished (no blow-up)", 0.0 if s["status"] == "finished" else 1.0, 0.0)
+        d = np.asarray(s["spread"]["diameter_m"])
+        drop = float(np.max(np.maximum.accumulate(d) - d))
+        res.check(f"{label}: largest decrease of the spread (m)", drop, STEADY_DECREASE)
+        gap = np.abs(np.asarray(s["spread"]["d1_m"]) - np.asarray(s["spread"]["d2_m"]))
+        res.check(f"{label}: largest difference of the two perpendicular diameters (m)", float(gap.max()), EN_DIAMETERS)
+    slow, fast = (summaries[k] for k in sorted(summaries, key=lambda k: float(k.split("lift")[1])))
+    early = min(0.2, slow["time_s"], fast["time_s"])
+    # Paper: "a slightly larger flow diameter associated with the higher speed of lift ... at 0.2 s". Checked at
+    # the paper's resolution only: at the quick level's 1,000 particles the cone's upper radius is 3 spacings, and
+    # the layer sheared against the lifted cone is not resolved (the cone carries concrete up: see the page).
+    full = slow["particles"]["fluid"] >= PAPER_PARTICLES
+    res.check(f"spread at {early:g} s, lift 1 m/s minus 0.15 m/s (m): the faster lift spreads first",
+              sweep.spread_at(fast, early) - sweep.spread_at(slow, early), 0.0 if full else None, op=">=")
+    late = min(17.0, slow["time_s"], fast["time_s"])
+    if late >= 3.0:  # "the effect of the lifting rate on the flow diameter diminishes after a few seconds"
+        res.check(f"spread at {late:g} s, abs(1 m/s minus 0.15 m/s) (m)",
+                  abs(sweep.spread_at(fast, late) - sweep.spread_at(slow, late)), EN_DIAMETERS)
+
+
+def spread_table(summaries, times=(0.2, 1.0, 2.2, 3.0, 5.0, 10.0, 17.0)):
+    lines = ["| run | particles | " + " | ".join(f"spread at {t:g} s (mm)" for t in times) + " | t500 (s) | stopped at (s) | wall time (s) |",
+             "|---|---|" + "---|" * (len(times) + 3)]
+    for label, s in summaries.items():
+        cells = [f"{1000 * sweep.spread_at(s, t):.0f}" if math.isfinite(sweep.spread_at(s, t)) else "—" for t in times]
+        t5 = s.get("t500_s")
+        lines.append(f"| {label} | {s['particles']['fluid']} | " + " | ".join(cells) +
+                     f" | {t5 if t5 is None else round(t5, 2)} | {s.get('stop_time_s') or '—'} | {s['wall_time_s']:.0f} |")
+    return "\n".join(lines)
+
+
+def snapshots(res, name, summaries, times, extent=0.45):
+    """One figure: a row per run and figure time, top and side views (the paper's Figs. 6-8, 11-16)."""
+    import matplotlib.pyplot as plt
+
+    from . import render
+
+    rows = [(label, what, t) for label, s in summaries.items() for what, t in moments(s, times)]
+    fig, axes = plt.subplots(len(rows), 2, figsize=(6.4, 3.0 * len(rows)), squeeze=False)
+    for (label, what, t), ax in zip(rows, axes):
+        t_frame, x, a = frame_near(summaries[label], t)
+        for k, view in enumerate(render.VIEWS):
+            ax[k].imshow(render.picture(x, a["kind"], a["tag"], view, extent, size=(400, 400)))
+            ax[k].set_axis_off()
+            ax[k].set_title(f"{label}, {what} (frame {t_frame:.2f} s), {view}", fontsize=7)
+    fig.tight_layout()
+    res.figure(name, fig)
+
+
+def spread_plot(res, name, summaries, paper=None):
+    """Spread against time for both lift speeds (the lift-speed effect), with the paper's points."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    for label, s in summaries.items():
+        ax.plot(s["spread"]["t"], 1000 * np.asarray(s["spread"]["diameter_m"]), label=label)
+    for t, d, text in paper or []:
+        ax.plot([t], [d], "k*", ms=9)
+        ax.annotate(text, (t, d), fontsize=7, xytext=(4, -10), textcoords="offset points")
+    ax.axhline(500, color="0.6", lw=0.8, ls=":")
+    ax.set_xlabel("time from the start of the lift (s)")
+    ax.set_ylabel("spread diameter (mm)")
+    ax.legend(fontsize=7)
+    res.figure(name, fig)
+
+
+KS_CRITICAL = 1.628  # two-sample Kolmogorov-Smirnov critical value c(alpha) at alpha = 1 %
+
+
+def fibre_checks(res, summaries):
+    """Fibres (Figs. 11-16): do they stay homogeneously distributed, and how do they orient over time?
+
+    Homogeneity, the paper's claim ("the fibres stay homogeneously distributed at
+    all times"): the distances r of the fibre ends from the axis against those
+    of the matrix particles (tag 0), two-sample Kolmogorov-Smirnov at the first
+    and the last frame. The placement is not homogeneous to start with: both
+    ends must lie inside the cone, so an end next to its wall needs a fibre
+    pointing inwards, and the ends are thinner there than the matrix (at the
+    quick level's 50 ends of Mix 4, p = 0.0098 at t = 0). What the flow must not
+    do is segregate them further: the KS distance may grow from the first frame
+    to the last by at most the two-sample critical value at the 1 % level,
+    1.628 sqrt((n + m) / (n m)). Orientation: the components of the orientation tensor <p p> in the
+    local frame (e_r, e_phi, e_z) at each fibre's centre (solver/statistics.py),
+    at every frame; isotropic is 1/3 each.
+    """
+    import matplotlib.pyplot as plt
+
+    from solver import fibres, statistics
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
+    for label, s in summaries.items():
+        series = VTKHDFSeries(f"{s['folder']}/particles.vtkhdf")
+        times, a_rr, a_zz, tests = [], [], [], []
+        for k in range(series.n_steps):
+            t, x, arr = series.read(k)
+            fluid = arr["kind"] == FLUID
+            first, second = fibres.pairs(arr["tag"])
+            g = statistics.fibre_geometry(x, first, second)
+            local = statistics.cylindrical_directions(g.directions, g.centres)
+            A = statistics.orientation_tensor(local).tensor
+            times.append(t), a_rr.append(A[0, 0]), a_zz.append(A[2, 2])
+            if k in (0, series.n_steps - 1):
+                ends = statistics.radial_distance(x[np.concatenate([first, second])])
+                matrix = statistics.radial_distance(x[fluid & (arr["tag"] == 0)])
+                tests.append(statistics.compare(ends, matrix))
+                res.check(f"{label}: KS p-value, fibre ends against the matrix, distance from the axis, t = {t:.2f} s",
+                          tests[-1].ks_pvalue)
+        n, m = tests[-1].n1, tests[-1].n2
+        res.check(f"{label}: growth of the KS distance, fibre ends against the matrix, t = 0 to {t:.2f} s",
+                  tests[-1].ks_statistic - tests[0].ks_statistic, KS_CRITICAL * math.sqrt((n + m) / (n * m)))
+        res.check(f"{label}: A_zz of the fibres, t = {t:.2f} s (isotropic 1/3)", a_zz[-1])
+        axes[0].plot(times, a_zz, label=f"{label}, A_zz")
+        axes[0].plot(times, a_rr, ls="--", label=f"{label}, A_rr")
+        axes[1].hist(np.degrees(np.arctan2(np.abs(local[:, 2]), np.hypot(local[:, 0], local[:, 1]))), bins=9, range=(0, 90),
+                     histtype="step", density=True, label=f"{label}, t = {t:.2f} s")
+    axes[0].axhline(1 / 3, color="0.6", lw=0.8, ls=":")
+    axes[0].set_xlabel("time (s)")
+    axes[0].set_ylabel("orientation tensor component")
+    axes[0].legend(fontsize=7)
+    axes[1].set_xlabel("out-of-plane angle of a fibre (deg)")
+    axes[1].set_ylabel("density (1/deg)")
+    th = np.linspace(0, 90, 91)
+    axes[1].plot(th, np.cos(np.radians(th)) * np.pi / 180, "k:", lw=0.8, label="isotropic")
+    axes[1].legend(fontsize=7)
+    res.figure(f"{next(iter(summaries)).split('-')[0]}_flow_fibres.png", fig)
+
+
+def figure_case(name, scene, times, level, paper=None, fibre_set=False):
+    """The whole of a figure case: its two runs, the checks, the spread table and the figures, as a Result.
+
+    ``paper``: (t, diameter in mm, text) points of the paper on the spread plot;
+    ``fibre_set``: the fibres' homogeneity and orientation (Mixes 2 and 4).
+    """
+    from verification.framework import Result
+
+    res = Result(name, level)
+    summaries = sweep.results(runs(scene, level), level)
+    checks(res, summaries)
+    if fibre_set:
+        fibre_checks(res, summaries)
+    res.markdown("## Spread against time\n\n" + spread_table(summaries))
+    snapshots(res, f"{name}_views.png", summaries, times)
+    spread_plot(res, f"{name}_spread.png", summaries, paper=paper)
+    return res

@@ -1,0 +1,164 @@
+"""The case matrix: the slump runs that validation cases share, run once, through Dask, and reused.
+
+A case that needs whole runs declares them: ``RUNS(level) -> list[Run]``, each a
+scene of ``validation/scenes/`` with ``--set`` overrides and a label. Its
+``run(level)`` then reads them with :func:`results`, which runs in this
+process whatever is not finished yet (that is what a pytest test of the case
+does). ``python -m validation`` first collects the runs of every case it is
+asked for, keeps one of each (two cases asking for the same resolved scene
+share its run) and hands those not finished to a Dask distributed cluster
+(:func:`execute`): a ``LocalCluster`` of one single-threaded worker process
+per core by default, or the scheduler at ``--scheduler ADDRESS``
+(``SCC_DASK_SCHEDULER``), so that the same sweep scales to a cluster whose
+workers see this folder. The cases then find their runs finished.
+
+Where a run lives: ``runs/sweep/<level>/<label>-<key>/``, a normal run folder
+(solver/run.py: frames, checkpoint, summary.json, report, and ``run.log``, its
+progress). ``key`` is the first 12 hex digits of the SHA-256 of the resolved
+scene (every key with its default filled in, as ``summary.json`` stores it), so
+a run is reused exactly while its inputs are the same and a changed input,
+default or override, is a new run beside the old one. A run interrupted (a
+killed worker, Ctrl-C) resumes from its last frame's checkpoint. A run that
+blew up is kept with its diagnosis (``status = "blew-up"`` in summary.json) and
+not retried: with the same inputs it would blow up again; the case reports it.
+The solver's source is not part of the key: after a change to the solver,
+``--fresh`` runs everything again.
+"""
+import hashlib
+import json
+import math
+import os
+import shutil
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from solver import scene as scenes
+from solver.run import CHECKPOINT, SUMMARY, RunFailed, Runner
+
+ROOT = Path(__file__).resolve().parent.parent
+SCENES = ROOT / "validation" / "scenes"
+STORE = ROOT / "runs" / "sweep"
+LOG = "run.log"
+DONE = ("finished", "blew-up")  # a run in either state is not run again
+
+
+@dataclass(frozen=True)
+class Run:
+    """One slump run: ``validation/scenes/<scene>`` with ``overrides`` (``key=value`` strings, as ``--set``)."""
+
+    label: str
+    scene: str
+    overrides: tuple = ()
+
+    def resolved(self):
+        return scenes.load(SCENES / self.scene, list(self.overrides))
+
+    def key(self):
+        text = json.dumps(self.resolved(), sort_keys=True, default=str)
+        return hashlib.sha256(text.encode()).hexdigest()[:12]
+
+    def folder(self, level, store=STORE):
+        return Path(store) / level / f"{self.label}-{self.key()}"
+
+
+def status(folder):
+    """"new", "resumable" (a checkpoint, not done), or the summary's status when done ("finished", "blew-up")."""
+    folder = Path(folder)
+    summary = folder / SUMMARY
+    if summary.exists():
+        state = json.loads(summary.read_text())["status"]
+        if state in DONE:
+            return state
+    return "resumable" if (folder / CHECKPOINT).exists() else "new"
+
+
+def run_one(scene_file, overrides, folder, threads=None):
+    """Run (or resume) one run in ``folder``; returns its status. What a Dask worker executes."""
+    if threads:
+        import numba
+
+        numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+    folder = Path(folder)
+    state = status(folder)
+    if state in DONE:
+        return state
+    folder.mkdir(parents=True, exist_ok=True)
+    sc = scenes.load(scene_file, list(overrides))
+    with open(folder / LOG, "a") as log:
+        try:
+            Runner(sc, folder, resume=state == "resumable", stream=log).run()
+        except RunFailed as err:
+            print(f"failed: {err}", file=log)
+    return status(folder)
+
+
+def unique(runs, level, store=STORE):
+    """One Run per folder (the same resolved scene asked for twice is one run), in order."""
+    seen = {}
+    for r in runs:
+        seen.setdefault(r.folder(level, store), r)
+    return seen
+
+
+def execute(runs, level, scheduler=None, workers=None, fresh=False, say=print, store=STORE):
+    """Run every run not done, on a Dask cluster; returns {folder: status}.
+
+    ``scheduler``: the address of a running Dask scheduler (default: the
+    environment's SCC_DASK_SCHEDULER, else a LocalCluster of ``workers``
+    single-threaded processes, one per core by default, at most one per run).
+    ``fresh``: delete the folders first and run everything again.
+    """
+    todo = unique(runs, level, store)
+    if fresh:
+        for folder in todo:
+            shutil.rmtree(folder, ignore_errors=True)
+    states = {folder: status(folder) for folder in todo}
+    pending = [f for f, s in states.items() if s not in DONE]
+    say(f"[sweep] {len(todo)} runs: {len(todo) - len(pending)} done and reused, {len(pending)} to run ({level})")
+    if not pending:
+        return states
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    scheduler = scheduler or os.environ.get("SCC_DASK_SCHEDULER")
+    cores = os.cpu_count() or 1
+    if scheduler:
+        client, cluster, threads = Client(scheduler), None, None
+    else:
+        n = max(1, min(workers or cores, len(pending)))
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+        client, threads = Client(cluster), max(1, cores // n)
+    try:
+        say(f"[sweep] Dask scheduler {client.scheduler.address}; each run's progress in <folder>/{LOG}")
+        t0 = time.perf_counter()
+        futures = {client.submit(run_one, str(SCENES / todo[f].scene), list(todo[f].overrides), str(f), threads,
+                                 key=f"run-{f.name}", pure=False): f for f in pending}
+        for k, future in enumerate(as_completed(futures), 1):
+            folder = futures[future]
+            states[folder] = future.result()
+            say(f"[sweep] {k}/{len(pending)} {folder.name}: {states[folder]} ({time.perf_counter() - t0:.0f} s)")
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    return states
+
+
+def results(runs, level, store=STORE):
+    """Label -> summary.json of each run (run here, one after another, if not done yet)."""
+    out = {}
+    for folder, r in unique(runs, level, store).items():
+        run_one(SCENES / r.scene, r.overrides, folder)
+        summary = json.loads((folder / SUMMARY).read_text())
+        summary["folder"] = str(folder)
+        out[r.label] = summary
+    return out
+
+
+def spread_at(summary, t):
+    """The mean spread diameter (m) at the sample nearest time ``t`` (s); NaN past the run's end."""
+    times, diameters = summary["spread"]["t"], summary["spread"]["diameter_m"]
+    if not times or t > summary["time_s"] + 1e-9:
+        return math.nan
+    k = min(range(len(times)), key=lambda i: abs(times[i] - t))
+    return diameters[k]
