@@ -40,16 +40,23 @@ two methods at 0.15 m/s: the spread at the end and the fluid velocities
 how much the penalty's forces disturb the flow that the fibres only mark.
 
 **What the full level showed** (3,000 particles, 0.3 s; the table below). At
-1 m/s, 3 of the 150 fibre ends are stray at the end by both methods, with 10
-(projection) and 7 (penalty) of the 2,850 other particles: the ends (projection
-run) at z = 0.18-0.28 m and r = 0.07-0.09 m,
+0.15 m/s both methods hold the length (projection to round-off, penalty to
+9.9e-6 in 6.5 attempts per step on average) with every particle in the
+concrete. At 1 m/s 6 of the 150 fibre ends are stray at the end with the
+projection, 3 with the penalty, with 6 and 7 of the 2,850 other particles:
 where the lifted cone's wall was. The paper's friction, read as a traction,
 carries concrete up with the cone (reports/verification/wall_friction.md: the
 lifted cone pulls 312 N against the concrete's 132 N), and what it held is
-left as drops when the cone is taken away after its lift. So the check fails
-on the wall condition, which the validation issue has to settle, not on the
-fibre constraint; the ends are over-represented in the drops (2 % against
-0.35 %, 3 against an expected 0.5), which one run cannot separate from chance.
+left as drops when the cone is taken away after its lift. The sensitivity
+case (validation/case_sensitivity.py) shows the mechanism on Mix 1 at 1 m/s
+(1,000 particles, 0.25 s, exploratory quick runs): 37.5 % of the concrete is
+above the cone's initial top with the paper's friction, 16 % with a tenth of
+it, 50 % with ten times it, 20 % with no-slip walls and none with free-slip
+walls. So the check fails on the wall condition, which the validation issue
+has to settle, not on the fibre constraint; the ends are over-represented in
+the drops (4 % against 0.2 % with the projection), which two runs cannot
+separate from chance. (The earlier version of this page, with the stretching
+rate removed from the ends, `"rigid"`, had 3 stray ends in both runs.)
 
 **Tolerances.** The paper's 1e-5 for both methods; the projection is exact, so
 its error is round-off (the check keeps the paper's tolerance). No end may
