@@ -30,6 +30,13 @@ PAPER_PARTICLES = 23581
 STEADY_DECREASE = 1e-3  # m: the spread "never decreases", read to a tenth of EN 12350-8's 10 mm reading step
 
 
+# The coarse Mix 1 run of make test (validation/test_coarse_slump.py): 5,000 particles for 1 s, homogeneous (the
+# aggregates need 20,508 particles) and in the ring fill its numbers were measured on. It runs in the quick matrix.
+COARSE_MIX1 = sweep.Run("mix1-coarse", "mix1.toml", (
+    "resolution.particles=5000", "run.end_time=1.0", "output.every=0.05", 'effects=["gravity", "viscosity"]',
+    "cone.placement=conformal", "resolution.packing=0"))
+
+
 def runs(scene, level):
     """The two runs (0.15 and 1 m/s) of ``scene`` (a file of validation/scenes/) at ``level``."""
     from solver import scene as scenes

@@ -38,7 +38,7 @@ from solver.run import CHECKPOINT, SUMMARY, RunFailed, Runner
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = ROOT / "validation" / "scenes"
-STORE = ROOT / "runs" / "sweep"
+STORE = ROOT / "runs" / "sweep"  # where runs live; the test suite points it at a fresh folder per session
 LOG = "run.log"
 DONE = ("finished", "blew-up")  # a run in either state is not run again
 
@@ -58,8 +58,9 @@ class Run:
         text = json.dumps(self.resolved(), sort_keys=True, default=str)
         return hashlib.sha256(text.encode()).hexdigest()[:12]
 
-    def folder(self, level, store=STORE):
-        return Path(store) / level / f"{self.label}-{self.key()}"
+    def folder(self, level, store=None):
+        """The run's folder: ``<store>/<level>/<label>-<key>`` (store: STORE unless given)."""
+        return Path(store or STORE) / level / f"{self.label}-{self.key()}"
 
 
 def status(folder):
@@ -93,7 +94,7 @@ def run_one(scene_file, overrides, folder, threads=None):
     return status(folder)
 
 
-def unique(runs, level, store=STORE):
+def unique(runs, level, store=None):
     """One Run per folder (the same resolved scene asked for twice is one run), in order."""
     seen = {}
     for r in runs:
@@ -101,7 +102,7 @@ def unique(runs, level, store=STORE):
     return seen
 
 
-def execute(runs, level, scheduler=None, workers=None, fresh=False, say=print, store=STORE):
+def execute(runs, level, scheduler=None, workers=None, fresh=False, say=print, store=None):
     """Run every run not done, on a Dask cluster; returns {folder: status}.
 
     ``scheduler``: the address of a running Dask scheduler (default: the
@@ -144,7 +145,7 @@ def execute(runs, level, scheduler=None, workers=None, fresh=False, say=print, s
     return states
 
 
-def results(runs, level, store=STORE):
+def results(runs, level, store=None):
     """Label -> summary.json of each run (run here, one after another, if not done yet)."""
     out = {}
     for folder, r in unique(runs, level, store).items():

@@ -1,29 +1,21 @@
 """Every discovered validation case at its quick level (coarse resolution): each tolerance it declares must hold.
 
 The cases built on whole runs (``RUNS``) share them: the first such test runs
-the quick case matrix at once through Dask (validation/sweep.py: one
-single-threaded worker per core), and every case then reads its runs.
+the quick case matrix at once through Dask (validation/conftest.py), and every
+case then reads its runs.
 """
 import matplotlib.pyplot as plt
 import pytest
 
-from validation import sweep
 from verification.framework import discover, rows_table, run_case
 
 CASES = discover("validation")
 
 
-@pytest.fixture(scope="module")
-def case_matrix():
-    runs = [r for m in CASES.values() if callable(getattr(m, "RUNS", None)) for r in m.RUNS("quick")]
-    states = sweep.execute(runs, "quick")
-    assert all(s == "finished" for s in states.values()), states
-
-
 @pytest.mark.parametrize("name", sorted(CASES))
 def test_case(name, request):
     if callable(getattr(CASES[name], "RUNS", None)):
-        request.getfixturevalue("case_matrix")
+        request.getfixturevalue("quick_matrix")  # validation/conftest.py
     result = run_case(name, CASES[name], "quick")
     plt.close("all")
     assert result.rows, f"case {name} declared no quantities"

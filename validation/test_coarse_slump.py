@@ -6,7 +6,8 @@ instead of 23,581, for the first second, frames every 0.05 s, the spread
 measured every 0.02 s (solver.slump), homogeneous and in the ring fill: the
 aggregates of the scene need 20,508 particles to be resolved (section 7), and
 the ring fill is the one these numbers were measured on. One run serves every
-test below.
+test below; it is run with the quick case matrix (validation/conftest.py,
+`slumpcase.COARSE_MIX1`), beside the cases' runs.
 
 References, each a property of the physical test, not of the paper's numbers:
 - the spread starts at the cone's base diameter, 0.2 m (within a spacing: the
@@ -38,28 +39,21 @@ References, each a property of the physical test, not of the paper's numbers:
   the check covers the collapse, not the thin spread;
 - no particle passes through the plate.
 """
-import json
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from solver import io, scene
+from solver import io
 from solver.particles import FLUID
-from solver.run import CHECKPOINT, Runner
-
-MIX1 = Path(__file__).parent / "scenes" / "mix1.toml"
-COARSE = ["resolution.particles=5000", "run.end_time=1.0", "output.every=0.05",
-          'effects=["gravity", "viscosity"]', "cone.placement=conformal", "resolution.packing=0"]
+from solver.run import CHECKPOINT
+from validation import slumpcase, sweep
 
 
 @pytest.fixture(scope="module")
-def run(tmp_path_factory):
-    out = tmp_path_factory.mktemp("mix1_coarse")
-    with open(out / "progress.log", "w") as log:
-        Runner(scene.load(MIX1, COARSE), out / "run", stream=log).run()
-    summary = json.loads((out / "run" / "summary.json").read_text())
-    arrays, _ = io.load_checkpoint(out / "run" / CHECKPOINT)
+def run(quick_matrix):
+    summary = sweep.results([slumpcase.COARSE_MIX1], "quick")["mix1-coarse"]
+    arrays, _ = io.load_checkpoint(Path(summary["folder"]) / CHECKPOINT)
     return summary, arrays
 
 
