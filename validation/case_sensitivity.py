@@ -37,6 +37,27 @@ slip of 1 m/s against eta U / (r0 / 2) = 1.1 kPa at r0 = 17.6 mm; 3.2 kPa at
 the paper's 6.15 mm). Whether the excess is the discretisation's is the open
 question this page's full level, and the resolution study, must answer.
 
+**What a run at the paper's resolution showed** (the second headline
+attempt, benchmarks/README.md: Mix 1, 23,581 particles, 0.15 m/s, stopped at
+0.6 s). At 0.6 s, with the cone 0.09 m up, 5,502 of the 23,581 particles (23 %)
+are above 0.1 m, all at r = 0.041-0.098 m: a sleeve of concrete 4 cm thick
+on the inside of the cone, rising with it at 0.06 m/s on average, with an
+empty core (r < 0.04 m) down which drops fall at up to 1.7 m/s; those drops set
+the CFL time step (0.36 ms, three times the early one). How much a wall can
+hold: with the friction traction spread over the kernel support next to the
+wall (solver/friction.py: about 2h = 16 mm at this resolution, with a drag
+rate of 1e3 /s, so that layer moves with the cone) and the yield stress
+holding a further tau0 / (rho g) = 8.3 mm, a sleeve of about 2.5 cm hangs on;
+the slip length of the paper's coefficient read as a traction, eta / c =
+0.67 mm, is a tenth of a spacing, so the friction wall acts as a no-slip wall
+whose grip is spread over a kernel's depth. So the paper's friction, mapped to
+a traction at its resolution, makes the lifted cone carry a fifth of the
+concrete: not what the paper's figures show (Figs. 6-8: the concrete leaves
+the cone) and not what a real, wet, steel cone does. This page's full level
+measures how t500 and the spread follow c_f; the friction law's depth of
+action and the coefficient's mapping (issue 4's) are the open questions it
+raises.
+
 **Measurements.** From the summary: t500 and the spread at the end. From the
 last frame: the fraction of the concrete above the cone's initial top (z > H =
 0.3 m, where no concrete was at the start) and the highest concrete particle.
