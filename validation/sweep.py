@@ -12,7 +12,7 @@ per core by default, or the scheduler at ``--scheduler ADDRESS``
 (``SCC_DASK_SCHEDULER``), so that the same sweep scales to a cluster whose
 workers see this folder. The cases then find their runs finished.
 
-Where a run lives: ``runs/sweep/<level>/<label>-<key>/``, a normal run folder
+Where a run lives: ``runs/sweep/<level>/<scene>-<key>/``, a normal run folder
 (solver/run.py: frames, checkpoint, summary.json, report, and ``run.log``, its
 progress). ``key`` is the first 12 hex digits of the SHA-256 of the resolved
 scene (every key with its default filled in, as ``summary.json`` stores it), so
@@ -59,8 +59,9 @@ class Run:
         return hashlib.sha256(text.encode()).hexdigest()[:12]
 
     def folder(self, level, store=None):
-        """The run's folder: ``<store>/<level>/<label>-<key>`` (store: STORE unless given)."""
-        return Path(store or STORE) / level / f"{self.label}-{self.key()}"
+        """The run's folder: ``<store>/<level>/<scene>-<key>`` (store: STORE unless given); the label is not in it,
+        so runs of one resolved scene under two labels are one run."""
+        return Path(store or STORE) / level / f"{Path(self.scene).stem}-{self.key()}"
 
 
 def status(folder):
@@ -148,7 +149,8 @@ def execute(runs, level, scheduler=None, workers=None, fresh=False, say=print, s
 def results(runs, level, store=None):
     """Label -> summary.json of each run (run here, one after another, if not done yet)."""
     out = {}
-    for folder, r in unique(runs, level, store).items():
+    for r in runs:
+        folder = r.folder(level, store)
         run_one(SCENES / r.scene, r.overrides, folder)
         summary = json.loads((folder / SUMMARY).read_text())
         summary["folder"] = str(folder)

@@ -28,10 +28,11 @@ def test_results_runs_once_then_reuses(tmp_path):
     """A finished run is read back, not run again (its summary is untouched); two labels of one scene share a run."""
     first = sweep.results([tiny()], "quick", store=tmp_path)["column"]
     assert first["status"] == "finished" and first["time_s"] == pytest.approx(0.05)
-    summary = tmp_path / "quick" / f"column-{tiny().key()}" / SUMMARY
+    summary = tmp_path / "quick" / f"column_collapse-{tiny().key()}" / SUMMARY
     stamp = summary.stat().st_mtime_ns
-    again = sweep.results([tiny(), tiny("column")], "quick", store=tmp_path)
-    assert summary.stat().st_mtime_ns == stamp and list(again) == ["column"]
+    again = sweep.results([tiny(), tiny("the same run, another label")], "quick", store=tmp_path)
+    assert summary.stat().st_mtime_ns == stamp and list(again) == ["column", "the same run, another label"]
+    assert again["column"]["folder"] == again["the same run, another label"]["folder"]
     assert sweep.status(summary.parent) == "finished"
 
 

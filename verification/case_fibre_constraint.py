@@ -52,8 +52,11 @@ case (validation/case_sensitivity.py) shows the mechanism on Mix 1 at 1 m/s
 (1,000 particles, 0.25 s, exploratory quick runs): 37.5 % of the concrete is
 above the cone's initial top with the paper's friction, 16 % with a tenth of
 it, 50 % with ten times it, 20 % with no-slip walls and none with free-slip
-walls. So the check fails on the wall condition, which the validation issue
-has to settle, not on the fibre constraint; the ends are over-represented in
+walls. And the same Mix 4 run at 1 m/s with a free-slip cone
+(`walls.cone = "free-slip"`, projection; run once by hand, not by this case)
+ends with 0 of the 150 ends and 0 of the 2,850 other particles stray, the
+highest concrete at 0.063 m. So the check fails on the wall condition, which
+the validation issue has to settle, not on the fibre constraint; the ends are over-represented in
 the drops (4 % against 0.2 % with the projection), which two runs cannot
 separate from chance. (The earlier version of this page, with the stretching
 rate removed from the ends, `"rigid"`, had 3 stray ends in both runs.)

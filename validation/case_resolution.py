@@ -1,0 +1,94 @@
+"""# Resolution: Mix 1 at four particle counts, one finer than the paper's, and the extrapolated t500 and spread
+
+**Why.** The paper ran one resolution, 23,581 particles, "chosen to obtain the
+results with adequate accuracy in a reasonable time" (section 9.2), without a
+convergence study. Here Mix 1 is run at 5,895, 11,790, 23,581 and 47,162
+particles (each count twice the last: the spacing shrinks by 2^(1/3) = 1.26),
+and the results are extrapolated to zero spacing.
+
+**Runs.** `validation/scenes/mix1.toml`, lift 0.15 m/s, to 17 s, homogeneous
+(`effects = ["gravity", "viscosity"]`): Table 2's aggregates need 20,508
+particles to be resolved, so the two coarser counts could not carry them, and
+a study whose finer runs alone had aggregates would mix two models. Quick
+level: 500, 1,000 and 2,000 particles, the quick set-up of the figure cases
+(validation/slumpcase.py: 1 m/s, 0.25 s), where the observable is the spread
+at 0.25 s.
+
+**Extrapolation** (Roache's grid convergence index, the usual procedure for
+three or more solutions at a constant refinement ratio r = 1.26). With f1, f2,
+f3 the results on the three finest (f3 finest), the convergence ratio R =
+(f3 - f2) / (f2 - f1) classifies the behaviour (0 < R < 1 monotone
+convergence, R < 0 oscillation, R > 1 divergence); for monotone convergence the
+observed order is p = ln(1 / R) / ln r, the extrapolated value f_ext = f3 +
+(f3 - f2) / (r^p - 1), and its uncertainty GCI = 1.25 |f3 - f2| / (r^p - 1) (the
+band in which f_ext lies with about 95 % confidence). Otherwise the page
+reports R and no extrapolation.
+
+**Checks.** The convergence ratio of each observable is reported with its
+class; the one fact checked is of the runs themselves, that each finished.
+Whether the paper's resolution is converged is what R and the GCI say: the
+paper's result is within its own GCI of f_ext only if |f3(23,581) - f_ext| is
+small against it, which the table shows.
+"""
+import math
+
+from . import slumpcase, sweep
+
+FULL = (5895, 11790, 23581, 47162)
+QUICK = (500, 1000, 2000)
+RATIO = 2 ** (1 / 3)  # spacing ratio between successive runs
+SAFETY = 1.25  # Roache's factor of safety for three or more solutions
+
+
+def RUNS(level):
+    if level == "quick":
+        base = slumpcase.runs("mix1.toml", level)[1]  # the 1 m/s quick run, whose count is 1,000
+        return [sweep.Run(f"mix1-lift1-n{n}", base.scene, base.overrides + (f"resolution.particles={n}",)) for n in QUICK]
+    return [sweep.Run(f"mix1-lift0.15-n{n}", "mix1.toml", ('effects=["gravity", "viscosity"]', "cone.lift_speed=0.15",
+                                                           f"resolution.particles={n}")) for n in FULL]
+
+
+def extrapolate(f1, f2, f3):
+    """Convergence ratio R, and for 0 < R < 1 the observed order, f_ext and the GCI; else (R, nan, nan, nan)."""
+    if not all(map(math.isfinite, (f1, f2, f3))) or f2 == f1:
+        return math.nan, math.nan, math.nan, math.nan
+    R = (f3 - f2) / (f2 - f1)
+    if not 0.0 < R < 1.0:
+        return R, math.nan, math.nan, math.nan
+    p = math.log(1.0 / R) / math.log(RATIO)
+    step = (f3 - f2) / (RATIO ** p - 1.0)
+    return R, p, f3 + step, SAFETY * abs(step)
+
+
+def _class(R):
+    if not math.isfinite(R):
+        return "undefined"
+    return "monotone convergence" if 0 < R < 1 else ("oscillation" if R < 0 else "divergence")
+
+
+def run(level):
+    from verification.framework import Result
+
+    res = Result("resolution", level)
+    summaries = sweep.results(RUNS(level), level)
+    t_obs = 0.25 if level == "quick" else 17.0
+    observables = {f"spread at {t_obs:g} s (m)": lambda s: sweep.spread_at(s, t_obs)}
+    if level == "full":
+        observables["t500 (s)"] = lambda s: s["t500_s"] if s.get("t500_s") is not None else math.nan
+    lines = ["| run | particles | spacing (mm) | " + " | ".join(observables) + " | wall time (s) |",
+             "|---|---|---|" + "---|" * (len(observables) + 1)]
+    for label, s in summaries.items():
+        res.check(f"{label}: the run finished (no blow-up)", 0.0 if s["status"] == "finished" else 1.0, 0.0)
+        lines.append(f"| {label} | {s['particles']['fluid']} | {1000 * s['spacing_m']:.2f} | " +
+                     " | ".join(f"{f(s):.4g}" for f in observables.values()) + f" | {s['wall_time_s']:.0f} |")
+    lines += ["", "| observable | R | behaviour | observed order | extrapolated | GCI |", "|---|---|---|---|---|---|"]
+    for name, f in observables.items():
+        values = [f(s) for s in summaries.values()][-3:]
+        R, p, ext, gci = extrapolate(*values)
+        lines.append(f"| {name} | {R:.3g} | {_class(R)} | {p:.3g} | {ext:.4g} | {gci:.2g} |")
+        res.check(f"{name}: convergence ratio R of the three finest runs", R)
+        if math.isfinite(ext):
+            res.check(f"{name}: extrapolated to zero spacing", ext)
+            res.check(f"{name}: grid convergence index (uncertainty of the extrapolation)", gci)
+    res.markdown("## Runs and extrapolation\n\n" + "\n".join(lines))
+    return res
