@@ -29,7 +29,11 @@ final spread (only where the run stopped) against Table 1's, within the same
 and 5.6 times its plastic viscosity (54.3 against 9.77 Pa s), Mix 4 has spread
 less than Mix 1 at 2.2 s (or at the end of a shorter run) at either lift speed.
 The quick level (1,000 particles, 0.25 s: validation/slumpcase.py) reaches
-none of the paper's numbers; it reports the table.
+none of the paper's numbers; it reports the table. The cost, wall time per
+simulated second of each run, is next to the paper's: 40 h for 2.2 s of Mix 1
+(65,455 s per simulated s) and 65 h for 3 s with fibres (78,000 s), on a
+2 GHz PC of 2014 (section 9.2); ours are on this machine with the runs
+sharing it through the sweep (benchmarks/README.md has the timed runs).
 """
 import math
 
@@ -40,10 +44,16 @@ T500_READING = 0.5  # s: Table 1 prints t500 of Mixes 2-4 to the second
 EN_DIAMETERS = slumpcase.EN_DIAMETERS  # m
 PAPER_17S = {"mix1": 0.6}  # m: "just over 600 mm after 17 s" (section 9.1)
 PAPER_T500 = {"mix1": 2.2, "mix2": 3.0, "mix4": 3.0}  # s: the paper's simulations, "exactly" Table 1's
+PAPER_COST = {"plain": 40 * 3600 / 2.2, "fibres": 65 * 3600 / 3.0}  # s of wall time per simulated s (section 9.2)
 
 
 def RUNS(level):
     return [r for case in FIGURE_CASES for r in case.RUNS(level)]
+
+
+def _cost(mix):
+    """The paper's wall time per simulated second (section 9.2: 40 h for 2.2 s without fibres, 65 h for 3 s with)."""
+    return "—" if mix == "mix3" else (f"{PAPER_COST['fibres']:.0f} s" if mix in ("mix2", "mix4") else f"{PAPER_COST['plain']:.0f} s")
 
 
 def _mm(x):
@@ -61,8 +71,8 @@ def run(level):
     table1 = mixes.load()
     summaries = sweep.results(RUNS(level), level)
     lines = ["| run | particles | simulated to (s) | t500 (s) | Table 1 t500 (s) | paper's simulated t500 (s) | spread at 17 s (mm) | "
-             "paper at 17 s (mm) | final spread (mm) | Table 1 spread (mm) | stopped at (s) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "paper at 17 s (mm) | final spread (mm) | Table 1 spread (mm) | stopped at (s) | wall time per simulated s | the paper's |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for label, s in summaries.items():
         mix = label.split("-")[0]
         m = table1[mix]
@@ -70,7 +80,9 @@ def run(level):
         at17 = sweep.spread_at(s, 17.0)
         final = s["final_spread_m"] if s.get("stopped") else None
         lines.append(f"| {label} | {s['particles']['fluid']} | {s['time_s']:.2f} | {_s(t5)} | {m.t500_s:g} | {_s(PAPER_T500.get(mix))} | "
-                     f"{_mm(at17)} | {_mm(PAPER_17S.get(mix))} | {_mm(final)} | {m.spread_mm:g} | {_s(s.get('stop_time_s'))} |")
+                     f"{_mm(at17)} | {_mm(PAPER_17S.get(mix))} | {_mm(final)} | {m.spread_mm:g} | {_s(s.get('stop_time_s'))} | "
+                     f"{s['wall_time_s'] / s['time_s']:.0f} s | {_cost(mix)} |")
+        res.check(f"{label}: wall time per simulated second (s)", s["wall_time_s"] / s["time_s"])
         res.check(f"{label}: simulated to (s)", s["time_s"])
         if done:
             res.check(f"{label}: abs(t500 minus Table 1's {m.t500_s:g} s) (s)", abs(t5 - m.t500_s) if t5 is not None else math.inf,

@@ -1,24 +1,60 @@
-"""The quick case matrix of make test: every run the validation tests read, run once per session, at once.
+"""The quick case matrix of make test: every run the validation tests read, run once per session, in the background.
 
 The quick levels of the validation cases (``RUNS("quick")``) and the coarse Mix 1
 run (validation/test_coarse_slump.py) are handed together to a local Dask cluster
-(validation/sweep.py: one single-threaded worker per core), in a fresh store for
-the session, so that a test never reads a run made by older code.
+(validation/sweep.py: one single-threaded worker per core) as soon as the tests
+are collected, in a fresh store for the session, so that a test never reads a run
+made by older code. The runs go on beside the other tests, which leave a core
+idle much of the time (serial Python, small problems); a test that needs them
+(the ``quick_matrix`` fixture) waits for the matrix to finish.
 """
+import shutil
+import tempfile
+import threading
+from pathlib import Path
+
 import pytest
 
 from validation import slumpcase, sweep
 from verification.framework import discover
 
+_matrix = {}
+
+
+def _runs():
+    runs = [slumpcase.COARSE_MIX1]
+    return runs + [r for m in discover("validation").values() if callable(getattr(m, "RUNS", None)) for r in m.RUNS("quick")]
+
+
+def pytest_collection_finish(session):
+    if session.config.option.collectonly or not any("quick_matrix" in getattr(i, "fixturenames", ()) for i in session.items):
+        return
+    _matrix["kept"], _matrix["store"] = sweep.STORE, Path(tempfile.mkdtemp(prefix="scc-sweep-"))
+    sweep.STORE = _matrix["store"]
+
+    def work():
+        try:
+            _matrix["states"] = sweep.execute(_runs(), "quick", say=lambda text: None)
+        except BaseException as err:  # handed to the tests that wait for it
+            _matrix["error"] = err
+
+    _matrix["thread"] = threading.Thread(target=work, name="quick case matrix", daemon=True)
+    _matrix["thread"].start()
+
+
+def pytest_sessionfinish(session):
+    if "thread" in _matrix:
+        _matrix["thread"].join()
+        sweep.STORE = _matrix["kept"]
+        shutil.rmtree(_matrix["store"], ignore_errors=True)
+
 
 @pytest.fixture(scope="session")
-def quick_matrix(tmp_path_factory):
-    runs = [slumpcase.COARSE_MIX1]
-    runs += [r for m in discover("validation").values() if callable(getattr(m, "RUNS", None)) for r in m.RUNS("quick")]
-    kept, sweep.STORE = sweep.STORE, tmp_path_factory.mktemp("sweep")
-    try:
-        states = sweep.execute(runs, "quick")
-        assert all(s == "finished" for s in states.values()), states
-        yield
-    finally:
-        sweep.STORE = kept
+def quick_matrix():
+    if "thread" not in _matrix:
+        pytest.fail("the quick case matrix was not started (validation/conftest.py, pytest_collection_finish)")
+    _matrix["thread"].join()
+    if "error" in _matrix:
+        raise _matrix["error"]
+    states = _matrix["states"]
+    assert all(s == "finished" for s in states.values()), states
