@@ -35,7 +35,7 @@ def picture(points, kind, tag, view, extent, size=(520, 520), point_size=None):
     x, t = points[fluid], tag[fluid]
     pl = pv.Plotter(off_screen=True, window_size=size)
     pl.set_background("white")
-    ps = point_size or max(2.0, 2.2 * size[0] / (2 * extent) * _spacing(len(x)))
+    ps = point_size or max(2.0, 1.2 * size[0] / (2 * extent) * _spacing(len(x)))  # about a spacing across
     end = t >= fibres.FIBRE_TAG0
     paste = (t == 0) | end
     if paste.any():
@@ -45,7 +45,7 @@ def picture(points, kind, tag, view, extent, size=(520, 520), point_size=None):
     for k, colour in enumerate(CLASSES, 1):
         mine = t == k
         if mine.any():
-            pl.add_points(x[mine], color=colour, point_size=ps * 1.3, render_points_as_spheres=False)
+            pl.add_points(x[mine], color=colour, point_size=ps, render_points_as_spheres=False)
     first, second = fibres.pairs(t)
     if len(first):
         seg = np.empty((2 * len(first), 3))

@@ -116,7 +116,7 @@ def snapshots(res, name, summaries, times, extent=0.45):
         for k, view in enumerate(render.VIEWS):
             ax[k].imshow(render.picture(x, a["kind"], a["tag"], view, extent, size=(400, 400)))
             ax[k].set_axis_off()
-            ax[k].set_title(f"{label}, {what} (frame {t_frame:.2f} s), {view}", fontsize=7)
+            ax[k].set_title(f"{label}: {what} ({view}, frame {t_frame:.2f} s)", fontsize=6)
     fig.tight_layout()
     res.figure(name, fig)
 
