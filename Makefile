@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 export NUMBA_CACHE_DIR := $(CURDIR)/$(VENV)/numba-cache
 
-.PHONY: demo test bench bench-headline docs clean verify verify-quick validate validate-quick
+.PHONY: demo test bench bench-compare bench-headline docs clean verify verify-quick validate validate-quick
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -36,6 +36,13 @@ validate-quick: $(STAMP)  ## validation cases at the CI (pytest) size, pages und
 bench: $(STAMP)  ## per-step benchmark, saved under benchmarks/results/
 	$(BIN)/python -m pytest benchmarks -q --benchmark-only \
 	  --benchmark-storage=file://benchmarks/results --benchmark-save=step
+
+bench-compare: $(STAMP)  ## the per-step benchmarks again, against the latest saved step run: fails where a mean is over 10 % slower
+	@last=$$(ls benchmarks/results/*/*_step.json 2>/dev/null | sort | tail -n 1); \
+	if [ -z "$$last" ]; then echo "bench-compare: no saved step run under benchmarks/results/: run make bench first"; exit 2; fi; \
+	echo "bench-compare: against $$last"; \
+	$(BIN)/python -m pytest benchmarks -q --benchmark-only --benchmark-storage=file://benchmarks/results \
+	  --benchmark-compare=$$(basename $$last | cut -c1-4) --benchmark-compare-fail=mean:10% --benchmark-save=step
 
 bench-headline: $(STAMP)  ## whole Mix 1 slump runs at the paper's resolution, timed (hours; resumes), JSON under benchmarks/results/
 	SCC_HEADLINE=1 $(BIN)/python -m pytest benchmarks/test_headline.py -q --benchmark-only \
