@@ -37,6 +37,20 @@ slip of 1 m/s against eta U / (r0 / 2) = 1.1 kPa at r0 = 17.6 mm; 3.2 kPa at
 the paper's 6.15 mm). Whether the excess is the discretisation's is the open
 question this page's full level, and the resolution study, must answer.
 
+**And at 5,000 particles, the slow lift** (exploratory, the coarse Mix 1 run
+of make test, `slumpcase.COARSE_MIX1`, with the cone's condition changed; the
+plate keeps the paper's friction): the concrete above 0.1 m at 0.4, 0.6 and
+1 s is 36, 37 and 31 % of it with the friction cone, 27, 21 and 20 % with a
+no-slip cone, and none with a free-slip cone; the spread at 1 s is 352, 392
+and 448 mm, and the runs take 709, 764 and 388 steps (the drops from the
+sleeve shorten the CFL step: mean 1.41, 1.31 and 2.58 ms). With the no-slip
+cone the Picard iteration of the viscous solve stopped at its cap of 30
+iterations in many steps without reaching its tolerance (changes of up to 2e-2
+against 1e-3), which made that run 5.6 times slower. From 5,000 to 23,581
+particles (spacings 10.3 and 6.15 mm) the friction cone's share at 0.6 s
+falls from 37 to 23 %, the ratio of the spacings (1.68 against 1.6): what the
+cone carries scales with the depth over which the friction acts.
+
 **What a run at the paper's resolution showed** (the second headline
 attempt, benchmarks/README.md: Mix 1, 23,581 particles, 0.15 m/s, stopped at
 0.6 s). At 0.6 s, with the cone 0.09 m up, 5,502 of the 23,581 particles (23 %)
