@@ -81,6 +81,7 @@ def run(level):
         lines.append("No aggregate classes at this level: the paste's sections, " +
                      ", ".join(f"{n}: {len(r)} particles" for n, r in zip(statistics.SECTION_NAMES, radial)) + ".")
         panels = None
+    quick_cuts = None if panels is not None else cuts
     res.markdown("## The sections\n\n" + "\n".join(lines))
 
     fig, axes = plt.subplots(2, 3, figsize=(12, 6), squeeze=False)
@@ -93,7 +94,7 @@ def run(level):
             axes[1, k].plot(rr, s.fit.pdf(rr), "k-", label=f"Weibull k = {s.fit.shape:.2f}")
             axes[1, k].legend(fontsize=7)
         else:
-            c = statistics.sections(xf)[k]
+            c = quick_cuts[k]
             axes[0, k].scatter(c.s, c.height, s=4, c="0.5")
             axes[1, k].hist(np.abs(c.s), bins=statistics.SECTION_BINS, density=True, color="0.7")
         axes[0, k].set_title(f"section {name} ({'aggregates' if panels is not None else 'paste'})", fontsize=9)
