@@ -13,41 +13,68 @@ condition with slip length mu / c. The paper's per-particle coefficient maps to
 c = c_f / r0^2 at its own resolution, r0 = (5.498e-3 m^3 / 23,581)^(1/3) =
 6.154 mm: c = 0.55 / 3.787e-5 = 1.45e4 Pa s/m.
 
-Discretisation. The traction acts on the fluid particles whose support reaches
-a friction wall, as the force -c A_a (v_a - v_w)_t with the wall area A_a =
-V_a delta_a attributed to a, and
+Discretisation. The wall is a slip layer in series with the fluid's own
+shear next to it. Per pair of a fluid particle a and a dummy particle w of a
+friction wall, two conductances (force per unit slip velocity, N s/m):
 
-    delta_a = 2 sum_w V_w F_aw (x_a - x_w) . n_w      (1/m, dummy particles w of friction walls),
+    g_t = c V_a V_w 2 kappa F_aw (x_a - x_w) . n_w        the traction,
+    g_v = 2 kappa V_a V_w mu_a F_aw beta_aw               the no-slip ghost of solver.viscosity,
 
-a one-sided surface delta: the sum is the gradient of the kernel integrated over
-the wall half-space, that is the kernel integrated over the wall plane at the
-particle's distance d, whose integral over d > 0 is one half; twice it
-integrates to one over the fluid side, and sum_a V_a delta_a is the wetted wall
-area wherever the fluid fills the wall's support (0.9935 of it under a lattice
-layer on a plate, solver/tests/test_friction.py). n and v_w are the delta-weighted means over the particle's wall
-neighbours.
+(beta = 1 + d_w / h_a, the linear extrapolation through the wall surface) act
+in series, g = g_t g_v / (g_t + g_v), and the wall pulls a with
+sum_w g_aw (v_w - v_a)_t. Summed over w, g_t alone is the traction c A_a u
+on the wall area A_a = V_a delta_a attributed to a, with the one-sided surface delta
 
-Time integration. The drag rate k_a = c delta_a / rho is about 1e3 /s at the
-paper's resolution, above 1 / dt: it is implicit. With an implicit viscous
-solve (solver.viscosity) the drag enters its matrix, rho V_a k_a dt on the
-diagonal, pulling towards the target velocity v_w + n n.(v** - v_w): the wall's
-velocity tangentially, the projected velocity's own normal component (a wall
-moving away from the fluid, the lifted cone, does not pull it along). Coupled
-there, a sliding plug loses c A u dt of momentum per step, as it must; applied
-after a viscous solve instead, the drag would act on the wall layer alone and
-saturate (1 - exp(-k dt) < k dt), and a plug slid 14 % too far in one e-fold
+    delta_a = 2 kappa sum_w V_w F_aw (x_a - x_w) . n_w    (1/m),
+
+the kernel integrated over the wall plane at the particle's distance d, whose
+integral over d > 0 is one half: twice it integrates to one over the fluid
+side, and sum_a V_a delta_a is the wetted wall area wherever the fluid fills
+the wall's support. On the lattice the sum falls short by the moment that the
+Laplacian's kappa renormalises (kappa - 1 = 6.6e-3), so kappa restores it
+(solver/tests/test_friction.py). The ratio g_t / g_v is h_a / b for h_a above
+the floor of beta, b = mu_a / c the slip length, so the pair is the Robin
+ghost of the Navier condition, u_ghost = u_a (b - d_w) / (b + h_a):
+- b far above a spacing (a stiff or unyielded material): g = g_t, the
+  traction over the wetted area, and a sliding plug decelerates at c;
+- b below a spacing (a yielded, runny material or a large c): g = g_v, the
+  no-slip wall. A friction wall never pulls harder than a no-slip one, as a
+  slip law cannot (no-slip is its limit c -> infinity). The traction alone,
+  spread over the kernel support (about 2h deep), did: it dragged that whole
+  layer with the wall where the fluid would have sheared, a Couette flow
+  against a friction plate of b = L/1000 kept a dead layer 1.2 spacings deep
+  (L2 error 14 % at N = 10 against 0.08 % no-slip), and the lifted cone
+  carried a kernel-deep sleeve of concrete (verification/case_wall_friction.py).
+n and v_w are the g-weighted means over the particle's wall neighbours. The
+law needs the viscosity effect (mu_a): a scene with friction walls declares it.
+
+Time integration. The drag rate k_a = sum_w g_aw / (rho V_a) is about 1e3 /s
+at the paper's resolution, above 1 / dt: it is implicit. With an implicit
+viscous solve (solver.viscosity) the drag enters its matrix, rho V_a k_a dt on
+the diagonal, pulling towards the target velocity v_w + n n.(v** - v_w): the
+wall's velocity tangentially, the projected velocity's own normal component
+(a wall moving away from the fluid, the lifted cone, does not pull it along).
+It is re-evaluated with each Picard iterate's mu. Coupled there, a sliding
+plug loses c A u dt of momentum per step, as it must; applied after a viscous
+solve instead, the drag would act on the wall layer alone and saturate
+(1 - exp(-k dt) < k dt), and a plug slid 14 % too far in one e-fold
 (solver/tests/test_friction.py). Without an implicit solve the slip decays
-exactly over the step, (v - target) exp(-k dt), in ``correct_velocity``.
+exactly over the step, (v - target) exp(-k dt), in ``correct_velocity``,
+with the mu of the explicit viscous update.
 """
 import numpy as np
 from numba import njit, prange
 
 from .effects import Effect, register
+from .viscosity import MIN_HEIGHT, ghost_beta
 
 
 @njit(cache=True, parallel=True)
-def wall_drag(start, nbr, dx, fv, vol, kind, wall, normal, v, coefficient, rho):
-    """Per fluid particle: drag rate k_a = sum_w c_w w_aw / rho (1/s), the wall normal and velocity (delta-weighted), delta_a (1/m)."""
+def wall_drag(start, nbr, dx, fv, vol, kind, wall, normal, depth, v, coefficient, mu, kappa, rho, h_min):
+    """Per fluid particle: drag rate k_a = sum_w g_aw / (rho V_a) (1/s), the wall normal and velocity (g-weighted), delta_a (1/m).
+
+    ``mu`` (Pa s) the effective viscosity per particle, ``h_min`` (m) the floor of a's height above the wall in beta.
+    """
     n = start.shape[0] - 1
     k_out = np.zeros(n)
     delta = np.zeros(n)
@@ -56,21 +83,26 @@ def wall_drag(start, nbr, dx, fv, vol, kind, wall, normal, v, coefficient, rho):
     for a in prange(n):
         if kind[a] != 0:
             continue
+        g_sum = 0.0
         for k in range(start[a], start[a + 1]):
             b = nbr[k]
             if kind[b] == 0 or wall[b] < 0 or coefficient[wall[b]] == 0.0:
                 continue
-            proj = dx[k, 0] * normal[b, 0] + dx[k, 1] * normal[b, 1] + dx[k, 2] * normal[b, 2]
-            wgt = 2.0 * vol[b] * fv[k] * max(proj, 0.0)
-            delta[a] += wgt
-            k_out[a] += coefficient[wall[b]] * wgt / rho
+            proj = max(dx[k, 0] * normal[b, 0] + dx[k, 1] * normal[b, 1] + dx[k, 2] * normal[b, 2], 0.0)
+            area = 2.0 * kappa * vol[b] * fv[k] * proj  # this pair's share of delta_a
+            g_t = coefficient[wall[b]] * vol[a] * area
+            g_v = 2.0 * kappa * vol[a] * vol[b] * mu[a] * fv[k] * ghost_beta(k, b, dx, normal, depth, h_min)
+            g = g_t * g_v / (g_t + g_v) if g_t + g_v > 0.0 else 0.0
+            delta[a] += area
+            g_sum += g
             for d in range(3):
-                nrm[a, d] += wgt * normal[b, d]
-                vw[a, d] += wgt * v[b, d]
-        if delta[a] > 0.0:
+                nrm[a, d] += g * normal[b, d]
+                vw[a, d] += g * v[b, d]
+        if g_sum > 0.0:
+            k_out[a] = g_sum / (rho * vol[a])
             norm = np.sqrt(nrm[a, 0] ** 2 + nrm[a, 1] ** 2 + nrm[a, 2] ** 2)
             for d in range(3):
-                vw[a, d] /= delta[a]
+                vw[a, d] /= g_sum
                 nrm[a, d] = nrm[a, d] / norm if norm > 0.0 else 0.0
     return k_out, nrm, vw, delta
 
@@ -81,9 +113,25 @@ def drag_target(normal, wall_velocity, v):
     return wall_velocity + rn[:, None] * normal
 
 
+class WallSlip:
+    """The friction walls' drag over one step's neighbours, evaluated for a given viscosity."""
+
+    def __init__(self, effect, ctx):
+        self.effect, self.ctx = effect, ctx
+
+    def rates(self, mu, v):
+        """(k (1/s), target (m/s)) per particle for the viscosities ``mu`` (Pa s); the target's normal part is v's."""
+        st, nb, e = self.ctx.state, self.ctx.nb, self.effect
+        k, normal, vw, delta = wall_drag(nb.start, nb.nbr, nb.dx, self.ctx.fv, st.vol, st.kind, st.wall, st.normal, st.depth, st.v,
+                                         e.coefficient, mu, self.ctx.kappa, e.rho, MIN_HEIGHT * self.ctx.dx)
+        # the wetted friction area (m^2): sum_a V_a delta_a
+        e.last_info["friction_area_m2"] = float((st.vol * delta).sum())
+        return k, drag_target(normal, vw, v)
+
+
 @register
 class Friction(Effect):
-    """Slip traction -c (v - v_w)_t on the walls whose condition is "friction"."""
+    """Slip traction -c (v - v_w)_t on the walls whose condition is "friction", in series with the fluid's shear."""
 
     name = "friction"
     keys = ()  # the coefficient is per wall: wall.friction_coefficient
@@ -95,22 +143,17 @@ class Friction(Effect):
         self.active = bool((self.coefficient > 0.0).any())
 
     def accelerate(self, ctx, vstar, dt):
-        """Measure the drag of this step and offer it to an implicit viscous solve (ctx.drag)."""
+        """Offer this step's wall drag to the viscous solve (ctx.drag), which evaluates it with its viscosities."""
         if not self.active:
             return
-        st, nb = ctx.state, ctx.nb
-        k, normal, vw, delta = wall_drag(nb.start, nb.nbr, nb.dx, ctx.fv, st.vol, st.kind, st.wall, st.normal, st.v, self.coefficient, self.rho)
-        ctx.drag = (k, normal, vw)
+        ctx.drag = WallSlip(self, ctx)
         ctx.drag_applied = False
-        # the wetted friction area (m^2): sum_a V_a delta_a
-        self.last_info["friction_area_m2"] = float((st.vol * delta).sum())
 
     def correct_velocity(self, ctx, v, dt):
-        """Without an implicit viscous solve that took it: the exact decay of the slip over the step."""
+        """Without an implicit viscous solve that took it: the exact decay of the slip over the step (mu of the explicit update)."""
         if not self.active:
             return
         if not ctx.drag_applied:
-            k, normal, vw = ctx.drag
-            target = drag_target(normal, vw, v)
+            k, target = ctx.drag.rates(ctx.mu, v)
             v -= (1.0 - np.exp(-k * dt))[:, None] * (v - target)
         ctx.drag, ctx.drag_applied = None, False

@@ -192,7 +192,7 @@ WALL_KEYS = (
     Key("wall", "open", ListOf(one_of("top", "bottom")), [], "-", "container: faces left open"),
     Key("wall", "layers", Number(1, integer=True), 4, "-", "dummy particle layers, r0 apart (paper section 6: four)"),
     Key("wall", "condition", one_of("no-slip", "free-slip", "friction"), "no-slip", "-",
-        'velocity condition: no-slip, free-slip, or "friction" (free-slip in the viscous term plus the traction of the friction effect)'),
+        'velocity condition: no-slip, free-slip, or "friction" (a slip traction in series with the viscous stress: solver.friction)'),
     Key("wall", "friction_coefficient", nonnegative, 0.0, "Pa s/m", 'friction walls: traction per unit slip velocity, t = -c (v - v_w)_t'),
     Key("wall", "placement", one_of("lattice", "conformal"), "lattice", "-",
         'dummy particles on the lattice (staircased curved faces), or conformal: on the lateral surface of an open cylinder or cone container, below the top face of a solid box (a plate)'),
@@ -313,6 +313,9 @@ def resolve(raw):
                              f'and open = ["top", "bottom"] (got shape = {_show(w["shape"])}, mode = {_show(w["mode"])}, open = {_show(w["open"])})')
         if w["condition"] == "friction" and "friction" not in scene["effects"]:
             raise SceneError(f'wall[{i}].condition = "friction" needs the "friction" effect: add it to effects')
+        if w["condition"] == "friction" and "viscosity" not in scene["effects"]:
+            raise SceneError(f'wall[{i}].condition = "friction" needs the "viscosity" effect (the slip law acts in series with the '
+                             'fluid\'s shear): add it to effects')
     if not scene["fluid"]:
         raise SceneError("fluid: the scene declares no [[fluid]] region; at least one is needed")
     res = scene["resolution"]

@@ -48,7 +48,8 @@ class Context:
     dx: float = 0.0  # initial spacing r0, m
     h: float = 0.0  # smoothing length, m
     kappa: float = 1.0  # lattice renormalisation of the Laplacian
-    drag: tuple = None  # (k (N,) 1/s, normal (N, 3), wall velocity (N, 3) m/s): a drag the implicit viscous solve includes
+    drag: object = None  # solver.friction.WallSlip: a drag the implicit viscous solve includes, evaluated with its mu
+    mu: np.ndarray = None  # effective viscosity per particle of the explicit viscous update (Pa s)
     drag_applied: bool = False  # set by the solve that included ctx.drag this step
 
 

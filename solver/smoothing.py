@@ -82,7 +82,7 @@ from numba import njit, prange
 from . import kernels
 from .effects import Effect, register
 from .scene import Key, Number, require_last
-from .viscosity import MIN_HEIGHT, _beta
+from .viscosity import MIN_HEIGHT, ghost_beta
 
 
 @njit(cache=True, parallel=True)
@@ -110,7 +110,7 @@ def smooth(start, nbr, dx, wt, vol, kind, normal, depth, noslip, shepard, w0, v,
                 for d in range(3):
                     acc[d] += wk * v[b, d]
             elif noslip[b] > 0.0:
-                beta = noslip[b] * _beta(k, b, dx, normal, depth, h_min)
+                beta = noslip[b] * ghost_beta(k, b, dx, normal, depth, h_min)
                 for d in range(3):
                     acc[d] += wk * (v[a, d] - beta * (v[a, d] - v_wall[b, d]))
             else:

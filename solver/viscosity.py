@@ -44,7 +44,7 @@ Solvers (``viscosity.solver``):
 import numpy as np
 from numba import njit, prange
 
-from . import correction, friction
+from . import correction
 from .effects import Effect, register
 from .projection import SolverDiverged
 from .sparse import converged, csr_pattern, pcg
@@ -55,7 +55,8 @@ MIN_HEIGHT = 0.5  # in r0: fluid heights above a wall below this count as this, 
 
 
 @njit(cache=True, inline="always")
-def _beta(k, b, dx, normal, depth, h_min):
+def ghost_beta(k, b, dx, normal, depth, h_min):
+    """beta = 1 + d_w / h_a of the no-slip ghost for the pair k = (a, b), h_a floored at h_min (m)."""
     h_a = normal[b, 0] * dx[k, 0] + normal[b, 1] * dx[k, 1] + normal[b, 2] * dx[k, 2] - depth[b]
     return 1.0 + depth[b] / max(h_a, h_min)
 
@@ -83,7 +84,7 @@ def explicit_increment(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v, 
                 for d in range(3):
                     acc[d] += wk * (v[b, d] - v[a, d])
             elif noslip[b] > 0.0:
-                beta = _beta(k, b, dx, normal, depth, h_min)
+                beta = ghost_beta(k, b, dx, normal, depth, h_min)
                 for d in range(3):
                     acc[d] -= wk * noslip[b] * beta * (v[a, d] - v[b, d])
         for d in range(3):
@@ -119,7 +120,7 @@ def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wa
                 data[p] = -wk
                 p += 1
             elif kind[b] != 0 and noslip[b] > 0.0:
-                beta = _beta(k, b, dx, normal, depth, h_min) * noslip[b]
+                beta = ghost_beta(k, b, dx, normal, depth, h_min) * noslip[b]
                 diag += wk * beta
                 for d in range(3):
                     b3[d] += wk * beta * v_wall[b, d]
@@ -189,6 +190,7 @@ class Viscosity(Effect):
             return
         st, nb = ctx.state, ctx.nb
         mu, _ = self._viscosity(ctx, st.v)
+        ctx.mu = mu
         explicit_increment(nb.start, nb.nbr, nb.dx, ctx.fv, st.vol, st.kind, st.normal, st.depth, st.noslip, st.v, mu,
                            self.kappa, dt / self.rho, MIN_HEIGHT * self.r0, vstar)
 
@@ -238,24 +240,25 @@ class Viscosity(Effect):
         st, nb = ctx.state, ctx.nb
         row_of = np.full(len(st), -1, dtype=np.int64)
         row_of[ctx.fluid] = np.arange(int(ctx.fluid.sum()))
-        if ctx.drag is not None:  # wall friction, coupled here (solver.friction)
-            k, normal, vw = ctx.drag
-            drag = (k, friction.drag_target(normal, vw, vstar))
-            ctx.drag_applied = True
-        else:
-            drag = (np.zeros(len(st)), np.zeros((len(st), 3)))
+        load = vstar.copy()
+        wall_slip = ctx.drag  # wall friction, coupled here with each iterate's mu (solver.friction)
+        ctx.drag_applied = wall_slip is not None
+        none = (np.zeros(len(st)), np.zeros((len(st), 3)))
+
+        def drag(mu):
+            return wall_slip.rates(mu, load) if wall_slip is not None else none
+
         if self.rheology.name == "newtonian" or not self.picard:
             mu, _ = self._viscosity(ctx, st.v)
-            iterations = self._linear_solve(ctx, vstar, mu, vstar, dt, row_of, drag, {})
+            iterations = self._linear_solve(ctx, vstar, mu, vstar, dt, row_of, drag(mu), {})
             self.last_info["viscous_iterations"] = iterations
             return
-        load = vstar.copy()
         iterations, change = 0, np.inf
         reuse = {}  # the preconditioner of the first iterate serves the step's others (same rows, same pattern)
         for k in range(self.nonlinear_max_iterations):
             mu, _ = self._viscosity(ctx, vstar)
             previous = vstar[ctx.fluid].copy()
-            iterations += self._linear_solve(ctx, load, mu, vstar, dt, row_of, drag, reuse)
+            iterations += self._linear_solve(ctx, load, mu, vstar, dt, row_of, drag(mu), reuse)
             scale = max(float(np.abs(vstar[ctx.fluid]).max()) if ctx.fluid.any() else 0.0, self.nonlinear_floor)
             change = float(np.abs(vstar[ctx.fluid] - previous).max()) / scale
             if change <= self.nonlinear_tolerance:

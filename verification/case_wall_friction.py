@@ -1,13 +1,16 @@
-"""# Wall friction: a traction law that does not change with resolution
+"""# Wall friction: a slip law that does not change with resolution
 
 **What it checks.** The `friction` wall condition of `solver/friction.py`: a
 traction on the fluid proportional to its slip against the wall,
 
     t = -c (v - v_w)_t,        c = wall.friction_coefficient (Pa s/m),
 
-spread over the particles next to the wall by the one-sided kernel surface
-delta. It is a Navier slip condition, mu du/dn = c u_slip at the wall, with
-the slip length b = mu / c. The paper (section 6) instead gives a dynamic
+a Navier slip condition, mu du/dn = c u_slip at the wall, with the slip
+length b = mu / c. Discretised, the traction (spread over the particles next
+to the wall by the one-sided kernel surface delta) acts in series with the
+no-slip ghost of the viscous term: where b is far above a spacing it is the
+traction, where b is below a spacing it is the no-slip wall, which a slip law
+never exceeds. The paper (section 6) instead gives a dynamic
 coefficient per particle, c_f = 0.55 N s/m, a force -c_f (v - v_w) on each
 particle in contact with a wall. Per unit wall area that is c_f times the
 contact particles per m^2, about c_f / r0^2: a per-particle law changes its
@@ -35,26 +38,40 @@ and a no-slip plate at z = L moving at U, steady:
 
     u(z) = U (z + b) / (L + b),      b = mu / c,
 
-here L = 1 m, rho = 1 kg/m^3, mu = 1 Pa s, c = 1 Pa s/m (b = L, a slip
-velocity U/2), U = 1 m/s, implicit viscosity, run to t = 3 L^2 / nu (the
-slowest transient, tan(lambda L) = -b lambda, lambda L = 2.03, has decayed to
-4e-6). N = 10, 20, 40 particles across (quick: 10, 20); the slip velocity is
-the intercept of the least-squares line through the particle velocities.
+here L = 1 m, rho = 1 kg/m^3, mu = 1 Pa s, U = 1 m/s, implicit viscosity,
+run to t = 3 L^2 / nu (the slowest transient, tan(lambda L) = -b lambda,
+lambda L = 2.03 for b = L, has decayed to 4e-6), with two walls: a soft one,
+c = 1 Pa s/m (b = L, a slip velocity U/2), at N = 10, 20, 40 particles across
+(quick: 10, 20), and a stiff one, c = 1000 Pa s/m (b = L/1000, a tenth to a
+fortieth of a spacing: the regime of the paper's coefficient for flowing
+concrete, below), at N = 10, 20, 40 (quick: 10), next to the same channel
+with a no-slip lower plate, whose error is the channel's own floor. The slip
+velocity is the intercept of the least-squares line through the particle
+velocities.
 
-**Observed.** The traction law's plug decays at 0.979-0.980 c at all three
-spacings: the deficit does not shrink with r0 (0.65 % of it is the kernel's
-wetted-area sum under a lattice layer, solver/tests/test_friction.py; the rest
-is the shear the friction leaves within the kernel support next to the
-plate). The per-particle law's rate grows as 1/r0^2, by 14.9 from H/5 to H/20
-against 16 for an exactly rigid plug. The Navier-slip profile converges at
-order 1.4, the slip velocity to 0.17 % of U at N = 40.
+**Observed.** The plug decays at 0.986 c at every spacing (the deficit
+does not shrink with r0: the shear the friction leaves within the kernel
+support next to the plate). The per-particle law's rate grows as 1/r0^2, by
+14.9 from H/5 to H/20 against 16 for an exactly rigid plug. Both Couette
+flows sit at the no-slip floor (L2 errors of 5e-4 to 8e-4 at every N), where
+an order of convergence is not defined. The traction alone, spread over the
+kernel support without the series no-slip limit (this law until
+2026-12-15), had an L2 error of 1.0 % (b = L, N = 10) converging at order
+1.4, and on the stiff wall 14 % at N = 10 and 6.5 % at N = 20, a dead layer
+1.2 spacings deep held at the wall's velocity (a slip velocity of -0.12 U):
+it pulled harder than no-slip.
 
-**Tolerances** (set before the runs). Part 1: the traction law's c_eff within
+**Tolerances** (the 3 % and 2 % bounds set before the first runs, the floor
+criterion when the stiff wall was added). Part 1: the traction law's c_eff within
 3 % of c at every resolution (the friction acts over the kernel support next
 to the wall, so the plug is not exactly rigid there). Part 2: the L2 relative
-error of the profile at most 2 % at the finest N, and decreasing with N at an
-observed order of at least 1. The per-particle law is reported, not checked:
-it is expected to change by the square of the spacing ratio.
+error of the profile at most 2 % at the finest N for b = L and at every N for
+b = L/1000, and at most twice the no-slip channel's error at each N where
+both ran: the slip law may not add an error of its own larger than the
+channel's. (An observed order of at least 1 was the criterion while the law's
+error was 1 %; at the floor it is reported, not checked.) The per-particle
+law is reported, not checked: it is expected to change by the square of the
+spacing ratio.
 """
 import math
 
@@ -72,10 +89,11 @@ LEVEL_PLUG = {"quick": [5, 10], "full": [5, 10, 20]}  # layers across the depth
 CF = C * (DEPTH / 10) ** 2  # the per-particle coefficient that equals C at r0 = H/10, N s/m
 
 # Part 2: Navier-slip Couette flow
-L, NU, U, C_SLIP = 1.0, 1.0, 1.0, 1.0
-B = NU / C_SLIP  # slip length (rho = 1), m
+L, NU, U = 1.0, 1.0, 1.0
+C_SLIP = {"b = L": 1.0, "b = L/1000": 1000.0}  # friction coefficients (Pa s/m), slip lengths b = nu / c (rho = 1)
 T_END = 3.0  # in L^2 / nu
 LEVEL_N = {"quick": [10, 20], "full": [10, 20, 40]}
+LEVEL_N_STIFF = {"quick": [10], "full": [10, 20, 40]}  # the stiff wall and the no-slip floor
 
 PAPER_CF = 0.55  # N s/m per particle (paper section 6), mapped once at the paper's spacing abrams.PAPER_SPACING
 
@@ -111,18 +129,21 @@ def decay_coefficient(t, u):
     return float(-RHO * DEPTH * np.polyfit(t, np.log(u), 1)[0])
 
 
-def exact_slip(z):
-    return U * (z + B) / (L + B)
+def exact_slip(z, b):
+    """Steady Couette profile over a wall of slip length b (m/s); b = 0 is no-slip."""
+    return U * (z + b) / (L + b)
 
 
-def couette(n):
-    sim = channel.build(n, NU, length=L, viscosity={"solver": "implicit"},
-                        lower={"condition": "friction", "friction_coefficient": C_SLIP})
+def couette(n, c):
+    """Steady Couette flow over a friction plate of coefficient c (Pa s/m), or a no-slip plate for c = None."""
+    lower = {"condition": "no-slip"} if c is None else {"condition": "friction", "friction_coefficient": c}
+    sim = channel.build(n, NU, length=L, viscosity={"solver": "implicit"}, lower=lower)
     st = sim.state
     st.v[(st.kind != FLUID) & (st.x[:, 2] > L)] = (U, 0.0, 0.0)
     samples, wall = channel.sample(sim, [T_END * L**2 / NU])
     s = samples[-1]
-    s["l2"], s["max"] = channel.errors(s["u"], exact_slip(s["z"]), U)
+    s["b"] = 0.0 if c is None else NU / c
+    s["l2"], s["max"] = channel.errors(s["u"], exact_slip(s["z"], s["b"]), U)
     s["slip"] = float(np.polyfit(s["z"], s["u"], 1)[1])
     return s, wall
 
@@ -152,21 +173,30 @@ def run(level):
     span = rates["per particle", layers[-1]] / rates["per particle", layers[0]]
     res.check(f"plug decay, per-particle law: c_eff(H/{layers[-1]}) / c_eff(H/{layers[0]})", span)
 
-    # Part 2: Navier-slip Couette
-    ns = LEVEL_N[level]
-    runs = {n: couette(n) for n in ns}
-    errs = [runs[n][0]["l2"] for n in ns]
-    p = channel.order(ns, errs)
+    # Part 2: Navier-slip Couette, a soft wall (b = L), a stiff one (b = L/1000) and the no-slip floor
+    ns, ns_stiff = LEVEL_N[level], LEVEL_N_STIFF[level]
+    walls = {"b = L": ns, "b = L/1000": ns_stiff, "no-slip": ns_stiff}
+    runs = {(w, n): couette(n, C_SLIP.get(w)) for w, nn in walls.items() for n in nn}
+    soft = [runs["b = L", n][0]["l2"] for n in ns]
     lines += ["", "## Part 2: Navier-slip Couette flow", "",
-              f"Exact slip velocity U b / (L + b) = {U * B / (L + B):.4g} m/s.", "",
-              "| N | steps | wall time (s) | L2 relative | max error / U | slip velocity (m/s) | slip error / U |", "|---|---|---|---|---|---|---|"]
-    for n in ns:
-        s, wall = runs[n]
-        lines.append(f"| {n} | {s['steps']} | {wall:.1f} | {s['l2']:.4g} | {s['max']:.4g} | {s['slip']:.4g} | {(s['slip'] - U * B / (L + B)) / U:.3g} |")
-    res.check(f"Navier-slip Couette, L2 relative error, N = {ns[-1]}", errs[-1], 0.02)
-    res.check(f"Navier-slip Couette, observed order, N = {ns[0]}-{ns[-1]}", p, 1.0, op=">=")
+              f"Exact slip velocity U b / (L + b): {U / 2:.4g} m/s for b = L, {U * 1e-3 / (L + 1e-3):.4g} m/s for b = L/1000.", "",
+              "| wall | N | steps | wall time (s) | L2 relative | max error / U | slip velocity (m/s) | slip error / U |",
+              "|---|---|---|---|---|---|---|---|"]
+    for (w, n), (s, wall) in runs.items():
+        exact = U * s["b"] / (L + s["b"])
+        lines.append(f"| {w} | {n} | {s['steps']} | {wall:.1f} | {s['l2']:.4g} | {s['max']:.4g} | {s['slip']:.4g} | {(s['slip'] - exact) / U:.3g} |")
+    lines += ["", "The no-slip rows are the same channel with a no-slip lower plate: its error is the floor of the",
+              "channel's discretisation, which the slip law should not raise."]
+    res.check(f"Navier-slip Couette b = L, L2 relative error, N = {ns[-1]}", soft[-1], 0.02)
+    for n in ns_stiff:
+        res.check(f"Navier-slip Couette b = L/1000, L2 relative error, N = {n}", runs["b = L/1000", n][0]["l2"], 0.02)
+        for w in ("b = L", "b = L/1000"):
+            if (w, n) in runs:
+                res.check(f"Navier-slip Couette {w}, L2 error over the no-slip floor's, N = {n}",
+                          runs[w, n][0]["l2"] / runs["no-slip", n][0]["l2"], 2.0)
+    res.check(f"Navier-slip Couette b = L, observed order, N = {ns[0]}-{ns[-1]}", channel.order(ns, soft))
     for n in ns[:-1]:
-        res.check(f"Navier-slip Couette, L2 relative error, N = {n}", runs[n][0]["l2"])
+        res.check(f"Navier-slip Couette b = L, L2 relative error, N = {n}", runs["b = L", n][0]["l2"])
 
     # the paper's value in the slump
     c_paper, r0_paper = abrams.PAPER_FRICTION, abrams.PAPER_SPACING
@@ -187,11 +217,11 @@ def run(level):
               "could pull more than twice the concrete's weight upwards. The validation pages compare the wall",
               "conditions in the slump itself."]
     res.markdown("\n".join(lines))
-    _figures(res, layers, curves, rates, ns, runs)
+    _figures(res, layers, curves, rates, runs)
     return res
 
 
-def _figures(res, layers, curves, rates, ns, runs):
+def _figures(res, layers, curves, rates, runs):
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
@@ -207,11 +237,11 @@ def _figures(res, layers, curves, rates, ns, runs):
     ax[0].set_title("sliding plug")
     ax[0].legend(fontsize=7)
     zz = np.linspace(0, L, 50)
-    ax[1].plot(exact_slip(zz), zz, "k-", lw=1, label="exact, b = L")
-    for i, n in enumerate(ns):
-        s = runs[n][0]
+    for w, b, style in (("b = L", L, "k-"), ("b = L/1000", 1e-3 * L, "k--")):
+        ax[1].plot(exact_slip(zz, b), zz, style, lw=1, label=f"exact, {w}")
+    for i, ((w, n), (s, _)) in enumerate((key, val) for key, val in runs.items() if key[0] != "no-slip"):
         zc, uc = channel.bin_profile(s["z"], s["u"], L, n)
-        ax[1].plot(uc, zc, "o", color=f"C{i}", ms=3, label=f"N = {n}")
+        ax[1].plot(uc, zc, "o", color=f"C{i}", ms=3, label=f"{w}, N = {n}")
     ax[1].set_xlabel("u_x (m/s)")
     ax[1].set_ylabel("z (m)")
     ax[1].set_title("Navier-slip Couette, steady")

@@ -148,6 +148,9 @@ BAD_INPUT = {
     "set-without-equals": (TANK, ["--set", "material.density"], None, ["--set", "material.density", "section.key=value"]),
     "set-below-a-number": (TANK, ["--set", "material.density.value=1"], None, ["material.density"]),
     "set-fluid-not-a-table": (TANK, ["--set", "fluid=[1]"], None, ["fluid"]),
+    "friction-without-viscosity": (TANK.replace('effects = ["gravity"]', 'effects = ["gravity", "friction"]')
+                                   .replace('open = ["top"]', 'open = ["top"]\ncondition = "friction"'), [], None,
+                                   ["wall[0].condition", '"friction"', '"viscosity" effect']),
     "missing-scene-file": (None, [], None, ["nope.toml", "does not exist"]),
     "invalid-toml": (TANK.replace("density = 1000.0", "density = = 1000.0"), [], None, ["tank.toml", "not valid TOML", "line 8"]),
 }

@@ -10,7 +10,9 @@ area decelerates it as rho h du/dt = -c u:
 Verdict: the mean velocity follows it within 3 % at t = rho h / c (one e-fold)
 at two resolutions (the friction acts over the kernel support next to the
 wall, so the plug is not exactly rigid there); the wetted area that the
-discretisation attributes to the fluid is the plate's within 1 %.
+discretisation attributes to the fluid is the plate's to round-off under a
+lattice layer (the surface delta is renormalised by the Laplacian's kappa,
+the same lattice moment).
 """
 import math
 
@@ -49,5 +51,5 @@ def test_sliding_plug_decays_at_the_friction_rate(r0):
         info = sim.step(dt_cap=min(t_end - sim.t, 0.002))
     fl = sim.state.kind == FLUID
     area = 64 * r0 * r0
-    assert info.effects["friction.friction_area_m2"] == pytest.approx(area, rel=0.01)
+    assert info.effects["friction.friction_area_m2"] == pytest.approx(area, rel=1e-9)
     assert sim.state.v[fl, 0].mean() / U0 == pytest.approx(math.exp(-1.0), rel=0.03)
