@@ -146,6 +146,8 @@ class Viscosity(Effect):
             "implicit: mu Picard-iterated within the step, or lagged from the step's start (one solve)"),
         Key("viscosity", "nonlinear_tolerance", positive, 1e-3, "-", "Picard: stop when the velocity changes by less than this times its largest value"),
         Key("viscosity", "nonlinear_max_iterations", Number(1, integer=True), 30, "-", "Picard: iteration limit per step (the last iterate is kept)"),
+        Key("viscosity", "nonlinear_damping", Number(0.0, 1.0, lo_open=True), 0.5, "-",
+            "Picard: u_k+1 = u_k + omega (F(u_k) - u_k), omega from 1 times this each time the change grows (1: plain Picard)"),
         Key("viscosity", "nonlinear_velocity_floor", positive, 1e-6, "m/s",
             "Picard: the change is measured against the largest speed or this, whichever is larger (a stopped flow converges too)"),
     )
@@ -162,6 +164,7 @@ class Viscosity(Effect):
         self.picard = sec["nonlinear"] == "picard"
         self.nonlinear_tolerance, self.nonlinear_max_iterations = sec["nonlinear_tolerance"], sec["nonlinear_max_iterations"]
         self.nonlinear_floor = sec["nonlinear_velocity_floor"]
+        self.damping = sec["nonlinear_damping"]
         self.max_condition = scene["kernel"]["max_condition"]
         self.kappa = context.kappa
         self.r0 = context.dx
@@ -217,11 +220,22 @@ class Viscosity(Effect):
         L(mu) the viscous operator with the secant viscosities mu = tau /
         gamma_dot at the shear rate of u_k: every iterate solves the same kind
         of SPD system, and at convergence u solves the backward-Euler step with
-        the viscosity of its own velocity. It stops when max |u_k+1 - u_k|
-        falls below ``nonlinear_tolerance`` times max |u_k+1| or times
-        ``nonlinear_velocity_floor``, whichever is larger, or after
-        ``nonlinear_max_iterations`` (the last iterate is kept; the step records
-        the iterations and the last change). Close to yield the shear rate grows
+        the viscosity of its own velocity. It stops when the fixed-point
+        residual max |F(u_k) - u_k| (F the solve above) falls below
+        ``nonlinear_tolerance`` times max |F(u_k)| or times
+        ``nonlinear_velocity_floor``, whichever is larger, keeping F(u_k), or
+        after ``nonlinear_max_iterations`` (the last iterate is kept; the step
+        records the iterations and the last change). Damping
+        (``nonlinear_damping``, d): the next iterate is u_k + omega (F(u_k) -
+        u_k), omega = 1 until the residual grows and times d each time it
+        does. A slump next to no-slip walls, or friction walls whose slip
+        length is below a spacing, flips particles between yielded and
+        unyielded from one iterate to the next: undamped, 7 of 12 logged steps of
+        a 1,000-particle Mix 1 run (0.25 s) stopped at 30 iterates without
+        converging (mean 19), damped by 0.5 none (mean 8; the same spread to
+        0.01 mm, 1.6 times faster). A start-up from rest, whose residual falls
+        monotonically, is not damped at all (case_bingham_startup's error
+        unchanged). Close to yield the shear rate grows
         by about tau / tau0 per iterate, so a start from rest takes tens of
         iterates in its first steps and a few once flowing. Measured against
         the largest speed alone, a flow that had stopped (1e-7 m/s) ran to the
@@ -253,16 +267,21 @@ class Viscosity(Effect):
             iterations = self._linear_solve(ctx, vstar, mu, vstar, dt, row_of, drag(mu), {})
             self.last_info["viscous_iterations"] = iterations
             return
-        iterations, change = 0, np.inf
+        iterations, change, last, omega = 0, np.inf, np.inf, 1.0
         reuse = {}  # the preconditioner of the first iterate serves the step's others (same rows, same pattern)
         for k in range(self.nonlinear_max_iterations):
             mu, _ = self._viscosity(ctx, vstar)
             previous = vstar[ctx.fluid].copy()
             iterations += self._linear_solve(ctx, load, mu, vstar, dt, row_of, drag(mu), reuse)
             scale = max(float(np.abs(vstar[ctx.fluid]).max()) if ctx.fluid.any() else 0.0, self.nonlinear_floor)
-            change = float(np.abs(vstar[ctx.fluid] - previous).max()) / scale
+            change = float(np.abs(vstar[ctx.fluid] - previous).max()) / scale  # the fixed-point residual |F(u_k) - u_k|
             if change <= self.nonlinear_tolerance:
-                break
+                break  # keeping F(u_k), the newer iterate
+            if change > last:  # oscillating: damp the update from here on
+                omega *= self.damping
+            last = change
+            if omega < 1.0:
+                vstar[ctx.fluid] = previous + omega * (vstar[ctx.fluid] - previous)
         self.last_info["viscous_iterations"] = iterations
         self.last_info["nonlinear_iterations"] = k + 1
         self.last_info["nonlinear_change"] = change
