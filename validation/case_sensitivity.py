@@ -21,56 +21,48 @@ paper's friction and free-slip only, 1,000 particles, the fast lift (1 m/s),
 (validation/slumpcase.py for the rest of the quick set-up; the free-slip run
 on a 1 m plate).
 
-**What exploratory quick runs showed** (all five variants at the quick size,
-before this page's full run): the concrete above the cone's initial top at
-0.25 s is 37.5 % of it with the paper's friction (the highest particle at
-0.52 m), 16 % with a tenth of it, 50 % with ten times it, 20 % with no-slip
-walls and none with free-slip walls; the spread 303, 401, 218, 411 mm, and
-545 mm at 0.19 s with free-slip. Friction at the paper's coefficient pulls
-more concrete up than no-slip, which a slip law cannot do in the continuum:
-there the traction c_f times the slip equals the fluid's own shear stress at
-the wall, and no-slip is its limit c_f -> infinity. In the discrete model
-the friction traction acts on the particles next to the wall besides their
-viscous exchange with the dummy layers, and at this resolution it is much
-larger than what the viscous stress of a no-slip wall carries (14.5 kPa at a
-slip of 1 m/s against eta U / (r0 / 2) = 1.1 kPa at r0 = 17.6 mm; 3.2 kPa at
-the paper's 6.15 mm). Whether the excess is the discretisation's is the open
-question this page's full level, and the resolution study, must answer.
+**What the exploratory runs showed, and what changed the friction law.**
+With the friction as a traction alone, spread over the kernel support next to
+the wall (solver/friction.py until 2026-12-15), the paper's coefficient
+pulled more concrete up than a no-slip cone, which a slip law cannot do in
+the continuum: there the traction c times the slip equals the fluid's own
+shear stress at the wall, and no-slip is its limit c -> infinity. The
+discrete traction acted on a kernel-deep layer besides its viscous exchange
+with the dummy layers, so that layer moved with the cone: at the quick size
+37.5 % of the concrete ended above the cone's initial top (20 % with no-slip
+walls); at 5,000 particles and 0.15 m/s, 36 % of it was above 0.1 m at 0.4 s
+(27 % no-slip); at the paper's resolution 23 % at 0.6 s, a sleeve 4 cm thick
+inside the cone from which drops fell at 1.7 m/s and set the CFL step (0.36
+ms; the second headline attempt, benchmarks/README.md); the share fell with
+the spacing (37 to 23 % from 5,000 to 23,581 particles, the spacings' ratio).
+The same defect showed in a Couette flow over a stiff friction plate, a dead
+layer 1.2 spacings deep (reports/verification/wall_friction.md). The law now
+puts the traction in series with the no-slip viscous stress per pair of
+particles, the Robin ghost of the Navier condition: where the slip length
+mu / c is below a spacing (yielded concrete: eta / c = 0.67 mm, a tenth of the
+paper's spacing) the wall is the no-slip wall, where it is far above (an
+unyielded plug, mu = eta + m tau0) it is the traction.
 
-**And at 5,000 particles, the slow lift** (exploratory, the coarse Mix 1 run
-of make test, `slumpcase.COARSE_MIX1`, with the cone's condition changed; the
-plate keeps the paper's friction): the concrete above 0.1 m at 0.4, 0.6 and
-1 s is 36, 37 and 31 % of it with the friction cone, 27, 21 and 20 % with a
-no-slip cone, and none with a free-slip cone; the spread at 1 s is 352, 392
-and 448 mm, and the runs take 709, 764 and 388 steps (the drops from the
-sleeve shorten the CFL step: mean 1.41, 1.31 and 2.58 ms). With the no-slip
-cone the Picard iteration of the viscous solve stopped at its cap of 30
-iterations in many steps without reaching its tolerance (changes of up to 2e-2
-against 1e-3), which made that run 5.6 times slower. From 5,000 to 23,581
-particles (spacings 10.3 and 6.15 mm) the friction cone's share at 0.6 s
-falls from 37 to 23 %, the ratio of the spacings (1.68 against 1.6): what the
-cone carries scales with the depth over which the friction acts.
+With that law (exploratory runs, 2026-12-15, Mix 1):
 
-**What a run at the paper's resolution showed** (the second headline
-attempt, benchmarks/README.md: Mix 1, 23,581 particles, 0.15 m/s, stopped at
-0.6 s). At 0.6 s, with the cone 0.09 m up, 5,502 of the 23,581 particles (23 %)
-are above 0.1 m, all at r = 0.041-0.098 m: a sleeve of concrete 4 cm thick
-on the inside of the cone, rising with it at 0.06 m/s on average, with an
-empty core (r < 0.04 m) down which drops fall at up to 1.7 m/s; those drops set
-the CFL time step (0.36 ms, three times the early one). How much a wall can
-hold: with the friction traction spread over the kernel support next to the
-wall (solver/friction.py: about 2h = 16 mm at this resolution, with a drag
-rate of 1e3 /s, so that layer moves with the cone) and the yield stress
-holding a further tau0 / (rho g) = 8.3 mm, a sleeve of about 2.5 cm hangs on;
-the slip length of the paper's coefficient read as a traction, eta / c =
-0.67 mm, is a tenth of a spacing, so the friction wall acts as a no-slip wall
-whose grip is spread over a kernel's depth. So the paper's friction, mapped to
-a traction at its resolution, makes the lifted cone carry a fifth of the
-concrete: not what the paper's figures show (Figs. 6-8: the concrete leaves
-the cone) and not what a real, wet, steel cone does. This page's full level
-measures how t500 and the spread follow c_f; the friction law's depth of
-action and the coefficient's mapping (issue 4's) are the open questions it
-raises.
+| run | walls | concrete above the cone's top at 0.25 s | spread at 0.25 s |
+|---|---|---|---|
+| quick, 1,000 particles, 1 m/s | the paper's friction | 18.6 % | 419 mm |
+| | a tenth of it | 0.3 % | 459 mm |
+| | ten times it | 19.8 % | 417 mm |
+| | no-slip | 20 % | 411 mm |
+| | free-slip | 0 | 545 mm at 0.19 s |
+
+and at 5,000 particles, 0.15 m/s (`slumpcase.COARSE_MIX1`, the plate and the
+cone with the paper's friction), the concrete above 0.1 m at 0.4, 0.6 and 1 s
+is 23.5, 17.1 and 16.2 % of it (no-slip cone: 27, 21, 20 %; free-slip cone:
+none), the spread at 1 s 433 mm (no-slip cone 392, free-slip cone 448), in
+744 steps (the CFL step still falls to 0.36 ms once: drops fall from the
+concrete the cone holds). At this mapping the paper's coefficient sits at the
+knee between the two regimes: ten times it changes almost nothing (the wall is
+then no-slip for the yielded concrete), a tenth of it lets nearly all the
+concrete leave the cone. This page's full level measures the same at the
+paper's resolution and lift speed, to 17 s.
 
 **Measurements.** From the summary: t500 and the spread at the end. From the
 last frame: the fraction of the concrete above the cone's initial top (z > H =
