@@ -59,7 +59,11 @@ highest concrete at 0.063 m. So the check fails on the wall condition, which
 the validation issue has to settle, not on the fibre constraint; the ends are over-represented in
 the drops (4 % against 0.2 % with the projection), which two runs cannot
 separate from chance. (The earlier version of this page, with the stretching
-rate removed from the ends, `"rigid"`, had 3 stray ends in both runs.)
+rate removed from the ends, `"rigid"`, had 3 stray ends in both runs.) These
+runs used the friction law as it was before 2026-12-15, a traction spread over
+the kernel support alone; the law now acts in series with the no-slip viscous
+stress (solver/friction.py), which lowers the quick share above the cone's top
+to 18.6 %, the no-slip wall's. This page has not been re-run with it.
 
 **Tolerances.** The paper's 1e-5 for both methods; the projection is exact, so
 its error is round-off (the check keeps the paper's tolerance). No end may
