@@ -10,9 +10,10 @@ area decelerates it as rho h du/dt = -c u:
 Verdict: the mean velocity follows it within 3 % at t = rho h / c (one e-fold)
 at two resolutions (the friction acts over the kernel support next to the
 wall, so the plug is not exactly rigid there); the wetted area that the
-discretisation attributes to the fluid is the plate's to round-off under a
-lattice layer (the surface delta is renormalised by the Laplacian's kappa,
-the same lattice moment).
+discretisation attributes to the fluid is the plate's within 1 % (to
+round-off while the layer sits on the wall's lattice: the surface delta is
+renormalised by the Laplacian's kappa, the same lattice moment; as it slides
+over the dummies, the sum changes with the offset by up to 0.8 %).
 """
 import math
 
@@ -51,5 +52,5 @@ def test_sliding_plug_decays_at_the_friction_rate(r0):
         info = sim.step(dt_cap=min(t_end - sim.t, 0.002))
     fl = sim.state.kind == FLUID
     area = 64 * r0 * r0
-    assert info.effects["friction.friction_area_m2"] == pytest.approx(area, rel=1e-9)
+    assert info.effects["friction.friction_area_m2"] == pytest.approx(area, rel=0.01)
     assert sim.state.v[fl, 0].mean() / U0 == pytest.approx(math.exp(-1.0), rel=0.03)
