@@ -4,9 +4,10 @@ The column collapse at r0 = 1 cm (2,000 fluid particles) is stepped with the
 scene's effects (gravity, viscosity, shifting) and with gravity alone. The
 effects are objects built once from the scene's list; the step loops over the
 ones that exist, and no hot loop tests a flag. So with gravity alone the
-'effects' part of the step is the gravity update and the time step estimate,
-and the rest of the step is the same work as with all three effects. Compare
-``extra_info['split_mean_s']`` of the two entries.
+step's split (``StepInfo.timings``: a part per declared effect) holds the
+gravity update and nothing for the others, and the rest of the step is the
+same work as with all three effects. Compare ``extra_info['split_mean_s']``
+of the two entries.
 """
 import time
 import tomllib

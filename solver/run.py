@@ -119,6 +119,8 @@ class Runner:
                                "mean": s["pcg_iterations_total"] / s["steps"] if s["steps"] else None},
             "correction_fallbacks_max": s["correction_fallbacks_max"],
             "effects_max": s.get("effects_max", {}),
+            "effects_total": s.get("effects_total", {}),  # sums over the steps: the mean is total / steps
+            "time_split_s": s.get("time_split_s", {}),  # wall seconds per part of the step over the run, and the frames' output
             "diagnostics": self.diagnostics,
             "files": {"series": SERIES, "checkpoint": CHECKPOINT},
         }
@@ -153,13 +155,18 @@ class Runner:
             s["pcg_iterations_total"] += info.pcg_iterations
             s["pcg_iterations_max"] = max(s["pcg_iterations_max"], info.pcg_iterations)
             s["correction_fallbacks_max"] = max(s["correction_fallbacks_max"], info.fallback)
-            for key, value in info.effects.items():  # the largest value over the run, e.g. viscous iterations
+            for key, value in info.effects.items():  # the largest value and the total over the run, e.g. viscous iterations
                 s.setdefault("effects_max", {})[key] = max(s.get("effects_max", {}).get(key, value), value)
+                s.setdefault("effects_total", {})[key] = s.get("effects_total", {}).get(key, 0.0) + value
+            for key, value in info.timings.items():
+                s.setdefault("time_split_s", {})[key] = s.get("time_split_s", {}).get(key, 0.0) + value
             if sim.t >= next_sample * (1 - 1e-12):
                 self._measure()
             if sim.t >= next_frame * (1 - 1e-12):
-                s["wall_time_s"] = wall_before + time.perf_counter() - start_wall
+                written = time.perf_counter()
+                s["wall_time_s"] = wall_before + written - start_wall
                 self._write_frame()
+                s["time_split_s"]["output"] = s["time_split_s"].get("output", 0.0) + time.perf_counter() - written
             now = time.perf_counter()
             if now - last_print >= progress_every:
                 last_print = now

@@ -53,6 +53,13 @@ class Context:
     drag_applied: bool = False  # set by the solve that included ctx.drag this step
 
 
+def _timed(timings, name, call, *args):
+    """call(*args), its wall seconds added to timings[name]."""
+    t = time.perf_counter()
+    call(*args)
+    timings[name] = timings.get(name, 0.0) + time.perf_counter() - t
+
+
 @dataclass
 class StepInfo:
     dt: float
@@ -60,7 +67,7 @@ class StepInfo:
     pcg_residual: float
     surface: int
     fallback: int  # particles whose gradient correction was dropped
-    timings: dict = field(default_factory=dict)  # wall seconds per part of the step
+    timings: dict = field(default_factory=dict)  # wall seconds per part of the step: neighbours+kernels, pressure, update, each effect by name
     effects: dict = field(default_factory=dict)  # what the effects report (solver iterations, yielded fraction)
 
 
@@ -227,32 +234,29 @@ class Simulation:
     def _advance(self, st, dt, relax_time, timings, measure_force):
         """Predictor, projection, velocity corrections and positions of one attempt at the step (in place on ``st``)."""
         ctx = self.ctx
-        t1 = time.perf_counter()
         vstar = st.v.copy()
         for e in self.effects:
-            e.accelerate(ctx, vstar, dt)
+            _timed(timings, e.name, e.accelerate, ctx, vstar, dt)
         if measure_force:
             # Force criterion from the physical forces of the predictor; the pressure
             # impulse is excluded, since it does not scale with dt near a wall.
             force = np.linalg.norm(vstar[ctx.fluid] - st.v[ctx.fluid], axis=1)
             self.max_acceleration = float(force.max()) / dt if len(force) else 0.0
         t2 = time.perf_counter()
-        timings["effects"] = timings.get("effects", 0.0) + t2 - t1
         surface = self.projection.free_surface(st, ctx.nb, ctx.fv, ctx.shepard, self.dx)
         div = correction.fluid_divergence(ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.gs, st.vol, st.kind, vstar, self.max_condition)
         v, info = self.projection.solve(st, ctx.nb, ctx.fv, ctx.gw, ctx.shepard, div, vstar, dt, surface, self.dx, self.body_acceleration, relax_time)
         t3 = time.perf_counter()
         timings["pressure"] = timings.get("pressure", 0.0) + t3 - t2
         for e in self.effects:
-            e.correct_velocity(ctx, v, dt)
+            _timed(timings, e.name, e.correct_velocity, ctx, v, dt)
         t4 = time.perf_counter()
-        timings["effects"] += t4 - t3
         st.v = v
         st.x += v * dt  # Eq. (12)
         ctx.near_surface = info.near_surface
-        for e in self.effects:
-            e.correct_positions(ctx, dt)
         timings["update"] = timings.get("update", 0.0) + time.perf_counter() - t4
+        for e in self.effects:
+            _timed(timings, e.name, e.correct_positions, ctx, dt)
         return info
 
     def _store(self, st, index, dt):
