@@ -1,23 +1,35 @@
-"""Per-step benchmark at the paper's particle count (about 23,600 fluid particles).
+"""Per-step benchmarks: the column collapse at the paper's particle count, and the slump-flow scene of Mixes 1 and 4 at three sizes.
 
 Run with ``make bench`` (pytest-benchmark; results saved as JSON under
 benchmarks/results/). Not part of ``make test``: pytest's testpaths do not
 include benchmarks/, so it is only collected when named explicitly.
 
-Scene: the viscous column collapse (validation/scenes/column_collapse.toml)
-with resolution.spacing replaced by resolution.particles = 23600, advanced
-WARMUP_STEPS steps (which also compiles every Numba function) so that the
-state is a moving column, not the lattice at rest. That state is snapshotted;
-every round of every benchmark starts from the snapshot, so each round times
-the same, comparable work (same pairs, same PCG start).
+Cases (``SCC_BENCH_CASES``, comma-separated ids, picks some; default all):
 
-  test_step          one full Simulation.step(); the split of StepInfo.timings,
-                     counts, pairs, PCG iterations, threads and microseconds per
-                     particle-step go into extra_info
+  column-23600     the viscous column collapse (validation/scenes/column_collapse.toml)
+                   with resolution.spacing replaced by resolution.particles = 23600
+  mix1-N, mix4-N   the slump-flow test of validation/scenes/mix1.toml and mix4.toml
+                   (Bingham, implicit viscosity, friction walls; Mix 4 with its fibres)
+                   at resolution.particles = N for N = 5,000, 23,581 (the paper's) and
+                   100,000, in the ring fill without packing (the random fill's packing
+                   takes minutes, and the step's work is the same); Mix 1 without its
+                   aggregate particles, which cost nothing per step (they only set
+                   masses at the start) and need 20,508 particles to be resolved
+
+Each case is advanced WARMUP_STEPS steps (which also compiles every Numba
+function) so that the state is moving, not at rest: the column collapsing, the
+cone lifting. That state is snapshotted; every round of every benchmark starts
+from the snapshot, so each round times the same, comparable work (same pairs,
+same PCG start).
+
+  test_step          one full Simulation.step(); the split of StepInfo.timings (a part
+                     per effect), counts, pairs, PCG and viscous iterations, threads and
+                     microseconds per particle-step go into extra_info
   test_neighbours    the neighbour search of prepare(): sort_order, permute, find_pairs
   test_kernels       the rest of prepare(): kernel_values, corrected_gradients
   test_pressure      the pressure part of the step: free surface, divergence,
                      Projection.solve (assembly, PCG, corrector)
+  test_output        one frame written to a VTKHDF series (solver.io), as a run writes it
 """
 import ctypes
 import glob
@@ -31,13 +43,15 @@ import numba
 import numpy as np
 import pytest
 
-from solver import correction, neighbours, particles, scene
+from solver import correction, io, neighbours, particles, scene
 from solver.particles import Particles
 from solver.simulation import Simulation
 
 ROOT = Path(__file__).resolve().parents[1]
-SCENE = ROOT / "validation" / "scenes" / "column_collapse.toml"
+SCENES = ROOT / "validation" / "scenes"
+SCENE = SCENES / "column_collapse.toml"
 PARTICLES = 23_600  # the paper's count of fluid particles
+SLUMP_SIZES = (5_000, 23_581, 100_000)
 WARMUP_STEPS = 5
 ROUNDS = int(os.environ.get("SCC_BENCH_ROUNDS", "10"))
 ENV_KEYS = ("NUMBA_NUM_THREADS", "NUMBA_THREADING_LAYER", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS")  # recorded: they change the numbers
@@ -123,16 +137,36 @@ def _peak_rss_mib():
     return round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, 1)  # ru_maxrss is KiB on Linux
 
 
+def _column():
+    with open(SCENE, "rb") as fh:
+        raw = tomllib.load(fh)
+    # As `--set resolution.particles=23600` with resolution.spacing cleared.
+    del raw["resolution"]["spacing"]
+    raw["resolution"]["particles"] = PARTICLES
+    return scene.resolve(raw), f"{SCENE.relative_to(ROOT)} with resolution.particles = {PARTICLES}", PARTICLES
+
+
+def _slump(mix, n):
+    overrides = [f"resolution.particles={n}", "resolution.packing=0", "cone.placement=conformal"]
+    if mix == "mix1":
+        overrides.append('effects=["gravity", "viscosity"]')  # without the aggregate particles (module docstring)
+    path = SCENES / f"{mix}.toml"
+    return scene.load(path, overrides), f"{path.relative_to(ROOT)} with " + ", ".join(overrides), n
+
+
+CASES = {"column-23600": _column, **{f"{mix}-{n}": (lambda mix=mix, n=n: _slump(mix, n)) for mix in ("mix1", "mix4") for n in SLUMP_SIZES}}
+CHOSEN = [c for c in os.environ.get("SCC_BENCH_CASES", ",".join(CASES)).split(",") if c]
+if unknown := [c for c in CHOSEN if c not in CASES]:
+    raise pytest.UsageError(f"SCC_BENCH_CASES: {', '.join(unknown)} unknown; the cases are {', '.join(CASES)}")
+
+
 class Case:
     """The warmed-up simulation and a snapshot to restore before every round."""
 
-    def __init__(self):
-        with open(SCENE, "rb") as fh:
-            raw = tomllib.load(fh)
-        # As `--set resolution.particles=23600` with resolution.spacing cleared.
-        del raw["resolution"]["spacing"]
-        raw["resolution"]["particles"] = PARTICLES
-        self.sim = sim = Simulation(scene.resolve(raw))
+    def __init__(self, name):
+        resolved, self.description, self.target = CASES[name]()
+        self.name = name
+        self.sim = sim = Simulation(resolved)
         t0 = time.perf_counter()
         self.warmup = [sim.step() for _ in range(WARMUP_STEPS)]
         self.warmup_s = time.perf_counter() - t0
@@ -151,10 +185,12 @@ class Case:
         sim, st = self.sim, self.sim.state
         kind = st.kind
         nb = sim.ctx.nb
-        rows_fluid = np.repeat(kind == particles.FLUID, np.diff(nb.start))
+        stepped = sim.ctx.state  # the particles in the step: the dummies out of the fluid's reach are left out
+        rows_fluid = np.repeat(stepped.kind == particles.FLUID, np.diff(nb.start))
         pair_arrays = [nb.start, nb.nbr, nb.dx, nb.r, sim.ctx.wv, sim.ctx.fv, sim.ctx.wt, sim.ctx.gs, sim.ctx.gw, sim.ctx.shepard]
         return {
-            "scene": f"{SCENE.relative_to(ROOT)} with resolution.particles = {PARTICLES}",
+            "case": self.name,
+            "scene": self.description,
             "effects": list(sim.scene["effects"]),
             "density_kg_m3": sim.scene["material"]["density"],
             "plastic_viscosity_Pa_s": sim.scene["material"]["plastic_viscosity"],
@@ -162,6 +198,7 @@ class Case:
             "fluid_particles": int(np.count_nonzero(kind == particles.FLUID)),
             "wall_particles": int(np.count_nonzero(kind == particles.WALL)),
             "particles": len(st),
+            "particles_in_step": len(stepped),
             "pairs": int(len(nb.nbr)),
             "pairs_of_fluid_rows": int(np.count_nonzero(rows_fluid)),
             "pairs_of_wall_rows": int(np.count_nonzero(~rows_fluid)),
@@ -180,9 +217,9 @@ class Case:
         }
 
 
-@pytest.fixture(scope="module")
-def case():
-    c = Case()
+@pytest.fixture(scope="module", params=CHOSEN)
+def case(request):
+    c = Case(request.param)
     c.restore()
     c.sim.prepare()  # so info() sees the pairs of the snapshot
     return c
@@ -225,15 +262,16 @@ def test_step(benchmark, case):
     ex["split_mean_s"] = {k: round(v, 4) for k, v in parts.items()}
     ex["split_median_s"] = {k: round(float(np.median([i.timings[k] for i in infos])), 4) for k in parts}
     ex["split_fraction"] = {k: round(v / mean, 3) for k, v in parts.items()}
-    ex["outside_split_s"] = round(mean - sum(parts.values()), 4)  # time_step() is in 'effects'; _check() is outside
+    ex["outside_split_s"] = round(mean - sum(parts.values()), 4)  # time_step() and _check() are outside the split
     ex["pcg_iterations"] = [i.pcg_iterations for i in infos]
     ex["pcg_residual_max"] = max(i.pcg_residual for i in infos)
     ex["surface_particles"] = infos[-1].surface
     ex["gradient_fallbacks"] = infos[-1].fallback
     ex["dt_s"] = infos[-1].dt
     ex["us_per_fluid_particle_step"] = round(mean / ex["fluid_particles"] * 1e6, 2)
-    ex["us_per_particle_step"] = round(mean / ex["particles"] * 1e6, 2)  # fluid and wall
-    assert abs(ex["fluid_particles"] - PARTICLES) < 0.02 * PARTICLES
+    ex["us_per_particle_step"] = round(mean / ex["particles_in_step"] * 1e6, 2)  # fluid and the wall particles in the step
+    ex["effects_reported"] = {k: [i.effects.get(k) for i in infos] for k in infos[0].effects}  # viscous and Picard iterations
+    assert abs(ex["fluid_particles"] - case.target) < 0.02 * case.target
     assert ex["max_speed_m_s"] > 0.0  # not the lattice at rest
     assert all(i.pcg_iterations > 0 for i in infos)
     assert {i.pcg_iterations for i in infos} == {case.reference.pcg_iterations}  # every round did the same work
@@ -242,6 +280,8 @@ def test_step(benchmark, case):
 def test_neighbours(benchmark, case):
     """Neighbour search as prepare() does it: sort_order, permute the state, find_pairs."""
     sim = case.sim
+    case.restore()
+    sim.prepare()  # the pairs of every particle, which this search finds (a step's are of the particles in reach)
 
     def search():
         st = sim.state
@@ -313,3 +353,23 @@ def test_pressure(benchmark, case):
     assert infos[-1].iterations > 0
     # The same work as the pressure part of test_step (else this no longer mirrors step()).
     assert (infos[-1].iterations, infos[-1].surface) == (case.reference.pcg_iterations, case.reference.surface)
+
+
+def test_output(benchmark, case, tmp_path):
+    """One frame of every particle written to a VTKHDF series, as solver.run writes it: the series' first frame.
+
+    (An append rewrites the file so far, solver/io.py, so a run's later frames cost more: this is the least.)
+    """
+    from solver.run import _frame
+
+    case.restore()
+    points, data = _frame(case.sim)
+    files = iter(range(10**6))
+    series = []
+
+    def fresh():
+        series[:] = [io.VTKHDFSeries(tmp_path / f"frames{next(files)}.vtkhdf")]
+
+    _pedantic(benchmark, case, lambda: series[0].append(0.0, points, data), fresh)
+    benchmark.extra_info["frame_MiB"] = round((points.nbytes + sum(a.nbytes for a in data.values())) / 2**20, 2)
+    assert series[0].times() == [0.0]
