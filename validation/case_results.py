@@ -18,7 +18,9 @@ is the mean of the largest diameter and the one at 90 degrees to it, t500 the
 time from the start of the lift to the first touch of the 500 mm circle. A run
 that has not stopped by 17 s has no final spread or stop time here, as in the
 paper (run.until_stopped runs on; the results of such runs are the headline
-benchmark's, benchmarks/test_headline.py).
+benchmark's, benchmarks/test_headline.py). Each row says whether the run
+smoothed the velocity with Eq. (21): the paper's runs did, the scenes here do
+not unless they declare it (`case_smoothing.py` shows what it changes).
 
 **Comparison and tolerances.** t500 against Table 1, within 0.5 s: Table 1
 prints the t500 of Mixes 2-4 to the second ("3"), a reading good to half a
@@ -70,16 +72,17 @@ def run(level):
     res = Result("results", level)
     table1 = mixes.load()
     summaries = sweep.results(RUNS(level), level)
-    lines = ["| run | particles | simulated to (s) | t500 (s) | Table 1 t500 (s) | paper's simulated t500 (s) | spread at 17 s (mm) | "
+    lines = ["| run | particles | velocity smoothing, Eq. (21) | simulated to (s) | t500 (s) | Table 1 t500 (s) | paper's simulated t500 (s) | spread at 17 s (mm) | "
              "paper at 17 s (mm) | final spread (mm) | Table 1 spread (mm) | stopped at (s) | wall time per simulated s | the paper's |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for label, s in summaries.items():
         mix = label.split("-")[0]
         m = table1[mix]
         t5, done = s.get("t500_s"), s["time_s"] >= 17.0 - 1e-9
         at17 = sweep.spread_at(s, 17.0)
         final = s["final_spread_m"] if s.get("stopped") else None
-        lines.append(f"| {label} | {s['particles']['fluid']} | {s['time_s']:.2f} | {_s(t5)} | {m.t500_s:g} | {_s(PAPER_T500.get(mix))} | "
+        smoothing = f"yes, s = {s['scene']['smoothing']['strength']:g}" if "smoothing" in s["effects"] else "no (the paper's runs: yes)"
+        lines.append(f"| {label} | {s['particles']['fluid']} | {smoothing} | {s['time_s']:.2f} | {_s(t5)} | {m.t500_s:g} | {_s(PAPER_T500.get(mix))} | "
                      f"{_mm(at17)} | {_mm(PAPER_17S.get(mix))} | {_mm(final)} | {m.spread_mm:g} | {_s(s.get('stop_time_s'))} | "
                      f"{s['wall_time_s'] / s['time_s']:.0f} s | {_cost(mix)} |")
         res.check(f"{label}: wall time per simulated second (s)", s["wall_time_s"] / s["time_s"])

@@ -69,15 +69,24 @@ def moments(summary, times):
     return out
 
 
-def checks(res, summaries):
-    """What holds of every slump run, and the lift-speed effect the paper describes (section 9.1)."""
+def run_checks(res, summaries, monotone=True):
+    """What holds of every slump run: it finished, its spread never decreases, its two diameters agree.
+
+    ``monotone=False`` reports the largest decrease of the spread instead of checking it (a numerical variant
+    whose effect on the front is what a page measures: the velocity smoothing).
+    """
     for label, s in summaries.items():
         res.check(f"{label}: the run finished (no blow-up)", 0.0 if s["status"] == "finished" else 1.0, 0.0)
         d = np.asarray(s["spread"]["diameter_m"])
         drop = float(np.max(np.maximum.accumulate(d) - d))
-        res.check(f"{label}: largest decrease of the spread (m)", drop, STEADY_DECREASE)
+        res.check(f"{label}: largest decrease of the spread (m)", drop, STEADY_DECREASE if monotone else None)
         gap = np.abs(np.asarray(s["spread"]["d1_m"]) - np.asarray(s["spread"]["d2_m"]))
         res.check(f"{label}: largest difference of the two perpendicular diameters (m)", float(gap.max()), EN_DIAMETERS)
+
+
+def checks(res, summaries):
+    """What holds of every slump run, and the lift-speed effect the paper describes (section 9.1)."""
+    run_checks(res, summaries)
     slow, fast = (summaries[k] for k in sorted(summaries, key=lambda k: float(k.split("lift")[1])))
     early = min(0.2, slow["time_s"], fast["time_s"])
     # Paper: "a slightly larger flow diameter associated with the higher speed of lift ... at 0.2 s". Checked at
