@@ -43,7 +43,8 @@ mu / c is below a spacing (yielded concrete: eta / c = 0.67 mm, a tenth of the
 paper's spacing) the wall is the no-slip wall, where it is far above (an
 unyielded plug, mu = eta + m tau0) it is the traction.
 
-With that law (exploratory runs, 2026-12-15, Mix 1):
+With that law (exploratory runs, 2026-12-15, Mix 1; the quick ones before
+friction walls were made impermeable, solver/friction.py):
 
 | run | walls | concrete above the cone's top at 0.25 s | spread at 0.25 s |
 |---|---|---|---|
@@ -54,11 +55,13 @@ With that law (exploratory runs, 2026-12-15, Mix 1):
 | | free-slip | 0 | 545 mm at 0.19 s |
 
 and at 5,000 particles, 0.15 m/s (`slumpcase.COARSE_MIX1`, the plate and the
-cone with the paper's friction), the concrete above 0.1 m at 0.4, 0.6 and 1 s
-is 23.5, 17.1 and 16.2 % of it (no-slip cone: 27, 21, 20 %; free-slip cone:
-none), the spread at 1 s 433 mm (no-slip cone 392, free-slip cone 448), in
-744 steps (the CFL step still falls to 0.36 ms once: drops fall from the
-concrete the cone holds). At this mapping the paper's coefficient sits at the
+cone with the paper's friction, impermeable), the concrete above 0.1 m at
+0.4, 0.6 and 1 s is 26.7, 17.1 and 16.2 % of it (with the old law's no-slip
+cone: 27, 21, 20 %; free-slip cone: none), the spread at 1 s 434 mm (no-slip
+cone 392, free-slip cone 448), in 602 steps (the CFL step still falls to 0.4
+ms once: drops fall from the concrete the cone holds; mean 1.66 ms). Before
+the impermeability a ring of the bottom layer of that run sank 12 mm into the
+plate by 1 s. At this mapping the paper's coefficient sits at the
 knee between the two regimes: ten times it changes almost nothing (the wall is
 then no-slip for the yielded concrete), a tenth of it lets nearly all the
 concrete leave the cone. This page's full level measures the same at the
