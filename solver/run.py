@@ -155,18 +155,20 @@ class Runner:
             s["pcg_iterations_total"] += info.pcg_iterations
             s["pcg_iterations_max"] = max(s["pcg_iterations_max"], info.pcg_iterations)
             s["correction_fallbacks_max"] = max(s["correction_fallbacks_max"], info.fallback)
-            for key, value in info.effects.items():  # the largest value and the total over the run, e.g. viscous iterations
-                s.setdefault("effects_max", {})[key] = max(s.get("effects_max", {}).get(key, value), value)
-                s.setdefault("effects_total", {})[key] = s.get("effects_total", {}).get(key, 0.0) + value
+            # the largest value and the total over the run of what the effects report (e.g. viscous iterations), and the time split
+            largest, total, split = (s.setdefault(name, {}) for name in ("effects_max", "effects_total", "time_split_s"))
+            for key, value in info.effects.items():
+                largest[key] = max(largest.get(key, value), value)
+                total[key] = total.get(key, 0.0) + value
             for key, value in info.timings.items():
-                s.setdefault("time_split_s", {})[key] = s.get("time_split_s", {}).get(key, 0.0) + value
+                split[key] = split.get(key, 0.0) + value
             if sim.t >= next_sample * (1 - 1e-12):
                 self._measure()
             if sim.t >= next_frame * (1 - 1e-12):
                 written = time.perf_counter()
                 s["wall_time_s"] = wall_before + written - start_wall
                 self._write_frame()
-                s["time_split_s"]["output"] = s["time_split_s"].get("output", 0.0) + time.perf_counter() - written
+                split["output"] = split.get("output", 0.0) + time.perf_counter() - written
             now = time.perf_counter()
             if now - last_print >= progress_every:
                 last_print = now
