@@ -130,6 +130,56 @@ def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wa
     return rows, indptr, indices, data, rhs
 
 
+COARSE_SOLVER = "pinv"  # pyamg's default: a dense pseudo-inverse of the coarsest level (a few rows)
+
+
+def regalerkin(hierarchy, a):
+    """Put the matrix ``a`` on the fine level of a pyamg hierarchy built for another matrix of the same rows and pattern.
+
+    The aggregates and the smoothed prolongators P (R = P^T) are kept; the
+    coarse operators are redone, A_l+1 = R_l A_l P_l, and with them the
+    coarsest level's pseudo-inverse. The V-cycle stays symmetric positive
+    definite for ``a``, so CG may use it. Within a step the Picard iterates
+    change only the viscosities: a hierarchy reused whole preconditions the
+    later iterates by the first iterate's matrix, and their solves took 2 to 3
+    times the iterations of a fresh hierarchy (Mix 1, 23,581 particles, at
+    0.6 s: 4-5, 8-11 and 12-15 per component); redone here they take what a
+    fresh one takes, at a fifth of its setup cost.
+    """
+    import pyamg
+
+    levels = hierarchy.levels
+    levels[0].A = a
+    for fine, coarse in zip(levels[:-1], levels[1:]):
+        coarse.A = (fine.R @ fine.A @ fine.P).tocsr()
+    hierarchy.coarse_solver = pyamg.coarse_grid_solver(COARSE_SOLVER)
+
+
+def v_cycle(hierarchy, b, level=0):
+    """One V-cycle of a pyamg hierarchy on A x = b from x = 0: the AMG preconditioner.
+
+    pyamg's own preconditioner (``aspreconditioner``) runs its solve() with one
+    cycle, which also forms the residual b - A x before and after the cycle for a
+    stopping test that one cycle never uses: two fine-level products in a cycle
+    of about five (the two smoothing sweeps, the residual, the transfers). This
+    is the same cycle without them.
+    """
+    levels = hierarchy.levels
+    if len(levels) == 1:
+        return hierarchy.coarse_solver(levels[0].A, b)
+    lv = levels[level]
+    x = np.zeros_like(b)
+    lv.presmoother(lv.A, x, b)
+    coarse_b = lv.R @ (b - lv.A @ x)
+    if level == len(levels) - 2:
+        coarse_x = hierarchy.coarse_solver(levels[-1].A, coarse_b)
+    else:
+        coarse_x = v_cycle(hierarchy, coarse_b, level + 1)
+    x += lv.P @ coarse_x
+    lv.postsmoother(lv.A, x, b)
+    return x
+
+
 @register
 class Viscosity(Effect):
     """Viscous stresses of the declared rheology, explicit or implicit."""
@@ -268,7 +318,7 @@ class Viscosity(Effect):
             self.last_info["viscous_iterations"] = iterations
             return
         iterations, change, last, omega = 0, np.inf, np.inf, 1.0
-        reuse = {}  # the preconditioner of the first iterate serves the step's others (same rows, same pattern)
+        reuse = {}  # the first iterate's AMG aggregation serves the step's others (same rows, same pattern)
         for k in range(self.nonlinear_max_iterations):
             mu, _ = self._viscosity(ctx, vstar)
             previous = vstar[ctx.fluid].copy()
@@ -290,7 +340,7 @@ class Viscosity(Effect):
         """Solve rho V u - dt L(mu) u + rho V k dt (u - target) = rho V load for the fluid rows into ``out`` (from its values).
 
         ``drag`` = (k, target) per particle (wall friction, solver.friction); ``reuse`` holds a
-        preconditioner from an earlier solve on the same rows (filled when empty). Returns the PCG iterations.
+        preconditioner's setup from an earlier solve on the same rows (filled when empty). Returns the PCG iterations.
         """
         st, nb = ctx.state, ctx.nb
         rows, indptr, indices, data, rhs = assemble_implicit(
@@ -316,9 +366,11 @@ class Viscosity(Effect):
     def _solve_amg(self, indptr, indices, data, rhs, x0, norm_ref, reuse):
         """The three components by CG preconditioned with one smoothed-aggregation AMG V-cycle.
 
-        The hierarchy is built once per step and serves the three components.
-        BLAS is held to one thread during the solve: its thread wake-ups cost more
-        than the vector operations at these sizes (benchmarks/README.md).
+        The aggregation is built once per step, on its first Picard iterate, and
+        serves the three components and the step's other iterates, each with the
+        Galerkin operators of its own matrix (:func:`regalerkin`). BLAS is held to
+        one thread during the solve: its thread wake-ups cost more than the vector
+        operations at these sizes (benchmarks/README.md).
         """
         import pyamg
         import scipy.sparse as sp
@@ -335,8 +387,11 @@ class Viscosity(Effect):
                 # 23,581 particles 16 % more iterations, 11 % less time (benchmarks/README.md).
                 reuse["amg"] = pyamg.smoothed_aggregation_solver(
                     a, symmetry="symmetric", presmoother=("gauss_seidel", {"sweep": "forward"}),
-                    postsmoother=("gauss_seidel", {"sweep": "backward"})).aspreconditioner(cycle="V")
-            m = reuse["amg"]
+                    postsmoother=("gauss_seidel", {"sweep": "backward"}), coarse_solver=COARSE_SOLVER)
+            else:
+                regalerkin(reuse["amg"], a)
+            hierarchy = reuse["amg"]
+            m = spla.LinearOperator(a.shape, lambda b: v_cycle(hierarchy, b), dtype=a.dtype)
             for d in range(3):
                 b = rhs[d]
                 if not b.any():
