@@ -133,6 +133,22 @@ def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wa
 COARSE_SOLVER = "pinv"  # pyamg's default: a dense pseudo-inverse of the coarsest level (a few rows)
 
 
+def amg_hierarchy(a):
+    """The smoothed-aggregation AMG hierarchy (pyamg) of the viscous matrix ``a`` (scipy CSR, SPD).
+
+    One forward Gauss-Seidel sweep before the coarse correction and one
+    backward after keep the V-cycle symmetric (CG needs that) at half the
+    fine-level sweeps of pyamg's default symmetric pre- and post-smoothing: on
+    Mix 1 at 23,581 particles 16 % more iterations, 11 % less time
+    (benchmarks/README.md).
+    """
+    import pyamg
+
+    return pyamg.smoothed_aggregation_solver(
+        a, symmetry="symmetric", presmoother=("gauss_seidel", {"sweep": "forward"}),
+        postsmoother=("gauss_seidel", {"sweep": "backward"}), coarse_solver=COARSE_SOLVER)
+
+
 def regalerkin(hierarchy, a):
     """Put the matrix ``a`` on the fine level of a pyamg hierarchy built for another matrix of the same rows and pattern.
 
@@ -372,7 +388,6 @@ class Viscosity(Effect):
         one thread during the solve: its thread wake-ups cost more than the vector
         operations at these sizes (benchmarks/README.md).
         """
-        import pyamg
         import scipy.sparse as sp
         import scipy.sparse.linalg as spla
         from threadpoolctl import threadpool_limits
@@ -381,13 +396,7 @@ class Viscosity(Effect):
         a = sp.csr_matrix((data, indices, indptr), shape=(n, n))
         with threadpool_limits(limits=1, user_api="blas"):
             if "amg" not in reuse:
-                # One forward Gauss-Seidel sweep before and one backward after keep the
-                # V-cycle symmetric (CG needs that) at half the fine-level sweeps of
-                # pyamg's default symmetric pre- and post-smoothing: on Mix 1 at
-                # 23,581 particles 16 % more iterations, 11 % less time (benchmarks/README.md).
-                reuse["amg"] = pyamg.smoothed_aggregation_solver(
-                    a, symmetry="symmetric", presmoother=("gauss_seidel", {"sweep": "forward"}),
-                    postsmoother=("gauss_seidel", {"sweep": "backward"}), coarse_solver=COARSE_SOLVER)
+                reuse["amg"] = amg_hierarchy(a)
             else:
                 regalerkin(reuse["amg"], a)
             hierarchy = reuse["amg"]

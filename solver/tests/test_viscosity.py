@@ -113,3 +113,54 @@ def test_implicit_solve_converges_for_an_unyielded_bingham_block(tmp_path):
 def test_amg_preconditioner_gives_the_jacobi_solution(tmp_path):
     ratios = [_decay(tmp_path, ["viscosity.solver=implicit", f"viscosity.preconditioner={p}"], 3, 0.05)[0] for p in ("jacobi", "amg")]
     assert ratios[0] == pytest.approx(ratios[1], rel=1e-6)
+
+
+def _viscous_matrix(mu):
+    """I + L(mu) on a 14^3 grid: L the graph Laplacian with the harmonic mean of the node viscosities mu per edge."""
+    import pyamg
+    import scipy.sparse as sp
+
+    pattern = pyamg.gallery.poisson(mu.shape, format="coo")
+    off = pattern.row != pattern.col
+    i, j, m = pattern.row[off], pattern.col[off], mu.ravel()
+    w = sp.csr_matrix((2 * m[i] * m[j] / (m[i] + m[j]), (i, j)), shape=pattern.shape)
+    return (sp.identity(m.size) + sp.diags(np.asarray(w.sum(axis=1)).ravel()) - w).tocsr()
+
+
+def _cg_iterations(a, b, preconditioner):
+    import scipy.sparse.linalg as spla
+
+    count = [0]
+    x, info = spla.cg(a, b, rtol=1e-8, maxiter=500, M=spla.LinearOperator(a.shape, preconditioner, dtype=float),
+                      callback=lambda _: count.__setitem__(0, count[0] + 1))
+    assert info == 0 and np.linalg.norm(b - a @ x) <= 1e-8 * np.linalg.norm(b)
+    return count[0]
+
+
+def test_amg_v_cycle_is_pyamgs_and_a_regalerkined_hierarchy_preconditions_as_a_fresh_one():
+    """Setup: an unyielded plug (mu = 1e3, the rest 1) in a mass-plus-Laplacian matrix, as two Picard
+    iterates see it: in the second the plug's edge has moved by one layer (particles flipping between
+    yielded and unyielded). Reference: pyamg's own V-cycle, and a hierarchy built afresh on the second
+    matrix. Verdict: solver.viscosity.v_cycle gives pyamg's preconditioner to round-off; the first
+    iterate's hierarchy, reused whole on the second matrix, takes several times the iterations of a
+    fresh one (79 against 11 to 1e-8), and regalerkin() wins back at least 90 % of that loss (14: its
+    prolongators are still smoothed with the first matrix; in the Mix 1 slump step, where the Picard
+    iterates differ less, it takes what a fresh hierarchy takes, benchmarks/README.md). Every CG here
+    converges, so each V-cycle is a valid (SPD) preconditioner of the second matrix."""
+    from solver.viscosity import amg_hierarchy, regalerkin, v_cycle
+
+    z = np.arange(14)[None, None, :] * np.ones((14, 14, 14))
+    first, second = (np.where(z < edge, 1e3, 1.0) for edge in (7, 8))
+    a1, a2 = _viscous_matrix(first), _viscous_matrix(second)
+    b = np.random.default_rng(1).standard_normal(a1.shape[0])
+
+    h = amg_hierarchy(a1)
+    pyamg_cycle = h.aspreconditioner(cycle="V") @ b
+    assert np.abs(v_cycle(h, b) - pyamg_cycle).max() <= 1e-12 * np.abs(pyamg_cycle).max()
+
+    stale = _cg_iterations(a2, b, lambda r: v_cycle(h, r))
+    regalerkin(h, a2)
+    redone = _cg_iterations(a2, b, lambda r: v_cycle(h, r))
+    fresh_h = amg_hierarchy(a2)
+    fresh = _cg_iterations(a2, b, lambda r: v_cycle(fresh_h, r))
+    assert stale - redone >= 0.9 * (stale - fresh)
