@@ -44,8 +44,10 @@ bench-compare: $(STAMP)  ## the per-step benchmarks again, against the latest sa
 	$(BIN)/python -m pytest benchmarks -q --benchmark-only --benchmark-storage=file://benchmarks/results \
 	  --benchmark-compare=$$(basename $$last | cut -c1-4) --benchmark-compare-fail=mean:10% --benchmark-save=step
 
+HEADLINE ?=  # one headline run by name (HEADLINE=mix1_paper_run); empty: all of them
+
 bench-headline: $(STAMP)  ## whole Mix 1 slump runs at the paper's resolution, timed (hours; resumes), JSON under benchmarks/results/
-	SCC_HEADLINE=1 $(BIN)/python -m pytest benchmarks/test_headline.py -q --benchmark-only \
+	SCC_HEADLINE=1 $(BIN)/python -m pytest benchmarks/test_headline.py -q --benchmark-only $(if $(HEADLINE),-k '$(HEADLINE)') \
 	  --benchmark-storage=file://benchmarks/results --benchmark-save=headline
 
 docs: $(STAMP)  ## regenerate the scene-key reference from its one source
