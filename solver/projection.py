@@ -10,17 +10,46 @@ the matrix is symmetric positive definite:
   initial lattice (kappa - 1 = 6.6e-3 for h = 1.3 r0);
   divergence: the corrected divergence of Eq. (18) over fluid neighbours.
 
-Free surface (paper section 6, P = 0): a fluid particle is on the free surface
-when the divergence of position, div r_a = sum_b o_b V_b r_ab^2 F_ab (plain
-kernel, fluid and wall neighbours), falls below ``surface_threshold`` times its
-value in a full lattice support (3 in the continuum). The default 0.8 is the 3D
-criterion div r < 2.4 of Lee et al. (2008). A wall particle stands for the
-mirror image of the fluid, so it only fills a support where the fluid it mirrors
-is there: its wetness o_w measures how much of the empty half-space in front of
-it is filled, from the deficit of its own kernel sum (1 when its support is
-full of fluid and wall, 0 when the fluid side is empty, also in corners; o = 1
-for fluid). Without it, the top edge of a tank whose walls rise above the
-fluid is never seen as free surface.
+Free surface (paper section 6, P = 0), in two stages.
+1. Candidates: the divergence of position, div r_a = r0^3 sum_b o_b r_ab^2 F_ab
+   (plain kernel, fluid and wall neighbours), falls below ``surface_threshold``
+   times its value in a full lattice support (3 in the continuum). The default
+   0.8 is the 3D criterion div r < 2.4 of Lee et al. (2008). Every particle
+   counts with the lattice volume r0^3, not its assigned volume: the test is
+   geometric, and an aggregate particle (up to 2.6 times the mean volume in Mix
+   1) does not hide the air beside it. A wall particle stands for the mirror
+   image of the fluid, so it only fills a support where the fluid it mirrors is
+   there: its wetness o_w measures how much of the empty half-space in front of
+   it is filled, from the deficit of its own kernel sum (1 when its support is
+   full of fluid and wall, 0 when the fluid side is empty, also in corners; o =
+   1 for fluid). Without it, the top edge of a tank whose walls rise above the
+   fluid is never seen as free surface.
+2. Marrone et al. (2010). With M_a = r0^3 sum_b o_b F_ab x_ab x_ab^T (the
+   identity in a full support; div r is its trace), a candidate whose smallest
+   eigenvalue is at most 0.2 (``SURELY_SURFACE``, theirs) is free surface: a
+   drop, a strand, a spray, where no outward direction is defined. Any other
+   candidate is free surface only if its scan region holds no fluid particle:
+   none with |x_ab| < sqrt(2) h within 45 degrees of its outward normal
+   n_a = sum_b o_b F_ab (x_a - x_b) / |...|, nor with |x_ab| >= sqrt(2) h within
+   h of the point x_a + h n_a.
+Why the second stage. A support falls short wherever the flow has opened gaps,
+not only under air. In the Mix 1 slump at the paper's resolution the criterion
+alone flagged 66 % of the concrete from 1 s on (15,571 of 23,581 at 1.56 s),
+3,421 of the 4,641 particles of the first layer on the plate among them, 3,200
+of which had a fluid particle less than sqrt(2) h above. A flagged particle
+there is a P = 0 node under fluid at hydrostatic pressure: the pressure gradient
+drove the layer above into it, the plate's impermeability held it, and the
+first layer packed to 1.5 times its kernel sum (median at 1.5 s; 1,669
+particles above twice it), until a drop from the cone, landing on it, set off
+the blow-up of the headline run at 1.6 s. On that state the geometric criterion
+flags 14,880 (3,110 of the first layer), with the second stage 6,537 (421: the
+front, where the sheet is one particle deep). The eigenvalue is needed as well:
+with the scan alone, the strands hanging from the lifted cone (kernel sums
+0.2-0.8, smallest eigenvalues 0.01-0.02) had a neighbour in front of the normal,
+became unknowns, and their tension (P to -4e5 Pa at 0.488 s) threw them apart:
+a run blew up at 0.49 s. In a sheet two to five layers deep at
+rest, with or without Mix 1's volumes, both stages find the top layer exactly
+(solver/tests/test_free_surface.py).
 Surface particles are Dirichlet nodes with P = 0; all other fluid particles are
 unknowns.
 
@@ -97,6 +126,9 @@ from numba import njit, prange
 from . import kernels
 from .sparse import converged, csr_pattern, pcg
 
+# Marrone et al. (2010): a smallest eigenvalue of M_a at most this is free surface without a scan
+SURELY_SURFACE = 0.2
+
 
 @dataclass
 class ProjectionInfo:
@@ -106,28 +138,77 @@ class ProjectionInfo:
     near_surface: np.ndarray  # mask: free-surface particles and those whose support holds one
 
 
-@njit(cache=True, parallel=True)
-def position_divergence(start, nbr, r, fv, vol, kind, shepard, full_sum, wet_sum):
-    """div r_a = sum_b o_b V_b r_ab^2 F_ab (dimensionless; about 3 in a full support).
+def wetness(kind, shepard, full_sum, wet_sum):
+    """o per particle: 1 for fluid; for a wall particle 1 - (full_sum - S_w) / wet_sum clipped to [0, 1].
 
-    The wetness o_w of a wall particle is 1 - (full_sum - S_w) / wet_sum: the
-    deficit of its kernel sum S_w against a full lattice (``full_sum``), as a
-    fraction of what a dry wall at its depth lacks (``wet_sum``, per particle),
-    clipped to [0, 1]; o = 1 for fluid.
+    That is the deficit of its kernel sum S_w against a full lattice
+    (``full_sum``), as a fraction of what a dry wall at its depth lacks
+    (``wet_sum``, per particle); 0 where a dry wall lacks nothing.
     """
+    safe = np.where(wet_sum > 0.0, wet_sum, 1.0)
+    wall = np.where(wet_sum > 0.0, np.clip(1.0 - (full_sum - shepard) / safe, 0.0, 1.0), 0.0)
+    return np.where(kind == 0, 1.0, wall)
+
+
+@njit(cache=True, parallel=True)
+def position_divergence(start, nbr, r, fv, o, vol):
+    """div r_a = vol sum_b o_b r_ab^2 F_ab (dimensionless; about 3 in a full support), o the wetness, vol the lattice volume r0^3 (m^3)."""
     n = start.shape[0] - 1
     out = np.zeros(n)
     for a in prange(n):
         acc = 0.0
         for k in range(start[a], start[a + 1]):
-            b = nbr[k]
-            o = 1.0
-            if kind[b] != 0:
-                o = 0.0
-                if wet_sum[b] > 0.0:
-                    o = min(1.0, max(0.0, 1.0 - (full_sum - shepard[b]) / wet_sum[b]))
-            acc += o * vol[b] * r[k] * r[k] * fv[k]
-        out[a] = acc
+            acc += o[nbr[k]] * r[k] * r[k] * fv[k]
+        out[a] = vol * acc
+    return out
+
+
+@njit(cache=True, parallel=True)
+def scan_covered(start, nbr, dx, fv, kind, o, candidate, h, vol, sure):
+    """True for the candidates that the scan region (Marrone et al. 2010) shows to be covered by fluid.
+
+    M_a = vol sum_b o_b F_ab (x_a - x_b) (x_a - x_b)^T (``vol`` = r0^3, m^3) is
+    the identity in a full support; a candidate whose smallest eigenvalue is at
+    most ``sure`` is free surface without a scan (a drop, a strand: no outward
+    direction is defined). For the others, the outward normal
+    n_a = sum_b o_b F_ab (x_a - x_b), normalised, and the region is the cone of
+    half-angle 45 degrees about n_a out to sqrt(2) h, and beyond that the ball of
+    radius h about x_a + h n_a (h the smoothing length, m).
+    """
+    n = start.shape[0] - 1
+    out = np.zeros(n, dtype=np.bool_)
+    near = np.sqrt(2.0) * h
+    cos45 = np.sqrt(0.5)
+    for a in prange(n):
+        if not candidate[a]:
+            continue
+        m = np.zeros(3)
+        mat = np.zeros((3, 3))
+        for k in range(start[a], start[a + 1]):
+            w = o[nbr[k]] * fv[k]
+            for i in range(3):
+                m[i] += w * dx[k, i]
+                for j in range(3):
+                    mat[i, j] += vol * w * dx[k, i] * dx[k, j]
+        norm = np.sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2])
+        if norm == 0.0 or np.linalg.eigvalsh(mat)[0] <= sure:
+            continue
+        for d in range(3):
+            m[d] /= norm
+        for k in range(start[a], start[a + 1]):
+            if kind[nbr[k]] != 0:
+                continue
+            # x_b - x_a = -dx
+            r2 = dx[k, 0] ** 2 + dx[k, 1] ** 2 + dx[k, 2] ** 2
+            along = -(dx[k, 0] * m[0] + dx[k, 1] * m[1] + dx[k, 2] * m[2])
+            if r2 < near * near:
+                hit = along > cos45 * np.sqrt(r2)
+            else:
+                # |x_b - x_a - h n|^2 < h^2
+                hit = r2 - 2.0 * h * along < 0.0
+            if hit:
+                out[a] = True
+                break
     return out
 
 
@@ -237,16 +318,19 @@ class Projection:
         moment = kernels.lattice_moment(smoothing_ratio)
         self.kappa = 3.0 / moment
         self.surface_limit = surface_threshold * moment
+        self.smoothing_ratio = float(smoothing_ratio)
         self._depths = np.linspace(0.0, kernels.SUPPORT * smoothing_ratio, 65)
         self._wet = kernels.half_space_sums(smoothing_ratio, self._depths)
         self._full = kernels.lattice_sum(smoothing_ratio)
         self._full_f = kernels.lattice_f_sum(smoothing_ratio)
 
     def free_surface(self, state, nb, fv, shepard, dx):
-        """Boolean mask of free-surface fluid particles (dx: the initial spacing, m)."""
+        """Boolean mask of free-surface fluid particles: candidates of div r whose scan region is empty (dx: the initial spacing, m)."""
         wet = np.interp(state.depth / dx, self._depths, self._wet, right=0.0)
-        divr = position_divergence(nb.start, nb.nbr, nb.r, fv, state.vol, state.kind, shepard, self._full, wet)
-        return (divr < self.surface_limit) & (state.kind == 0)
+        o = wetness(state.kind, shepard, self._full, wet)
+        divr = position_divergence(nb.start, nb.nbr, nb.r, fv, o, dx**3)
+        candidate = (divr < self.surface_limit) & (state.kind == 0)
+        return candidate & ~scan_covered(nb.start, nb.nbr, nb.dx, fv, state.kind, o, candidate, self.smoothing_ratio * dx, dx**3, SURELY_SURFACE)
 
     def solve(self, state, nb, fv, gw, shepard, div, vstar, dt, surface, dx, body, relax_time):
         """Pressure (into state.p) and the corrected velocity for v*; returns (v, info)."""
