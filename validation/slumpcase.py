@@ -28,6 +28,11 @@ QUICK = ("resolution.particles=1000", "plate.size=0.5", "run.end_time=0.25", "ou
 EN_DIAMETERS = 0.05  # m: EN 12350-8 repeats a test whose two diameters differ by more than 50 mm
 PAPER_PARTICLES = 23581
 STEADY_DECREASE = 1e-3  # m: the spread "never decreases", read to a tenth of EN 12350-8's 10 mm reading step
+# m, EN 12350-8's cone at the plate. Until the spread first exceeds it, the outermost concrete is the layer
+# against the cone's wall, which the lifted cone drags up its 1:6 slope and so inwards: at 1 m/s and the quick
+# level's 1,000 particles the bottom ring rose 5-9 mm in 0.05 s and came in by 1.5 mm. The spread is the flow's
+# from then on.
+CONE_BASE_DIAMETER = 0.2
 
 
 # The coarse Mix 1 run of make test (validation/test_coarse_slump.py): 5,000 particles for 1 s, homogeneous (the
@@ -70,7 +75,8 @@ def moments(summary, times):
 
 
 def run_checks(res, summaries, monotone=True):
-    """What holds of every slump run: it finished, its spread never decreases, its two diameters agree.
+    """What holds of every slump run: it finished, its spread never decreases once beyond the cone's base, its two
+    diameters agree.
 
     ``monotone=False`` reports the largest decrease of the spread instead of checking it (a numerical variant
     whose effect on the front is what a page measures: the velocity smoothing).
@@ -78,8 +84,12 @@ def run_checks(res, summaries, monotone=True):
     for label, s in summaries.items():
         res.check(f"{label}: the run finished (no blow-up)", 0.0 if s["status"] == "finished" else 1.0, 0.0)
         d = np.asarray(s["spread"]["diameter_m"])
-        drop = float(np.max(np.maximum.accumulate(d) - d))
-        res.check(f"{label}: largest decrease of the spread (m)", drop, STEADY_DECREASE if monotone else None)
+        inside = np.nonzero(d <= CONE_BASE_DIAMETER)[0]
+        held, free = (d[: inside[-1] + 1], d[inside[-1] + 1:]) if len(inside) else (d[:0], d)
+        if len(held):
+            res.check(f"{label}: largest decrease of the spread within the cone's base (m)", float(np.max(np.maximum.accumulate(held) - held)), None)
+        drop = float(np.max(np.maximum.accumulate(free) - free)) if len(free) else 0.0
+        res.check(f"{label}: largest decrease of the spread beyond the cone's base (m)", drop, STEADY_DECREASE if monotone else None)
         gap = np.abs(np.asarray(s["spread"]["d1_m"]) - np.asarray(s["spread"]["d2_m"]))
         res.check(f"{label}: largest difference of the two perpendicular diameters (m)", float(gap.max()), EN_DIAMETERS)
 
