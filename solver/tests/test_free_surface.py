@@ -93,17 +93,23 @@ def test_fluid_over_a_void_is_not_free_surface():
     assert surface[2] >= 0.85 * count[2]
 
 
-def test_a_drop_is_all_surface():
+def cube_in_air(n):
+    """A lattice cube of n^3 particles in the air, a plate far below it (the scene needs a wall)."""
+    far = (n + 9) * R0
     raw = {
         "effects": ["gravity"],
-        "domain": {"lo": [-0.1, -0.1, -0.1], "hi": [0.1, 0.1, 0.1]},
+        "domain": {"lo": [-0.1, -0.1, -0.1], "hi": [far, far, far]},
         "resolution": {"spacing": R0},
         "material": {"density": 2454.0},
         "run": {"end_time": 1.0},
-        "fluid": [{"shape": "box", "lo": [0.0, 0.0, 0.0], "hi": [5 * R0, 5 * R0, 5 * R0]}],
-        "wall": [{"shape": "box", "lo": [-0.09, -0.09, -0.09], "hi": [0.09, 0.09, -0.08], "mode": "solid", "condition": "no-slip"}],
+        "fluid": [{"shape": "box", "lo": [0.0, 0.0, 0.0], "hi": [n * R0, n * R0, n * R0]}],
+        "wall": [{"shape": "box", "lo": [-0.09, -0.09, -0.09], "hi": [far - R0, far - R0, -0.08], "mode": "solid", "condition": "no-slip"}],
     }
-    sim = Simulation(scene.resolve(raw))
+    return Simulation(scene.resolve(raw))
+
+
+def test_a_drop_is_all_surface():
+    sim = cube_in_air(5)
     sim.prepare()
     st = sim.state
     surface = sim.projection.free_surface(st, sim.ctx.nb, sim.ctx.fv, sim.ctx.shepard, sim.dx)
@@ -115,16 +121,7 @@ def test_a_drop_is_all_surface():
 
 def test_a_spray_is_free_surface():
     """A fifth of a jittered 10 x 10 x 10 lattice kept at random: every support is four fifths empty."""
-    raw = {
-        "effects": ["gravity"],
-        "domain": {"lo": [-0.1, -0.1, -0.1], "hi": [0.2, 0.2, 0.2]},
-        "resolution": {"spacing": R0},
-        "material": {"density": 2454.0},
-        "run": {"end_time": 1.0},
-        "fluid": [{"shape": "box", "lo": [0.0, 0.0, 0.0], "hi": [10 * R0, 10 * R0, 10 * R0]}],
-        "wall": [{"shape": "box", "lo": [-0.09, -0.09, -0.09], "hi": [0.19, 0.19, -0.08], "mode": "solid", "condition": "no-slip"}],
-    }
-    sim = Simulation(scene.resolve(raw))
+    sim = cube_in_air(10)
     st = sim.state
     fluid = st.kind == 0
     rng = np.random.default_rng(11)
