@@ -325,7 +325,7 @@ class Projection:
         self._full_f = kernels.lattice_f_sum(smoothing_ratio)
 
     def free_surface(self, state, nb, fv, shepard, dx):
-        """Boolean mask of free-surface fluid particles: candidates of div r whose scan region is empty (dx: the initial spacing, m)."""
+        """Boolean mask of free-surface fluid particles: candidates of div r that are a drop or strand or whose scan region is empty (dx: the initial spacing, m)."""
         wet = np.interp(state.depth / dx, self._depths, self._wet, right=0.0)
         o = wetness(state.kind, shepard, self._full, wet)
         divr = position_divergence(nb.start, nb.nbr, nb.r, fv, o, dx**3)
