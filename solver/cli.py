@@ -2,6 +2,8 @@
 
   scc-sph run SCENE.toml --out DIR [--set section.key=value ...]
   scc-sph run SCENE.toml --resume DIR        continue a killed run in DIR
+  scc-sph run SCENE.toml --resume DIR --set run.end_time=T
+                                              extend a run (only run.* and output.* may change)
   scc-sph info SCENE.toml [--set ...]         counts, effects, time step; no run
   scc-sph keys                                the scene-key reference (Markdown)
 
@@ -31,7 +33,7 @@ def _parser():
     run.add_argument("scene")
     where = run.add_mutually_exclusive_group(required=True)
     where.add_argument("--out", help="output folder")
-    where.add_argument("--resume", metavar="DIR", help="continue the run whose checkpoint is in DIR")
+    where.add_argument("--resume", metavar="DIR", help="continue the run whose checkpoint is in DIR (with --set run.* or output.*: extend it)")
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a scene key")
     info = sub.add_parser("info", help="particle counts, effects and time step, without running")
     info.add_argument("scene")

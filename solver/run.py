@@ -8,7 +8,10 @@ Files in the output folder (all written atomically, see :mod:`solver.io`):
 
 Time steps are shortened so that every frame falls exactly on a multiple of
 ``output.every``; a resumed run starts from the checkpoint's state, with the
-same step sequence, and so ends where an uninterrupted run ends. (Every particle
+same step sequence, and so ends where an uninterrupted run ends. A resume may
+change the ``run`` and ``output`` keys (and nothing else): that extends a run,
+finished or not, to a later ``run.end_time`` or on until the flow stops, its
+frames from then on at multiples of the new ``output.every``. (Every particle
 sum runs sequentially inside one particle's loop and the sort is stable, so the
 two runs agree to round-off; in practice bit for bit.)
 """
@@ -28,6 +31,7 @@ from .simulation import BlowUp, Simulation
 
 SERIES = "particles.vtkhdf"
 CHECKPOINT = "checkpoint.npz"
+EXTENDABLE = ("run", "output")  # scene sections that a resume may change: when to stop and what to write
 SUMMARY = "summary.json"
 
 
@@ -76,9 +80,10 @@ class Runner:
 
     def _resume(self):
         arrays, meta = io.load_checkpoint(self.out / CHECKPOINT)
-        if meta["scene"] != _jsonable(self.scene):
-            diff = _first_difference(meta["scene"], _jsonable(self.scene))
-            raise SceneError(f"--resume {str(self.out)!r}: the scene differs from the checkpoint's at {diff}")
+        then, now = (_physics(s) for s in (meta["scene"], _jsonable(self.scene)))
+        if then != now:
+            raise SceneError(f"--resume {str(self.out)!r}: the scene differs from the checkpoint's at {_first_difference(then, now)}"
+                             f" (a resume may change only the {' and '.join(EXTENDABLE)} keys)")
         self.sim = Simulation(self.scene, state=Particles.from_arrays(arrays), time_=meta["time_s"], step=meta["stats"]["steps"])
         self.sim.max_acceleration = meta["max_acceleration"]
         self.stats, self.diagnostics, self.frames = meta["stats"], meta["diagnostics"], meta["frames"]
@@ -140,7 +145,7 @@ class Runner:
         t_start = sim.t
         until_stopped = self.scene["run"]["until_stopped"] and self.slump is not None
         while sim.t < end * (1 - 1e-12) and s["steps"] < self.scene["run"]["max_steps"] and not (until_stopped and self.slump.stopped):
-            next_frame = min(end, self.frames * every)
+            next_frame = min(end, self._next_frame(every))
             next_sample = self._next_sample()
             try:
                 info = sim.step(dt_cap=min(next_frame, next_sample) - sim.t)
@@ -178,6 +183,12 @@ class Runner:
         print(f"finished: t = {sim.t:.6g} s in {s['steps']} steps, {s['wall_time_s']:.1f} s wall; output in {self.out}", file=self.stream)
         return s
 
+    def _next_frame(self, every):
+        """Simulated time of the next frame: the first multiple of ``every`` after the last frame (s)."""
+        last = self.diagnostics[-1]["time_s"]
+        # the last frame lies on a multiple up to round-off, either side of it
+        return every * (math.floor(last / every * (1 + 1e-9)) + 1)
+
     def _next_sample(self):
         """Simulated time of the next slump measurement (inf without the slump template)."""
         if self.slump is None:
@@ -201,6 +212,11 @@ class Runner:
             f"surface {info.surface}{extra}  wall {wall:.0f} s  ETA {eta:.0f} s",
             file=self.stream, flush=True,
         )
+
+
+def _physics(scene):
+    """The scene without the keys that a resume may change."""
+    return {section: keys for section, keys in scene.items() if section not in EXTENDABLE}
 
 
 def _jsonable(obj):

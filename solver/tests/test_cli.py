@@ -306,6 +306,37 @@ def test_resume_after_kill_ends_where_an_uninterrupted_run_ends(uninterrupted, t
     assert len(sb["diagnostics"]) == len(sa["diagnostics"])
 
 
+def test_resume_with_a_later_end_time_extends_a_finished_run_to_where_the_longer_run_ends(uninterrupted, tmp_path, capsys):
+    path, a = uninterrupted
+    b = tmp_path / "B"
+    assert cli(capsys, "run", path, "--out", b, "--set", "run.end_time=0.1")[0] == 0
+    assert summary(b)["status"] == "finished" and summary(b)["time_s"] == pytest.approx(0.1, abs=1e-12)
+
+    rc, _, err = cli(capsys, "run", path, "--resume", b)  # the file's run.end_time, 0.2 s
+
+    assert (rc, err) == (0, "")
+    _, x_a, v_a = by_pid(io.load_checkpoint(a / "checkpoint.npz")[0])
+    _, x_b, v_b = by_pid(io.load_checkpoint(b / "checkpoint.npz")[0])
+    np.testing.assert_allclose(x_b, x_a, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(v_b, v_a, rtol=0, atol=1e-10)
+    times_a, times_b = (io.VTKHDFSeries(f / "particles.vtkhdf").times() for f in (a, b))
+    np.testing.assert_allclose(times_b, times_a, rtol=0, atol=1e-12)
+    assert summary(b)["steps"] == summary(a)["steps"]
+
+
+def test_resume_with_a_new_frame_interval_writes_the_new_frames_on_its_multiples(tmp_path, capsys):
+    path = write_scene(tmp_path, LONG_TANK)  # frames every 0.02 s
+    b = tmp_path / "B"
+    assert cli(capsys, "run", path, "--out", b, "--set", "run.end_time=0.1")[0] == 0
+
+    rc, _, err = cli(capsys, "run", path, "--resume", b, "--set", "output.every=0.05")
+
+    assert (rc, err) == (0, "")
+    times = io.VTKHDFSeries(b / "particles.vtkhdf").times()
+    np.testing.assert_allclose(times, [0.0, 0.02, 0.04, 0.06, 0.08, 0.1, 0.15, 0.2], rtol=0, atol=1e-12)
+    assert summary(b)["status"] == "finished"
+
+
 def test_resume_from_folder_without_checkpoint_gives_exit_2(tmp_path, capsys):
     path = write_scene(tmp_path)
     empty = tmp_path / "empty"
@@ -340,7 +371,7 @@ def test_resume_with_changed_scene_names_the_key_and_changes_nothing(uninterrupt
 
     assert rc == 2
     line = error_line(err)
-    assert "material.density" in line and "1001" in line
+    assert "material.density" in line and "1001" in line and "run and output" in line
     assert tree(b) == before
 
 
