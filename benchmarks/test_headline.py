@@ -7,7 +7,11 @@ runs here, with validation/scenes/mix1.toml as it reads when they run:
   test_mix1_paper_run   2.2 s, the paper's 40 h run (target: under 10 minutes on
                         the 2-core machine, issue 4)
   test_mix1_to_stop     until the flow stops (run.until_stopped, run.end_time = 60 s
-                        a cap): what a run to the end costs against its first seconds
+                        a cap): what a run to the end costs against its first seconds.
+                        It is the paper run extended: where that one has finished,
+                        this one starts from a copy of its folder and resumes it with
+                        its own run and output keys (solver.run), so its wall time
+                        is the paper run's plus the rest to the stop.
 
 They take hours, so they are opt-in: ``make bench-headline`` (SCC_HEADLINE=1);
 ``make bench`` skips them. Each run is a normal run in runs/headline/<name>/: an
@@ -20,6 +24,7 @@ totals, the slump measurements and the particle counts.
 import json
 import os
 import platform
+import shutil
 from pathlib import Path
 
 import pytest
@@ -34,12 +39,17 @@ RUNS = {
     "mix1_paper_run": ["run.end_time=2.2", "output.every=0.1"],
     "mix1_to_stop": ["run.end_time=60", "run.until_stopped=true", "output.every=0.5"],
 }
+EXTENDS = {"mix1_to_stop": "mix1_paper_run"}  # a run that goes on from where another one finished
 
 pytestmark = pytest.mark.skipif(os.environ.get("SCC_HEADLINE") != "1", reason="hours: run with make bench-headline (SCC_HEADLINE=1)")
 
 
 def _run(name):
     out = OUT / name
+    first = OUT / EXTENDS.get(name, name)
+    if not (out / CHECKPOINT).exists() and first != out and (first / SUMMARY).exists() \
+            and json.loads((first / SUMMARY).read_text())["status"] == "finished":
+        shutil.copytree(first, out, dirs_exist_ok=True)
     resume = (out / CHECKPOINT).exists()
     with open(OUT / f"{name}.log", "a") as log:
         Runner(scene.load(MIX1, RUNS[name]), out, resume=resume, stream=log).run()
