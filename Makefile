@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 export NUMBA_CACHE_DIR := $(CURDIR)/$(VENV)/numba-cache
 
-.PHONY: demo test bench bench-compare bench-headline docs clean verify verify-quick validate validate-quick
+.PHONY: demo test bench bench-compare bench-headline bench-page docs clean verify verify-quick validate validate-quick
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -33,9 +33,13 @@ validate: $(STAMP)  ## validation cases (the paper's tables and figures) at full
 validate-quick: $(STAMP)  ## validation cases at the CI (pytest) size, pages under runs/validation-quick/
 	$(BIN)/python -m validation --quick --out runs/validation-quick
 
-bench: $(STAMP)  ## per-step benchmark, saved under benchmarks/results/
+# the saved run's name: benchmarks/results/<machine>/NNNN_<name>.json
+BENCH_SAVE ?= step
+
+bench: $(STAMP)  ## per-step benchmark, saved under benchmarks/results/; then the page reports/benchmarks/index.md
 	$(BIN)/python -m pytest benchmarks -q --benchmark-only \
-	  --benchmark-storage=file://benchmarks/results --benchmark-save=step
+	  --benchmark-storage=file://benchmarks/results --benchmark-save=$(BENCH_SAVE)
+	$(BIN)/python -m benchmarks.page
 
 bench-compare: $(STAMP)  ## the per-step benchmarks again, against the latest saved step run: fails where a mean is over 10 % slower
 	@last=$$(ls benchmarks/results/*/*_step.json 2>/dev/null | sort | tail -n 1); \
@@ -49,6 +53,10 @@ HEADLINE ?=  # one headline run by name (HEADLINE=mix1_paper_run); empty: all of
 bench-headline: $(STAMP)  ## whole Mix 1 slump runs at the paper's resolution, timed (hours; resumes), JSON under benchmarks/results/
 	SCC_HEADLINE=1 $(BIN)/python -m pytest benchmarks/test_headline.py -q --benchmark-only $(if $(HEADLINE),-k '$(HEADLINE)') \
 	  --benchmark-storage=file://benchmarks/results --benchmark-save=headline
+	$(BIN)/python -m benchmarks.page
+
+bench-page: $(STAMP)  ## reports/benchmarks/index.md from the saved runs, nothing run
+	$(BIN)/python -m benchmarks.page
 
 docs: $(STAMP)  ## regenerate the scene-key reference from its one source
 	$(BIN)/scc-sph keys > docs/scene-keys.md

@@ -1,0 +1,268 @@
+"""The benchmark page: reports/benchmarks/index.md from the saved pytest-benchmark JSON.
+
+``make bench`` and ``make bench-headline`` write it after saving their run;
+``python -m benchmarks.page`` writes it from whatever is saved under
+benchmarks/results/. It reads only those files (committed with the page), so
+the page says what was measured, when, on which commit, and nothing else:
+
+- issue 7's targets, each with the measured value and by how much it is met
+  or missed;
+- cost per fluid particle-step against particle count (the O(N) target), from
+  the latest run holding each case, and its time split per part of the step;
+- one against two Numba threads, where runs of both are saved;
+- the headline runs (test_headline.py) next to the paper's wall times;
+- the history of each case's full step over the saved runs.
+
+Times are wall seconds; a run records its machine, threads and commit, and
+those are printed next to its numbers.
+"""
+import json
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from solver import io  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = ROOT / "benchmarks" / "results"
+OUT = ROOT / "reports" / "benchmarks"
+
+# Issue 7's targets on the 2-core machine (s, us, fractions).
+STEP_TARGET_S = 0.060  # a full Mix 1 step at 23,581 particles
+SEARCH_TARGET_US = 0.5  # neighbour search per particle per rebuild
+FIBRE_TARGET = 0.10  # the fibre constraint's share of a Mix 4 step
+FLAT_TARGET = 1.30  # largest over smallest cost per particle-step, 5,000 to 100,000
+PAPER_S = {"mix1_paper_run": 40 * 3600.0}  # paper section 9: 40 h for 2.2 s of Mix 1
+HEADLINE_TARGET_S = 600.0  # issue 4: the 2.2 s run in under 10 minutes
+SIZES = (5_000, 23_581, 100_000)
+
+
+def load(results=RESULTS):
+    """Every saved run, oldest first: dicts with id, kind ('step', 'headline', ...), file, date, commit, benchmarks by name."""
+    runs = []
+    for path in sorted(Path(results).glob("*/*.json")):
+        data = json.loads(path.read_text())
+        stem = path.stem  # NNNN_name
+        commit = data.get("commit_info", {})
+        runs.append({
+            "id": stem.split("_")[0], "name": stem.split("_", 1)[1], "file": path.relative_to(ROOT).as_posix(),
+            "date": data["datetime"][:16].replace("T", " "),
+            "commit": (commit.get("id") or "")[:7] + (" (modified)" if commit.get("dirty") else ""),
+            "benchmarks": {b["name"]: b for b in data["benchmarks"]},
+        })
+    return runs
+
+
+def latest(runs, name):
+    """(run, benchmark) of the newest run that holds benchmark ``name``; (None, None) if none."""
+    for run in reversed(runs):
+        if name in run["benchmarks"]:
+            return run, run["benchmarks"][name]
+    return None, None
+
+
+def _cite(run):
+    return f"run {run['id']} ({run['date']}, commit {run['commit']})"
+
+
+def _times(x, target):
+    return f"met ({x / target:.2g} of it)" if x <= target else f"missed by {x / target:.3g} times"
+
+
+def targets(runs):
+    """Rows (target, measured, verdict, source) of issue 7's four targets."""
+    rows = []
+    run, b = latest(runs, "test_step[mix1-23581]")
+    if b:
+        rows.append(("full Mix 1 step at 23,581 particles <= 60 ms", f"{b['stats']['mean'] * 1e3:.0f} ms",
+                     _times(b["stats"]["mean"], STEP_TARGET_S), _cite(run)))
+    run, b = latest(runs, "test_neighbours[mix1-23581]")
+    if b:
+        us = b["stats"]["mean"] / b["extra_info"]["particles"] * 1e6
+        rows.append(("neighbour search <= 0.5 us per particle per rebuild", f"{us:.2f} us ({b['extra_info']['particles']:,} particles)",
+                     _times(us, SEARCH_TARGET_US), _cite(run)))
+    run, b = latest(runs, "test_step[mix4-23581]")
+    if b and "fibres" in b["extra_info"].get("split_mean_s", {}):
+        share = b["extra_info"]["split_mean_s"]["fibres"] / b["stats"]["mean"]
+        rows.append(("fibre constraint <= 10 % of a Mix 4 step", f"{100 * share:.2g} %", _times(share, FIBRE_TARGET), _cite(run)))
+    for mix in ("mix1", "mix4"):
+        costs = {n: latest(runs, f"test_step[{mix}-{n}]")[1] for n in SIZES}
+        got = {n: b["extra_info"]["us_per_fluid_particle_step"] for n, b in costs.items() if b}
+        if len(got) < len(SIZES):
+            missing = ", ".join(f"{n:,}" for n in SIZES if n not in got)
+            rows.append((f"{mix}: cost per particle-step flat within 30 % from 5,000 to 100,000", "—",
+                         f"not measured at {missing} particles", "—"))
+            continue
+        ratio = max(got.values()) / min(got.values())
+        rows.append((f"{mix}: cost per particle-step flat within 30 % from 5,000 to 100,000",
+                     " / ".join(f"{got[n]:.0f}" for n in SIZES) + " us (largest / smallest " + f"{ratio:.2f})",
+                     "met" if ratio <= FLAT_TARGET else f"missed ({ratio:.2f} > {FLAT_TARGET})",
+                     ", ".join(sorted({f"run {latest(runs, f'test_step[{mix}-{n}]')[0]['id']}" for n in SIZES}))))
+    return rows
+
+
+def scaling_figure(runs):
+    """Cost per fluid particle-step against fluid particles, and the split of each case's step."""
+    cases = [(mix, n) for mix in ("mix1", "mix4") for n in SIZES if latest(runs, f"test_step[{mix}-{n}]")[1]]
+    if not cases:
+        return None, []
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 3.8))
+    rows = []
+    parts = []
+    for mix, marker in (("mix1", "o"), ("mix4", "s")):
+        pts = [(latest(runs, f"test_step[{mix}-{n}]")[1]["extra_info"]) for n in SIZES if (mix, n) in cases]
+        if pts:
+            ax.plot([e["fluid_particles"] for e in pts], [e["us_per_fluid_particle_step"] for e in pts], marker=marker, label=mix.replace("mix", "Mix "))
+    for mix, n in cases:
+        run, b = latest(runs, f"test_step[{mix}-{n}]")
+        e = b["extra_info"]
+        split = e.get("split_mean_s", {})
+        for p in split:
+            if p not in parts:
+                parts.append(p)
+        rows.append((f"{mix.replace('mix', 'Mix ')}, {e['fluid_particles']:,}", e["particles_in_step"] if "particles_in_step" in e else None,
+                     b["stats"]["mean"], e["us_per_fluid_particle_step"], split, e.get("numba_threads"), run["id"]))
+    ax.axhline(STEP_TARGET_S / 23_581 * 1e6, color="grey", ls="--", label="target (60 ms at 23,581)")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("fluid particles")
+    ax.set_ylabel("us per fluid particle-step")
+    ax.legend(fontsize=8)
+    ax.set_title("cost per particle-step")
+    bottom = [0.0] * len(rows)
+    for p in parts:
+        vals = [r[4].get(p, 0.0) / r[2] for r in rows]
+        bx.bar(range(len(rows)), vals, bottom=bottom, label=p)
+        bottom = [a + v for a, v in zip(bottom, vals)]
+    bx.set_xticks(range(len(rows)), [r[0] for r in rows], rotation=30, ha="right", fontsize=8)
+    bx.set_ylabel("fraction of the step")
+    bx.set_title("time split")
+    bx.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    fig.tight_layout()
+    return fig, rows
+
+
+def threads(runs):
+    """Rows (case, 1 thread s, 2 threads s, speed-up) from the latest runs of each thread count."""
+    out = []
+    names = sorted({n for r in runs for n in r["benchmarks"] if n.startswith("test_step[")})
+    for name in names:
+        by = {}
+        for run in runs:
+            b = run["benchmarks"].get(name)
+            if b and b["extra_info"].get("numba_threads") in (1, 2):
+                by[b["extra_info"]["numba_threads"]] = (run, b)
+        if 1 in by and 2 in by:
+            one, two = by[1][1]["stats"]["mean"], by[2][1]["stats"]["mean"]
+            out.append((name[len("test_step["):-1], one, two, one / two, f"runs {by[1][0]['id']} and {by[2][0]['id']}"))
+    return out
+
+
+def headline(runs):
+    """Rows of every saved headline run, the latest of each name."""
+    rows = []
+    names = sorted({n for r in runs if r["name"].startswith("headline") for n in r["benchmarks"]})
+    for name in names:
+        run, b = latest(runs, name)
+        e = b["extra_info"]
+        key = name[name.find("[") + 1:-1]
+        rows.append((key, e, run))
+    return rows
+
+
+def history(runs):
+    """{case: [(run id, date, commit, mean s)]} of every saved test_step."""
+    out = {}
+    for run in runs:
+        for name, b in run["benchmarks"].items():
+            if name == "test_step":  # runs 0001-0003, before the slump cases: the column alone
+                name = "test_step[column-23600]"
+            if name.startswith("test_step["):
+                out.setdefault(name[len("test_step["):-1], []).append((run["id"], run["date"], run["commit"], b["stats"]["mean"]))
+    return out
+
+
+def _f(x, fmt):
+    return "—" if x is None else format(x, fmt)
+
+
+def page(runs):
+    """The page's Markdown and its figures [(file name, figure)]."""
+    lines = ["# Benchmarks", ""]
+    lines += ["Written by `python -m benchmarks.page` (run by `make bench` and `make bench-headline`) from the saved "
+              "runs under `benchmarks/results/`; what each benchmark times is in `benchmarks/README.md`, with the profiles "
+              "that say where the time goes. On this machine the two vCPUs give the throughput of about one core "
+              "(benchmarks/README.md, Machine): read the numbers as a one-core record.", ""]
+    lines += ["## Targets (issue 7)", "", "| target | measured | verdict | source |", "|---|---|---|---|"]
+    lines += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in targets(runs)]
+    figs = []
+    fig, rows = scaling_figure(runs)
+    if rows:
+        parts = []
+        for r in rows:
+            parts += [p for p in r[4] if p not in parts]
+        lines += ["", "## Cost per particle-step and its split", "",
+                  "The latest run of each slump case: the state a few steps into the cone's lift, one full step "
+                  "(`test_step`), mean over its rounds.", "",
+                  "| case | particles in the step | step (s) | us per fluid particle-step | " + " | ".join(parts) + " | threads | run |",
+                  "|---|---|---|---|" + "---|" * len(parts) + "---|---|"]
+        for case, n_step, mean, us, split, nt, rid in rows:
+            shares = " | ".join(f"{100 * split[p] / mean:.0f} %" if p in split else "—" for p in parts)
+            lines.append(f"| {case} | {_f(n_step, ',')} | {mean:.3f} | {us:.0f} | {shares} | {nt} | {rid} |")
+        figs.append(("scaling.png", fig))
+        lines += ["", "![cost per particle-step and the split](scaling.png)"]
+    lines += ["", "## One against two threads", ""]
+    rows = threads(runs)
+    if rows:
+        lines += ["| case | 1 thread (s) | 2 threads (s) | speed-up | runs |", "|---|---|---|---|---|"]
+        lines += [f"| {c} | {a:.3f} | {b:.3f} | {s:.2f} | {r} |" for c, a, b, s, r in rows]
+    else:
+        lines += ["No saved run has one Numba thread yet: `NUMBA_NUM_THREADS=1 make bench BENCH_SAVE=step-1thread` records it."]
+    lines += ["", "## Headline runs (`test_headline.py`)", ""]
+    rows = headline(runs)
+    if rows:
+        lines += ["| run | simulated (s) | wall time | steps | mean dt (ms) | pressure PCG per step | t500 (s) | spread at the end (mm) | stopped | paper | source |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|"]
+        for key, e, run in rows:
+            wall = e["wall_time_s"]
+            paper = PAPER_S.get(key)
+            against = f"{paper / 3600:.0f} h: {paper / wall:.0f} times faster" if paper else "—"
+            if key == "mix1_paper_run":
+                against += f"; target {HEADLINE_TARGET_S / 60:.0f} min: {_times(wall, HEADLINE_TARGET_S)}"
+            stopped = "—" if e.get("stopped") is None else (f"yes, at {e['stop_time_s']:.2f} s" if e["stopped"] else "no")
+            lines.append(f"| {key} | {e['simulated_s']:.2f} | {wall:,.0f} s ({wall / 3600:.2f} h) | {e['steps']:,} | "
+                         f"{1e3 * e['dt_s']['mean']:.2f} | {e['pcg_iterations']['mean']:.0f} | {_f(e.get('t500_s'), '.2f')} | "
+                         f"{_f(1e3 * e['final_spread_m'] if e.get('final_spread_m') is not None else None, '.0f')} | {stopped} | {against} | {_cite(run)} |")
+    else:
+        lines += ["No headline run is saved yet (`make bench-headline`)."]
+    lines += ["", "## History of the full step", "", "Each saved `test_step`, mean in s (the host's speed varies by up to two "
+              "times between sessions: benchmarks/README.md).", ""]
+    hist = history(runs)
+    ids = sorted({rid for v in hist.values() for rid, *_ in v})
+    lines += ["| case | " + " | ".join(ids) + " |", "|---|" + "---|" * len(ids)]
+    for case, vals in sorted(hist.items()):
+        by = {rid: mean for rid, _, _, mean in vals}
+        lines.append(f"| {case} | " + " | ".join(_f(by.get(i), ".3f") for i in ids) + " |")
+    lines += ["", "| run | date | commit | file |", "|---|---|---|---|"]
+    lines += [f"| {r['id']} | {r['date']} | {r['commit']} | `{r['file']}` |" for r in runs]
+    return "\n".join(lines) + "\n", figs
+
+
+def write(out=OUT, results=RESULTS):
+    """Write index.md and its figures under ``out``; returns the page path."""
+    text, figs = page(load(results))
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    for name, fig in figs:
+        io.write_figure_atomic(out / name, fig)
+        plt.close(fig)
+    io.write_text_atomic(out / "index.md", text)
+    return out / "index.md"
+
+
+if __name__ == "__main__":
+    print(write(*(Path(a) for a in sys.argv[1:2])))
