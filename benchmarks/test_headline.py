@@ -72,6 +72,7 @@ def test_headline(benchmark, name):
         "dt_s": summary["dt_s"],
         "pcg_iterations": summary["pcg_iterations"],
         "effects_max": summary["effects_max"],
+        "time_split_s": summary.get("time_split_s", {}),
         "t500_s": summary.get("t500_s"), "final_spread_m": summary.get("final_spread_m"),
         "stopped": summary.get("stopped"), "stop_time_s": summary.get("stop_time_s"),
         "threads": {k: os.environ.get(k) for k in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS")},
