@@ -1,7 +1,9 @@
 """Neighbour search: a cell-linked list in Numba, O(N), with spatial sorting.
 
-Particles are binned into cubic cells at least one kernel support (2 h) wide and
-sorted by cell with a stable counting sort. The caller re-orders every particle
+Particles are binned into cubic cells at least half a kernel support (h) wide
+and sorted by cell with a stable counting sort; a particle's pairs are searched
+in the 5 x 5 x 5 cells around its own, 125 h^3 of candidates against the
+216 h^3 of 27 cells of 2 h (the support's ball is 33.5 h^3). The caller re-orders every particle
 array with the returned permutation, so that particles close in space are close
 in memory and the pair loops stream through memory. Pairs are stored in
 compressed-row form: the neighbours of particle i are nbr[start[i]:start[i+1]],
@@ -32,8 +34,8 @@ class Pairs:
         return np.diff(self.start)
 
 
-def _grid(x, cell_size, lo, hi, periodic):
-    """Origin, cell widths and counts per direction."""
+def _grid(x, cell_size, lo, hi, periodic, reach=1):
+    """Origin, cell widths and counts per direction, for a search ``reach`` cells each side (a periodic direction needs 3 reach cells)."""
     origin = np.empty(3)
     width = np.empty(3)
     ncell = np.empty(3, dtype=np.int64)
@@ -41,10 +43,10 @@ def _grid(x, cell_size, lo, hi, periodic):
         if periodic[d]:
             length = hi[d] - lo[d]
             n = int(length // cell_size)
-            if n < 3:
+            if n < 3 * reach:
                 raise ValueError(
                     f"periodic direction {'xyz'[d]} is {length:g} m long; at least "
-                    f"3 kernel supports ({3 * cell_size:g} m) are needed"
+                    f"3 kernel supports ({3 * reach * cell_size:g} m) are needed"
                 )
             origin[d], width[d], ncell[d] = lo[d], length / n, n
         else:
@@ -97,6 +99,10 @@ def _min_image(dx, length, periodic):
             dx[d] -= length[d] * np.round(dx[d] / length[d])
 
 
+REACH = 2  # cells are a support / REACH wide: a particle's pairs lie in the (2 REACH + 1)^3 cells around its own
+ROW_CAPACITY = 160  # pair slots per particle in the search's scratch (about 74 in a full support; a row over it is searched again)
+
+
 @njit(cache=True, inline="always")
 def _around(c, ncell, periodic, cells):
     """The cells of the 3 x 3 x 3 block around cell c (c included) into ``cells``; returns how many (27, fewer at an open edge)."""
@@ -128,48 +134,127 @@ def _around(c, ncell, periodic, cells):
 
 
 @njit(cache=True, inline="always")
-def _visit(i, x, cid, cell_start, ncell, periodic, length, rmax2, k, nbr, sep, dist, store):
-    """Scan the 27 cells around particle i; store pairs from slot k when asked."""
-    dx = np.empty(3)
-    cells = np.empty(27, dtype=np.int64)
-    for q in range(_around(cid[i], ncell, periodic, cells)):
-        cc = cells[q]
-        for j in range(cell_start[cc], cell_start[cc + 1]):
-            if j == i:
+def _ranges(c, ncell, periodic, reach, cell_start, first, last):
+    """Particle index ranges [first, last) of the cells within ``reach`` of cell c; returns how many.
+
+    Cells along z are consecutive in the cell numbering, so each (x, y) column
+    of the block is one range of the sorted particles (two where a periodic z
+    wraps): 25 ranges for the 125 cells.
+    """
+    cz = c % ncell[2]
+    cy = (c // ncell[2]) % ncell[1]
+    cx = c // (ncell[2] * ncell[1])
+    nz = ncell[2]
+    m = 0
+    for ox in range(-reach, reach + 1):
+        ix = cx + ox
+        if periodic[0]:
+            ix = ix % ncell[0]
+        elif ix < 0 or ix >= ncell[0]:
+            continue
+        for oy in range(-reach, reach + 1):
+            iy = cy + oy
+            if periodic[1]:
+                iy = iy % ncell[1]
+            elif iy < 0 or iy >= ncell[1]:
                 continue
-            for d in range(3):
-                dx[d] = x[i, d] - x[j, d]
-            _min_image(dx, length, periodic)
-            r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]
-            if r2 < rmax2:
-                if store:
-                    nbr[k] = j
-                    for d in range(3):
-                        sep[k, d] = dx[d]
-                    dist[k] = np.sqrt(r2)
-                k += 1
-    return k
+            col = (ix * ncell[1] + iy) * nz
+            z0, z1 = cz - reach, cz + reach
+            if not periodic[2]:
+                z0, z1 = max(z0, 0), min(z1, nz - 1)
+            elif z0 < 0:
+                first[m], last[m] = cell_start[col + z0 + nz], cell_start[col + nz]
+                m += 1
+                z0 = 0
+            elif z1 >= nz:
+                first[m], last[m] = cell_start[col], cell_start[col + z1 - nz + 1]
+                m += 1
+                z1 = nz - 1
+            first[m], last[m] = cell_start[col + z0], cell_start[col + z1 + 1]
+            m += 1
+    return m
+
+
+@njit(cache=True, inline="always")
+def _image(dx, length, periodic):
+    return dx - length * np.round(dx / length) if periodic else dx
 
 
 @njit(cache=True, parallel=True)
+def _candidates(x, cid, cell_start, ncell, periodic, length, rmax2, rows, capacity, slots):
+    """Neighbours of each particle of ``rows`` into its ``capacity`` slots of ``slots``; returns their counts (all of them, also past the capacity)."""
+    count = np.zeros(rows.shape[0], dtype=np.int64)
+    px, py, pz = periodic[0], periodic[1], periodic[2]
+    lx, ly, lz = length[0], length[1], length[2]
+    for q in prange(rows.shape[0]):
+        i = rows[q]
+        xi, yi, zi = x[i, 0], x[i, 1], x[i, 2]
+        first = np.empty(2 * (2 * REACH + 1) ** 2, dtype=np.int64)
+        last = np.empty_like(first)
+        k = 0
+        base = q * capacity
+        for c in range(_ranges(cid[i], ncell, periodic, REACH, cell_start, first, last)):
+            for j in range(first[c], last[c]):
+                dx = _image(xi - x[j, 0], lx, px)
+                dy = _image(yi - x[j, 1], ly, py)
+                dz = _image(zi - x[j, 2], lz, pz)
+                if dx * dx + dy * dy + dz * dz < rmax2 and j != i:
+                    if k < capacity:
+                        slots[base + k] = j
+                    k += 1
+        count[q] = k
+    return count
+
+
+@njit(cache=True, parallel=True)
+def _compact(x, periodic, length, start, rows, capacity, slots, nbr, sep, dist):
+    """Rows ``rows`` of the pair arrays from their slots: neighbour, separation, distance."""
+    for q in prange(rows.shape[0]):
+        i = rows[q]
+        base = q * capacity
+        for k in range(start[i + 1] - start[i]):
+            j = slots[base + k]
+            p = start[i] + k
+            dx = _image(x[i, 0] - x[j, 0], length[0], periodic[0])
+            dy = _image(x[i, 1] - x[j, 1], length[1], periodic[1])
+            dz = _image(x[i, 2] - x[j, 2], length[2], periodic[2])
+            nbr[p] = j
+            sep[p, 0], sep[p, 1], sep[p, 2] = dx, dy, dz
+            dist[p] = np.sqrt(dx * dx + dy * dy + dz * dz)
+
+
 def _pairs(x, cid, cell_start, ncell, periodic, length, rmax):
+    """Pairs in compressed rows: one scan of the cells around each particle.
+
+    The scan stores each row's neighbours in a scratch of ROW_CAPACITY slots
+    per particle while it counts them; the rows are then copied to their place
+    (separations recomputed from the positions, a subtraction per pair). A row
+    longer than the capacity (a particle in a packed crowd) is scanned again
+    with room for its count.
+    """
     n = x.shape[0]
     rmax2 = rmax * rmax
+    every = np.arange(n)
+    slots = np.empty(n * ROW_CAPACITY, dtype=np.int32)
+    counts = _candidates(x, cid, cell_start, ncell, periodic, length, rmax2, every, ROW_CAPACITY, slots)
     start = np.zeros(n + 1, dtype=np.int64)
-    nbr = np.empty(0, dtype=np.int32)
-    sep = np.empty((0, 3))
-    dist = np.empty(0)
-    # First pass counts, second pass fills: no lock and no over-allocation.
-    for i in prange(n):
-        start[i + 1] = _visit(i, x, cid, cell_start, ncell, periodic, length, rmax2, 0, nbr, sep, dist, False)
-    for i in range(n):
-        start[i + 1] += start[i]
-    m = start[n]
+    np.cumsum(counts, out=start[1:])
+    m = int(start[n])
     nbr = np.empty(m, dtype=np.int32)
     sep = np.empty((m, 3))
     dist = np.empty(m)
-    for i in prange(n):
-        _visit(i, x, cid, cell_start, ncell, periodic, length, rmax2, start[i], nbr, sep, dist, True)
+    long_rows = np.nonzero(counts > ROW_CAPACITY)[0]
+    short = every if not len(long_rows) else np.nonzero(counts <= ROW_CAPACITY)[0]
+    if len(long_rows):
+        # the short rows keep their slots at their own index; the scan writes the long ones afresh
+        slots_short = slots.reshape(n, ROW_CAPACITY)[short].ravel()
+        _compact(x, periodic, length, start, short, ROW_CAPACITY, slots_short, nbr, sep, dist)
+        wide = int(counts.max())
+        more = np.empty(len(long_rows) * wide, dtype=np.int32)
+        _candidates(x, cid, cell_start, ncell, periodic, length, rmax2, long_rows, wide, more)
+        _compact(x, periodic, length, start, long_rows, wide, more, nbr, sep, dist)
+    else:
+        _compact(x, periodic, length, start, every, ROW_CAPACITY, slots, nbr, sep, dist)
     return start, nbr, sep, dist
 
 
@@ -220,7 +305,7 @@ def within(x, source, radius, lo, hi, periodic):
 def sort_order(x, h, lo, hi, periodic):
     """Permutation that sorts particles by cell (apply it to every particle array)."""
     periodic = np.asarray(periodic, dtype=np.bool_)
-    origin, width, ncell = _grid(x, SUPPORT * h, lo, hi, periodic)
+    origin, width, ncell = _grid(x, SUPPORT * h / REACH, lo, hi, periodic, REACH)
     cid = _cell_ids(x, origin, width, ncell, periodic)
     perm, _ = _counting_sort(cid, int(np.prod(ncell)))
     return perm
@@ -236,7 +321,7 @@ def find_pairs(x, h, lo, hi, periodic):
     periodic = np.asarray(periodic, dtype=np.bool_)
     lo = np.asarray(lo, dtype=np.float64)
     hi = np.asarray(hi, dtype=np.float64)
-    origin, width, ncell = _grid(x, SUPPORT * h, lo, hi, periodic)
+    origin, width, ncell = _grid(x, SUPPORT * h / REACH, lo, hi, periodic, REACH)
     cid = _cell_ids(x, origin, width, ncell, periodic)
     # The pair loop needs particles grouped by cell: use the sorted copy and map back.
     perm, cell_start = _counting_sort(cid, int(np.prod(ncell)))

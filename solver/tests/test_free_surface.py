@@ -83,11 +83,12 @@ def test_fluid_over_a_void_is_not_free_surface():
     """Half the middle layer of a sheet three deep removed: the criterion flags the bottom layer under the voids."""
     sim = sheet(3, jitter=0.2)
     st = sim.state
-    gone = (st.kind == 0) & (layer_of(sim) == 1) & (np.random.default_rng(3).random(len(st)) < 0.5)
+    draw = np.random.default_rng(3).random(int(st.pid.max()) + 1)[st.pid]  # by particle, whatever the memory order
+    gone = (st.kind == 0) & (layer_of(sim) == 1) & (draw < 0.5)
     st.keep(~gone)
     sim.prepare()
     surface, criterion, count = surface_by_layer(sim, 3)
-    assert criterion[0] >= 0.25 * count[0]  # measured 20 of 64 bottom, 24 of 29 middle
+    assert criterion[0] >= 0.25 * count[0]  # measured 18 of 64 bottom, 24 of 27 middle
     assert surface[:2] == [0, 0]
     # Measured 57 of 64: a top particle right over a void sees the void as its outside.
     assert surface[2] >= 0.85 * count[2]

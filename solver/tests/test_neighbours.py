@@ -35,6 +35,23 @@ def test_pairs_equal_brute_force(periodic, seed):
         assert (nb.r[nb.start[i]:nb.start[i + 1]] < 2 * h).all()
 
 
+def test_rows_longer_than_the_scratch_capacity_equal_brute_force():
+    # a crowd of 400 particles within a ball of radius h (every row far over ROW_CAPACITY) next to a sparse cloud
+    rng = np.random.default_rng(7)
+    h = 0.05
+    crowd = rng.normal(size=(400, 3))
+    crowd = 0.5 + h * crowd / np.linalg.norm(crowd, axis=1)[:, None] * rng.random((400, 1)) ** (1 / 3)
+    x = np.vstack([crowd, rng.random((300, 3))])
+    nb = neighbours.find_pairs(x, h, np.zeros(3), np.ones(3), (False,) * 3)
+    ref = _brute(x, 2 * h, np.zeros(3), np.ones(3), (False,) * 3)
+    assert nb.counts.max() > neighbours.ROW_CAPACITY
+    for i in range(len(x)):
+        row = slice(nb.start[i], nb.start[i + 1])
+        assert sorted(nb.nbr[row].tolist()) == sorted(ref[i])
+        np.testing.assert_allclose(nb.dx[row], x[i] - x[nb.nbr[row]], rtol=0, atol=1e-15)
+        np.testing.assert_allclose(nb.r[row], np.linalg.norm(nb.dx[row], axis=1), rtol=1e-15)
+
+
 def test_sort_order_groups_cells_and_keeps_pairs():
     rng = np.random.default_rng(5)
     x = rng.random((2000, 3))
@@ -42,7 +59,7 @@ def test_sort_order_groups_cells_and_keeps_pairs():
     perm = neighbours.sort_order(x, h, np.zeros(3), np.ones(3), (False,) * 3)
     assert sorted(perm.tolist()) == list(range(len(x)))
     xs = x[perm]
-    cell = np.floor((xs - xs.min(0)) / (2 * h)).astype(int)
+    cell = np.floor((xs - xs.min(0)) / (2 * h / neighbours.REACH)).astype(int)
     key = (cell[:, 0] * 1000 + cell[:, 1]) * 1000 + cell[:, 2]
     assert (np.diff(key) >= 0).all()  # sorted by cell
     before = neighbours.find_pairs(x, h, np.zeros(3), np.ones(3), (False,) * 3)
