@@ -18,6 +18,7 @@ import pytest
 from solver import rheology, scene
 from solver.particles import FLUID
 from solver.simulation import Simulation
+from solver.viscosity import Anderson
 
 R0 = 0.01
 L = 16 * R0
@@ -164,3 +165,47 @@ def test_amg_v_cycle_is_pyamgs_and_a_regalerkined_hierarchy_preconditions_as_a_f
     fresh_h = amg_hierarchy(a2)
     fresh = _cg_iterations(a2, b, lambda r: v_cycle(fresh_h, r))
     assert stale - redone >= 0.9 * (stale - fresh)
+
+
+def test_anderson_solves_a_linear_fixed_point_in_as_many_steps_as_gmres():
+    # u = A u + b with A diagonal, three distinct eigenvalues up to 0.95: plain iteration contracts
+    # by 0.95 a step (~450 steps to 1e-10); Anderson over 3 iterates is GMRES on (I - A) u = b
+    # (Walker & Ni 2011), exact after as many steps as A has distinct eigenvalues, plus the first
+    rng = np.random.default_rng(1)
+    a = rng.choice([0.95, 0.5, -0.6], size=300)
+    b = rng.normal(size=300)
+    exact = b / (1 - a)
+    acc, u = Anderson(3), np.zeros(300)
+    for steps in range(1, 20):
+        u = acc.next(u, a * u + b)
+        if np.abs(u - exact).max() <= 1e-10 * np.abs(exact).max():
+            break
+    assert steps <= 5
+
+
+def test_anderson_picard_is_closer_to_the_converged_bingham_start_up_in_fewer_iterates(tmp_path):
+    # a yielded shear wave of Mix 1's rheology, three implicit steps of 50 ms (viscous coupling
+    # dt eta / (rho r0^2) = 2 with eta alone, far more where the concrete is unyielded)
+    path = tmp_path / "wave.toml"
+    path.write_text(WAVE)
+    base = ["viscosity.model=bingham", "viscosity.solver=implicit", "material.yield_stress=200",
+            "material.plastic_viscosity=9.77", "material.density=2454", "timestep.max=1.0", "timestep.cfl=100"]
+
+    def start_up(*overrides):
+        sim = Simulation(scene.load(path, base + list(overrides)))
+        fluid = sim.state.kind == FLUID
+        sim.state.v[fluid, 0] = 0.5 * np.sin(2 * np.pi * sim.state.x[fluid, 2] / L)
+        picard = sum(sim.step(dt_cap=0.05).effects["viscosity.nonlinear_iterations"] for _ in range(3))
+        return sim.state.v[fluid].copy(), picard
+
+    converged, _ = start_up("viscosity.nonlinear_history=3", "viscosity.nonlinear_tolerance=1e-8", "viscosity.nonlinear_max_iterations=300")
+    scale = np.abs(converged).max()
+    errors, counts = {}, {}
+    for depth in (0, 3):
+        v, counts[depth] = start_up(f"viscosity.nonlinear_history={depth}")
+        errors[depth] = np.abs(v - converged).max() / scale
+    # both stop at a fixed-point change of 1e-3 of the largest speed; plain Picard, contracting slowly,
+    # is further from the converged velocity than that change (measured: 7.6e-3 in 46 iterates,
+    # Anderson 1.2e-3 in 28)
+    assert errors[3] <= errors[0]
+    assert counts[3] <= 0.8 * counts[0]
