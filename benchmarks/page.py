@@ -16,7 +16,9 @@ the page says what was measured, when, on which commit, and nothing else:
 Times are wall seconds; a run records its machine, threads and commit, and
 those are printed next to its numbers.
 """
+import functools
 import json
+import subprocess
 import sys
 from pathlib import Path
 
@@ -52,16 +54,42 @@ def load(results=RESULTS):
             "id": stem.split("_")[0], "name": stem.split("_", 1)[1], "file": path.relative_to(ROOT).as_posix(),
             "date": data["datetime"][:16].replace("T", " "),
             "commit": (commit.get("id") or "")[:7] + (" (modified)" if commit.get("dirty") else ""),
+            "commit_time": commit.get("time") or "",
+            "depth": _depth(commit.get("id") or ""),
             "benchmarks": {b["name"]: b for b in data["benchmarks"]},
         })
     return runs
 
 
+def _default_threads(b):
+    """Whether a benchmark ran on as many Numba threads as the machine has CPUs (the solver's default)."""
+    e = b["extra_info"]
+    return e.get("numba_threads") is None or e.get("numba_threads") == e.get("cpu_count")
+
+
+@functools.cache
+def _depth(commit):
+    """Commits in the history up to ``commit`` (the order of the code, where commit times tie); 0 without git."""
+    try:
+        out = subprocess.run(["git", "rev-list", "--count", commit], cwd=ROOT, capture_output=True, text=True, timeout=10)
+        return int(out.stdout) if out.returncode == 0 else 0
+    except (OSError, ValueError, subprocess.SubprocessError):
+        return 0
+
+
+def _code_order(run):
+    return run["depth"], run["commit_time"], run["id"]
+
+
 def latest(runs, name):
-    """(run, benchmark) of the newest run that holds benchmark ``name``; (None, None) if none."""
-    for run in reversed(runs):
-        if name in run["benchmarks"]:
-            return run, run["benchmarks"][name]
+    """(run, benchmark) of benchmark ``name`` on the newest code (history, then commit time, then run), default threads; (None, None) if none.
+
+    A run of an older commit saved later (a parent measured for comparison) does not count as the latest.
+    """
+    for run in sorted(runs, key=_code_order, reverse=True):
+        b = run["benchmarks"].get(name)
+        if b is not None and _default_threads(b):
+            return run, b
     return None, None
 
 
@@ -152,7 +180,7 @@ def threads(runs):
     names = sorted({n for r in runs for n in r["benchmarks"] if n.startswith("test_step[")})
     for name in names:
         by = {}
-        for run in runs:
+        for run in sorted(runs, key=_code_order):
             b = run["benchmarks"].get(name)
             if b and b["extra_info"].get("numba_threads") in (1, 2):
                 by[b["extra_info"]["numba_threads"]] = (run, b)
