@@ -134,6 +134,14 @@ def _around(c, ncell, periodic, cells):
 
 
 @njit(cache=True, inline="always")
+def _index(i, n, periodic):
+    """Cell index i along a direction of n cells: wrapped where periodic, -1 outside an open edge."""
+    if periodic:
+        return i % n
+    return i if 0 <= i < n else -1
+
+
+@njit(cache=True, inline="always")
 def _ranges(c, ncell, periodic, reach, cell_start, first, last):
     """Particle index ranges [first, last) of the cells within ``reach`` of cell c; returns how many.
 
@@ -147,16 +155,12 @@ def _ranges(c, ncell, periodic, reach, cell_start, first, last):
     nz = ncell[2]
     m = 0
     for ox in range(-reach, reach + 1):
-        ix = cx + ox
-        if periodic[0]:
-            ix = ix % ncell[0]
-        elif ix < 0 or ix >= ncell[0]:
+        ix = _index(cx + ox, ncell[0], periodic[0])
+        if ix < 0:
             continue
         for oy in range(-reach, reach + 1):
-            iy = cy + oy
-            if periodic[1]:
-                iy = iy % ncell[1]
-            elif iy < 0 or iy >= ncell[1]:
+            iy = _index(cy + oy, ncell[1], periodic[1])
+            if iy < 0:
                 continue
             col = (ix * ncell[1] + iy) * nz
             z0, z1 = cz - reach, cz + reach
