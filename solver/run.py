@@ -11,7 +11,8 @@ Time steps are shortened so that every frame falls exactly on a multiple of
 same step sequence, and so ends where an uninterrupted run ends. A resume may
 change the ``run`` and ``output`` keys (and nothing else): that extends a run,
 finished or not, to a later ``run.end_time`` or on until the flow stops, its
-frames from then on at multiples of the new ``output.every``. (Every particle
+frames from then on at multiples of the new ``output.every``. A key that the
+checkpoint's scene lacks (added to the solver since) must hold its default. (Every particle
 sum runs sequentially inside one particle's loop and the sort is stable, so the
 two runs agree to round-off; in practice bit for bit.)
 """
@@ -25,7 +26,7 @@ import numpy as np
 from . import io, report
 from .particles import FLUID, Particles
 from .projection import SolverDiverged
-from .scene import SceneError
+from .scene import SceneError, all_keys
 from .slump import SlumpRecorder
 from .simulation import BlowUp, Simulation
 
@@ -81,6 +82,7 @@ class Runner:
     def _resume(self):
         arrays, meta = io.load_checkpoint(self.out / CHECKPOINT)
         then, now = (_physics(s) for s in (meta["scene"], _jsonable(self.scene)))
+        now = _without_added_defaults(now, then)
         if then != now:
             raise SceneError(f"--resume {str(self.out)!r}: the scene differs from the checkpoint's at {_first_difference(then, now)}"
                              f" (a resume may change only the {' and '.join(EXTENDABLE)} keys)")
@@ -217,6 +219,17 @@ class Runner:
 def _physics(scene):
     """The scene without the keys that a resume may change."""
     return {section: keys for section, keys in scene.items() if section not in EXTENDABLE}
+
+
+def _without_added_defaults(now, then):
+    """``now`` less the keys that ``then`` lacks and that hold their default: keys added by newer code, the old behaviour kept."""
+    out = {section: dict(keys) if isinstance(keys, dict) else keys for section, keys in now.items()}
+    for key in all_keys():
+        table, old = out.get(key.section), then.get(key.section)
+        if isinstance(table, dict) and key.name in table and not (isinstance(old, dict) and key.name in old) \
+                and table[key.name] == _jsonable(key.default):
+            del table[key.name]
+    return out
 
 
 def _jsonable(obj):

@@ -337,6 +337,27 @@ def test_resume_with_a_new_frame_interval_writes_the_new_frames_on_its_multiples
     assert summary(b)["status"] == "finished"
 
 
+def _drop_from_checkpoint(folder, section, name):
+    """The checkpoint as older code would have written it, without the key section.name."""
+    arrays, meta = io.load_checkpoint(folder / "checkpoint.npz")
+    del meta["scene"][section][name]
+    io.save_checkpoint(folder / "checkpoint.npz", arrays, meta)
+
+
+def test_resume_accepts_a_key_added_since_the_checkpoint_at_its_default_only(uninterrupted, tmp_path, capsys):
+    path, a = uninterrupted
+    for folder in ("B", "C"):
+        shutil.copytree(a, tmp_path / folder)
+        _drop_from_checkpoint(tmp_path / folder, "projection", "surface_threshold")
+
+    rc, _, err = cli(capsys, "run", path, "--resume", tmp_path / "B")  # the default, 0.8: the old behaviour
+    assert (rc, err) == (0, "")
+
+    rc, _, err = cli(capsys, "run", path, "--resume", tmp_path / "C", "--set", "projection.surface_threshold=0.7")
+    assert rc == 2
+    assert "projection.surface_threshold" in error_line(err)
+
+
 def test_resume_from_folder_without_checkpoint_gives_exit_2(tmp_path, capsys):
     path = write_scene(tmp_path)
     empty = tmp_path / "empty"
