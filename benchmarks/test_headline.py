@@ -6,8 +6,11 @@ runs here, with validation/scenes/mix1.toml as it reads when they run:
 
   test_mix1_paper_run   2.2 s, the paper's 40 h run (target: under 10 minutes on
                         the 2-core machine, issue 4)
-  test_mix1_to_stop     until the flow stops (run.until_stopped, run.end_time = 60 s
-                        a cap): what a run to the end costs against its first seconds.
+  test_mix1_to_stop     until the flow stops (run.until_stopped, run.end_time = 120 s
+                        a cap: a plug sliding on the paper's friction plate slows to
+                        slump.stop_speed after about 68 s, reports/validation/
+                        final_spread.md): what a run to the end costs against its
+                        first seconds.
                         It is the paper run extended: where that one has finished,
                         this one starts from a copy of its folder and resumes it with
                         its own run and output keys (solver.run), so its wall time
@@ -37,7 +40,7 @@ MIX1 = ROOT / "validation" / "scenes" / "mix1.toml"
 OUT = ROOT / "runs" / "headline"
 RUNS = {
     "mix1_paper_run": ["run.end_time=2.2", "output.every=0.1"],
-    "mix1_to_stop": ["run.end_time=60", "run.until_stopped=true", "output.every=0.5"],
+    "mix1_to_stop": ["run.end_time=120", "run.until_stopped=true", "output.every=0.5"],
 }
 EXTENDS = {"mix1_to_stop": "mix1_paper_run"}  # a run that goes on from where another one finished
 

@@ -61,7 +61,7 @@ SCENE = ROOT / "validation" / "scenes" / "mix1.toml"
 G = 9.81  # m/s^2
 PAPER_17S = (17.0, 0.600)  # section 9.1: "just over 600 mm" after 17 s, Mix 1
 PAPER_T500 = (2.2, 0.500)  # section 9.1: 500 mm at 2.2 s
-CAP_S = 60.0  # run.end_time of the headline run to stop (benchmarks/test_headline.py)
+CAP_S = 120.0  # run.end_time of the headline run to stop (benchmarks/test_headline.py)
 
 # The Barenblatt solution of u_t = lap(u^m) in d dimensions (time rescaled by D = rho g / (3 c)):
 M, DIM = 3, 2
@@ -190,8 +190,8 @@ def run(level):
               f"stress on a plate the concrete does not slide on. Its friction law lets the concrete slide, with no static "
               f"threshold: the slip model spreads to {2000 * slip.front(17.0):.0f} mm at 17 s (the paper's run: just over "
               f"600 mm, still moving), and its front slows to {1000 * stop:g} mm/s (`slump.stop_speed`) only after "
-              f"{t_stop:.0f} s, at {2000 * slip.front(t_stop):.0f} mm, beyond the {CAP_S:g} s cap of the headline run to "
-              f"stop. Unless the yield stress inside the sliding plug stops it first (the model leaves that out), a run "
+              f"{t_stop:.0f} s, at {2000 * slip.front(t_stop):.0f} mm ({'within' if t_stop <= CAP_S else 'beyond'} the "
+              f"{CAP_S:g} s cap of the headline run to stop). Unless the yield stress inside the sliding plug stops it first (the model leaves that out), a run "
               f"until the flow stops on the paper's plate is a minute of flow or more, and what ends it is the friction "
               f"coefficient, not the yield stress. On a no-slip plate (`walls.base = \"no-slip\"`) the yield stress would "
               f"hold it near {2000 * r1:.0f} mm."]
