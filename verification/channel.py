@@ -19,10 +19,10 @@ from solver.simulation import Simulation
 PERIOD = 8  # periodic box length in spacings: >= 3 kernel supports (2.6 r0 each)
 
 
-def build(n_across, nu, accel=(0.0, 0.0, 0.0), length=1.0, material=None, viscosity=None, lower=None, effects=()):
+def build(n_across, nu, accel=(0.0, 0.0, 0.0), length=1.0, material=None, viscosity=None, lower=None, effects=(), timestep=None):
     """Simulation of the channel with ``n_across`` particles across the gap.
 
-    ``material`` and ``viscosity`` add keys to those tables (a Bingham model),
+    ``material``, ``viscosity`` and ``timestep`` add keys to those tables (a Bingham model, a longer step),
     ``lower`` to the lower plate's wall table (a friction condition);
     ``effects`` are appended to the effects list, after all others (``("smoothing",)``).
     """
@@ -48,6 +48,8 @@ def build(n_across, nu, accel=(0.0, 0.0, 0.0), length=1.0, material=None, viscos
     raw["material"].update(material or {})
     if viscosity:
         raw["viscosity"] = dict(viscosity)
+    if timestep:
+        raw["timestep"] = dict(timestep)
     raw["effects"].extend(effects)
     return Simulation(scene.resolve(raw))
 
