@@ -338,7 +338,11 @@ class Viscosity(Effect):
         (Mix 1, 23,581 particles, dt = 7.1 ms, the force criterion) plain
         Picard took 15-20 iterates a step, Anderson over 3 iterates 9-12, and
         against a run to a 1e-5 change both were off by 0.6-0.7 % of the
-        largest speed on average; the mix scenes set n = 3. A slump next to no-slip walls, or friction walls whose slip
+        largest speed on average. But in the Bingham channel start-up
+        (verification/case_accuracy_cost.py, N = 10, 3 s) it took four times
+        the iterates (2,941 against 730) and ended 6 % further from the exact
+        profile than the converged solve: it is off by default and in the
+        scenes. A slump next to no-slip walls, or friction walls whose slip
         length is below a spacing, flips particles between yielded and
         unyielded from one iterate to the next: undamped, 7 of 12 logged steps of
         a 1,000-particle Mix 1 run (0.25 s) stopped at 30 iterates without
