@@ -252,7 +252,8 @@ class Viscosity(Effect):
         Key("viscosity", "nonlinear_velocity_floor", positive, 1e-6, "m/s",
             "Picard: the change is measured against the largest speed or this, whichever is larger (a stopped flow converges too)"),
         Key("viscosity", "nonlinear_history", Number(0, integer=True), 0, "-",
-            "Picard: Anderson acceleration over this many earlier iterates (0: the damped Picard iteration alone)"),
+            "Picard: Anderson acceleration over this many earlier iterates (0: the damped Picard iteration alone; "
+            "from rest it can hold a Bingham flow still: verification/case_accuracy_cost.py)"),
     )
 
     def __init__(self, scene, context):
@@ -338,11 +339,13 @@ class Viscosity(Effect):
         (Mix 1, 23,581 particles, dt = 7.1 ms, the force criterion) plain
         Picard took 15-20 iterates a step, Anderson over 3 iterates 9-12, and
         against a run to a 1e-5 change both were off by 0.6-0.7 % of the
-        largest speed on average. But in the Bingham channel start-up
-        (verification/case_accuracy_cost.py, N = 10, 3 s) it took four times
-        the iterates (2,941 against 730) and ended 6 % further from the exact
-        profile than the converged solve: it is off by default and in the
-        scenes. A slump next to no-slip walls, or friction walls whose slip
+        largest speed on average. But in the Bingham channel start-up from
+        rest (verification/case_accuracy_cost.py, N = 15) it took 3,480
+        iterates against 456, the limit of 30 at every step, and the flow
+        never started (L2 error 100 % against 13 %): from rest, where
+        mu = eta + m tau0 everywhere and the shear rate can grow only by
+        about tau / tau0 per iterate, the combination of iterates held it
+        near the rigid start. It is off by default and in the scenes. A slump next to no-slip walls, or friction walls whose slip
         length is below a spacing, flips particles between yielded and
         unyielded from one iterate to the next: undamped, 7 of 12 logged steps of
         a 1,000-particle Mix 1 run (0.25 s) stopped at 30 iterates without

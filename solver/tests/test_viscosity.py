@@ -183,26 +183,27 @@ def test_anderson_solves_a_linear_fixed_point_in_as_many_steps_as_gmres():
     assert steps <= 5
 
 
-def test_anderson_picard_is_closer_to_the_converged_bingham_start_up_in_fewer_iterates(tmp_path):
+def test_anderson_picard_is_closer_to_the_converged_yielded_bingham_wave_in_fewer_iterates(tmp_path):
     # a yielded shear wave of Mix 1's rheology, three implicit steps of 50 ms (viscous coupling
-    # dt eta / (rho r0^2) = 2 with eta alone, far more where the concrete is unyielded)
+    # dt eta / (rho r0^2) = 2 with eta alone, far more where the concrete is unyielded). Started
+    # from rest instead, Anderson holds the flow near rest (verification/case_accuracy_cost.py)
     path = tmp_path / "wave.toml"
     path.write_text(WAVE)
     base = ["viscosity.model=bingham", "viscosity.solver=implicit", "material.yield_stress=200",
             "material.plastic_viscosity=9.77", "material.density=2454", "timestep.max=1.0", "timestep.cfl=100"]
 
-    def start_up(*overrides):
+    def decay(*overrides):
         sim = Simulation(scene.load(path, base + list(overrides)))
         fluid = sim.state.kind == FLUID
         sim.state.v[fluid, 0] = 0.5 * np.sin(2 * np.pi * sim.state.x[fluid, 2] / L)
         picard = sum(sim.step(dt_cap=0.05).effects["viscosity.nonlinear_iterations"] for _ in range(3))
         return sim.state.v[fluid].copy(), picard
 
-    converged, _ = start_up("viscosity.nonlinear_history=3", "viscosity.nonlinear_tolerance=1e-8", "viscosity.nonlinear_max_iterations=300")
+    converged, _ = decay("viscosity.nonlinear_history=3", "viscosity.nonlinear_tolerance=1e-8", "viscosity.nonlinear_max_iterations=300")
     scale = np.abs(converged).max()
     errors, counts = {}, {}
     for depth in (0, 3):
-        v, counts[depth] = start_up(f"viscosity.nonlinear_history={depth}")
+        v, counts[depth] = decay(f"viscosity.nonlinear_history={depth}")
         errors[depth] = np.abs(v - converged).max() / scale
     # both stop at a fixed-point change of 1e-3 of the largest speed; plain Picard, contracting slowly,
     # is further from the converged velocity than that change (measured: 7.6e-3 in 46 iterates,
