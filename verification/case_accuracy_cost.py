@@ -27,7 +27,10 @@ once in `KNOBS`: a new one is a line.
 itself) of the error of a reference solve (Picard to 1e-4, PCG to 1e-8):
 the defaults solve the discrete model, and what is left is the
 discretisation. Every other setting's error is reported against the same
-reference. The error falls with resolution (full level: observed order at least 1.5;
+reference. Wall times move by about 15 % from run to run on this machine
+(a setting that takes the same Picard iterates as the default may come out
+cheaper or dearer by that much): a "cheapest" setting within that of the
+default is not cheaper. The error falls with resolution (full level: observed order at least 1.5;
 `case_bingham_channel.py` measured 2.0 over N = 10-40). The kernel correction
 (`kernel.correction`) and the fibre constraint method are not swept here:
 the channel's viscous operator does not use the corrected gradient
@@ -126,9 +129,15 @@ def run(level):
               "| knob | cheapest such setting (its wall time) | default (its wall time) |", "|---|---|---|", *cheapest, "",
               f"Against the verification tolerance of the Bingham channel (L2 error at most {tolerance:g}): "
               + (f"met from N = {min(meets)} on." if meets else
-                 f"met by none of these resolutions (the finest, N = {finest[0]}, gives {finest[1]['l2']:.3g}): the solver "
-                 "knobs move the error by at most a few per cent of itself, so resolution is the knob that moves it "
-                 "(bingham_channel.md: 2.1 % at N = 40).")]
+                 f"met by none of these resolutions (the finest, N = {finest[0]}, gives {finest[1]['l2']:.3g}; "
+                 "bingham_channel.md: 2.1 % at N = 40).")]
+    worst = max(((abs(r["l2"] / reference["l2"] - 1), name, value) for name, pts in curves.items() if name != "resolution (N)"
+                 for value, r in pts), default=None)
+    if worst:
+        off, name, value = worst
+        lines += ["", f"Of the solver settings, the furthest from the reference is {name} = {value:g}, {off:.1%} off its error: "
+                  + ("every solver setting here leaves the error to the discretisation, and resolution is the knob that moves it."
+                     if off <= 0.05 else "a setting that changes the answer, not only its cost (solver/viscosity.py says why it is off by default)." )]
     res.markdown("\n".join(lines))
     _figure(res, curves)
     return res
