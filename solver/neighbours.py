@@ -93,10 +93,17 @@ def _counting_sort(cid, ncells):
 
 
 @njit(cache=True, inline="always")
-def _min_image(dx, length, periodic):
-    for d in range(3):
-        if periodic[d]:
-            dx[d] -= length[d] * np.round(dx[d] / length[d])
+def _image(dx, length, periodic):
+    """The minimum image of a separation dx along a direction of this length (periodic) or dx itself."""
+    return dx - length * np.round(dx / length) if periodic else dx
+
+
+@njit(cache=True, inline="always")
+def _index(i, n, periodic):
+    """Cell index i along a direction of n cells: wrapped where periodic, -1 outside an open edge."""
+    if periodic:
+        return i % n
+    return i if 0 <= i < n else -1
 
 
 REACH = 2  # cells are a support / REACH wide: a particle's pairs lie in the (2 REACH + 1)^3 cells around its own
@@ -111,34 +118,20 @@ def _around(c, ncell, periodic, cells):
     cx = c // (ncell[2] * ncell[1])
     m = 0
     for ox in range(-1, 2):
-        ix = cx + ox
-        if periodic[0]:
-            ix = ix % ncell[0]
-        elif ix < 0 or ix >= ncell[0]:
+        ix = _index(cx + ox, ncell[0], periodic[0])
+        if ix < 0:
             continue
         for oy in range(-1, 2):
-            iy = cy + oy
-            if periodic[1]:
-                iy = iy % ncell[1]
-            elif iy < 0 or iy >= ncell[1]:
+            iy = _index(cy + oy, ncell[1], periodic[1])
+            if iy < 0:
                 continue
             for oz in range(-1, 2):
-                iz = cz + oz
-                if periodic[2]:
-                    iz = iz % ncell[2]
-                elif iz < 0 or iz >= ncell[2]:
+                iz = _index(cz + oz, ncell[2], periodic[2])
+                if iz < 0:
                     continue
                 cells[m] = (ix * ncell[1] + iy) * ncell[2] + iz
                 m += 1
     return m
-
-
-@njit(cache=True, inline="always")
-def _index(i, n, periodic):
-    """Cell index i along a direction of n cells: wrapped where periodic, -1 outside an open edge."""
-    if periodic:
-        return i % n
-    return i if 0 <= i < n else -1
 
 
 @njit(cache=True, inline="always")
@@ -177,11 +170,6 @@ def _ranges(c, ncell, periodic, reach, cell_start, first, last):
             first[m], last[m] = cell_start[col + z0], cell_start[col + z1 + 1]
             m += 1
     return m
-
-
-@njit(cache=True, inline="always")
-def _image(dx, length, periodic):
-    return dx - length * np.round(dx / length) if periodic else dx
 
 
 @njit(cache=True, parallel=True)
@@ -271,17 +259,16 @@ def _near(x, source, cid, cell_start, order, ncell, periodic, length, rmax2):
         if source[i]:
             out[i] = True
             continue
-        dx = np.empty(3)
         cells = np.empty(27, dtype=np.int64)
         found = False
         for q in range(_around(cid[i], ncell, periodic, cells)):
             cc = cells[q]
             for s in range(cell_start[cc], cell_start[cc + 1]):
                 j = order[s]
-                for d in range(3):
-                    dx[d] = x[i, d] - x[j, d]
-                _min_image(dx, length, periodic)
-                if dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2] < rmax2:
+                dx = _image(x[i, 0] - x[j, 0], length[0], periodic[0])
+                dy = _image(x[i, 1] - x[j, 1], length[1], periodic[1])
+                dz = _image(x[i, 2] - x[j, 2], length[2], periodic[2])
+                if dx * dx + dy * dy + dz * dz < rmax2:
                     found = True
                     break
             if found:
