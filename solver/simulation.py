@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import allocator, correction, geometry, kernels, neighbours, packing, particles
+from . import allocator, blas, correction, geometry, kernels, neighbours, packing, particles
 from .projection import Projection
 from .scene import SceneError, effect_registry
 
@@ -90,6 +90,7 @@ def minimum_fluid_particles(smoothing_ratio):
 class Simulation:
     def __init__(self, scene, state=None, time_=0.0, step=0):
         allocator.keep_freed_pages()  # every step allocates its pair arrays afresh: keep their pages
+        blas.single_threaded()  # BLAS threads spinning after a call take the core from the Numba loops
         self.scene = scene
         dom = scene["domain"]
         self.lo = np.asarray(dom["lo"], float)
