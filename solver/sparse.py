@@ -1,8 +1,11 @@
-"""Sparse symmetric positive-definite systems over particles: CSR pattern and Jacobi-PCG.
+"""Sparse symmetric positive-definite systems over particles: CSR pattern, Jacobi-PCG, and PCG on blocks.
 
 Both the pressure equation (solver.projection) and the implicit viscous solve
 (solver.viscosity) have one row per unknown particle and one column per unknown
-neighbour, with the diagonal stored first in each row.
+neighbour, with the diagonal stored first in each row. The viscous solve has
+three right-hand sides (the velocity components) for one matrix:
+:func:`block_pcg` runs their CG recurrences in lockstep, so that each product
+A [x y z] reads the matrix once for the three.
 """
 import numpy as np
 from numba import njit, prange
@@ -107,6 +110,93 @@ def pcg(indptr, indices, data, b, x, tol, max_iterations, norm_ref=0.0):
     for i in range(n):
         res += (b[i] - q[i]) ** 2
     return x, it, np.sqrt(res) / norm_b
+
+
+@njit(cache=True, parallel=True)
+def matmul(indptr, indices, data, x, out):
+    """out = A x for the CSR matrix A and a block x of shape (n, k)."""
+    k = x.shape[1]
+    for i in prange(indptr.shape[0] - 1):
+        for c in range(k):
+            out[i, c] = 0.0
+        for p in range(indptr[i], indptr[i + 1]):
+            j, v = indices[p], data[p]
+            for c in range(k):
+                out[i, c] += v * x[j, c]
+
+
+@njit(cache=True)
+def _column_dots(a, b):
+    out = np.zeros(a.shape[1])
+    for i in range(a.shape[0]):
+        for c in range(a.shape[1]):
+            out[c] += a[i, c] * b[i, c]
+    return out
+
+
+@njit(cache=True)
+def _advance(x, r, p, q, alpha):
+    """x += alpha p, r -= alpha q, column by column; returns |r|^2 per column."""
+    out = np.zeros(x.shape[1])
+    for i in range(x.shape[0]):
+        for c in range(x.shape[1]):
+            x[i, c] += alpha[c] * p[i, c]
+            r[i, c] -= alpha[c] * q[i, c]
+            out[c] += r[i, c] * r[i, c]
+    return out
+
+
+@njit(cache=True)
+def _direction(p, z, beta):
+    """p = z + beta p, column by column."""
+    for i in range(p.shape[0]):
+        for c in range(p.shape[1]):
+            p[i, c] = z[i, c] + beta[c] * p[i, c]
+
+
+def jacobi(a):
+    """The Jacobi preconditioner of the CSR matrix ``a`` = (indptr, indices, data), diagonal first in each row, for block_pcg."""
+    indptr, _, data = a
+    inverse = (1.0 / data[indptr[:-1]])[:, None]
+    return lambda r: r * inverse
+
+
+def block_pcg(a, b, x, precondition, atol, max_iterations):
+    """Preconditioned CG on A x_c = b_c for the columns c of the blocks b, x (n, k), in lockstep, from x.
+
+    ``a`` = (indptr, indices, data) of the SPD CSR matrix; ``precondition``
+    maps a residual block to its preconditioned block (:func:`jacobi`,
+    solver.multigrid.Hierarchy.v_cycle). Column c stops when |b_c - A x_c| <=
+    atol (the recursive residual, as scipy's cg tests it) or after
+    ``max_iterations``; a stopped column is no longer updated, so that each
+    column's iterates are those of CG on that column alone. Returns (x,
+    iterations per column).
+    """
+    k = b.shape[1]
+    r = np.empty_like(b)
+    matmul(*a, x, r)
+    r = b - r
+    active = np.sqrt(_column_dots(r, r)) > atol
+    iterations = np.zeros(k, dtype=np.int64)
+    if not active.any():
+        return x, iterations
+    z = precondition(r)
+    p = z.copy()
+    rz = _column_dots(r, z)
+    q = np.empty_like(b)
+    while True:
+        matmul(*a, p, q)
+        alpha = np.where(active, rz / np.where(active, _column_dots(p, q), 1.0), 0.0)
+        norms = np.sqrt(_advance(x, r, p, q, alpha))
+        iterations += active
+        active &= (norms > atol) & (iterations < max_iterations)
+        if not active.any():
+            return x, iterations
+        z = precondition(r)
+        rz_new = _column_dots(r, z)
+        beta = np.where(active, rz_new / np.where(active, rz, 1.0), 0.0)
+        rz = np.where(active, rz_new, rz)
+        _direction(p, z, beta)
 
 
 def converged(iterations, residual, tol, max_iterations):

@@ -37,17 +37,26 @@ Solvers (``viscosity.solver``):
   implicit  (rho V_a) v_a - dt sum_b w_ab (v_b - v_a) = rho V_a v*_a, a symmetric
             positive-definite system (mass matrix plus a graph Laplacian) solved
             for the three components by PCG from v*: no viscous limit on dt,
-            whatever mu. ``viscosity.preconditioner`` picks Jacobi (Numba) or a
-            smoothed-aggregation AMG V-cycle (pyamg); benchmarks/test_viscous_solve.py
-            compares them.
+            whatever mu. The three share the matrix, and their CG recurrences
+            run in lockstep (solver.sparse.block_pcg): each product reads the
+            matrix once for the three. ``viscosity.preconditioner`` picks
+            Jacobi (the default) or a smoothed-aggregation AMG V-cycle
+            (solver.multigrid). AMG takes a tenth of Jacobi's iterations, but
+            its set-up per step and its serial Gauss-Seidel sweeps cost more
+            than Jacobi's extra iterations in every state measured: the Mix 1
+            and Mix 4 slump steps, and the Bingham column at dt = 1, 7 and
+            30 ms, where Jacobi took about 50, 80 and 100 iterations per
+            solve against AMG's 8 to 12 (benchmarks/README.md). AMG's count
+            does not grow with resolution, Jacobi's grows as 1/r0.
 """
 import numpy as np
 from numba import njit, prange
+from scipy.sparse import csr_matrix
 
-from . import correction
+from . import correction, multigrid
 from .effects import Effect, register
 from .projection import SolverDiverged
-from .sparse import converged, csr_pattern, pcg
+from .sparse import block_pcg, converged, csr_pattern, jacobi, matmul
 from .rheology import MODELS, Rheology, shear_rate
 from .scene import Key, Number, one_of, positive
 
@@ -130,72 +139,6 @@ def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wa
     return rows, indptr, indices, data, rhs
 
 
-COARSE_SOLVER = "pinv"  # pyamg's default: a dense pseudo-inverse of the coarsest level (a few rows)
-
-
-def amg_hierarchy(a):
-    """The smoothed-aggregation AMG hierarchy (pyamg) of the viscous matrix ``a`` (scipy CSR, SPD).
-
-    One forward Gauss-Seidel sweep before the coarse correction and one
-    backward after keep the V-cycle symmetric (CG needs that) at half the
-    fine-level sweeps of pyamg's default symmetric pre- and post-smoothing: on
-    Mix 1 at 23,581 particles 16 % more iterations, 11 % less time
-    (benchmarks/README.md).
-    """
-    import pyamg
-
-    return pyamg.smoothed_aggregation_solver(
-        a, symmetry="symmetric", presmoother=("gauss_seidel", {"sweep": "forward"}),
-        postsmoother=("gauss_seidel", {"sweep": "backward"}), coarse_solver=COARSE_SOLVER)
-
-
-def regalerkin(hierarchy, a):
-    """Put the matrix ``a`` on the fine level of a pyamg hierarchy built for another matrix of the same rows and pattern.
-
-    The aggregates and the smoothed prolongators P (R = P^T) are kept; the
-    coarse operators are redone, A_l+1 = R_l A_l P_l, and with them the
-    coarsest level's pseudo-inverse. The V-cycle stays symmetric positive
-    definite for ``a``, so CG may use it. Within a step the Picard iterates
-    change only the viscosities: a hierarchy reused whole preconditions the
-    later iterates by the first iterate's matrix, and their solves took 2 to 3
-    times the iterations of a fresh hierarchy (Mix 1, 23,581 particles, at
-    0.6 s: 4-5, 8-11 and 12-15 per component); redone here they take what a
-    fresh one takes, at a fifth of its setup cost.
-    """
-    import pyamg
-
-    levels = hierarchy.levels
-    levels[0].A = a
-    for fine, coarse in zip(levels[:-1], levels[1:]):
-        coarse.A = (fine.R @ fine.A @ fine.P).tocsr()
-    hierarchy.coarse_solver = pyamg.coarse_grid_solver(COARSE_SOLVER)
-
-
-def v_cycle(hierarchy, b, level=0):
-    """One V-cycle of a pyamg hierarchy on A x = b from x = 0: the AMG preconditioner.
-
-    pyamg's own preconditioner (``aspreconditioner``) runs its solve() with one
-    cycle, which also forms the residual b - A x before and after the cycle for a
-    stopping test that one cycle never uses: two fine-level products in a cycle
-    of about five (the two smoothing sweeps, the residual, the transfers). This
-    is the same cycle without them.
-    """
-    levels = hierarchy.levels
-    if len(levels) == 1:
-        return hierarchy.coarse_solver(levels[0].A, b)
-    lv = levels[level]
-    x = np.zeros_like(b)
-    lv.presmoother(lv.A, x, b)
-    coarse_b = lv.R @ (b - lv.A @ x)
-    if level == len(levels) - 2:
-        coarse_x = hierarchy.coarse_solver(levels[-1].A, coarse_b)
-    else:
-        coarse_x = v_cycle(hierarchy, coarse_b, level + 1)
-    x += lv.P @ coarse_x
-    lv.postsmoother(lv.A, x, b)
-    return x
-
-
 class Anderson:
     """Anderson acceleration of a damped fixed-point iteration u = F(u) (Walker & Ni 2011), over ``depth`` earlier iterates.
 
@@ -239,8 +182,9 @@ class Viscosity(Effect):
     keys = (
         Key("viscosity", "model", one_of(*MODELS), "newtonian", "-", "constitutive model (solver.rheology)"),
         Key("viscosity", "solver", one_of("explicit", "implicit"), "explicit", "-", "time integration of the viscous term"),
-        Key("viscosity", "preconditioner", one_of("jacobi", "amg"), "amg", "-",
-            "implicit PCG preconditioner: Jacobi (Numba) or smoothed-aggregation AMG (pyamg)"),
+        Key("viscosity", "preconditioner", one_of("jacobi", "amg"), "jacobi", "-",
+            "implicit PCG preconditioner, the three components in lockstep: Jacobi, or a smoothed-aggregation AMG V-cycle "
+            "(pyamg's set-up; benchmarks/test_viscous_solve.py compares them)"),
         Key("viscosity", "tolerance", positive, 1e-8, "-", "residual of the implicit PCG, relative to the norm of the three components' right-hand side together"),
         Key("viscosity", "max_iterations", Number(1, integer=True), 5000, "-", "implicit PCG iteration limit; exceeding it stops the run"),
         Key("viscosity", "nonlinear", one_of("picard", "lagged"), "picard", "-",
@@ -410,61 +354,48 @@ class Viscosity(Effect):
         """Solve rho V u - dt L(mu) u + rho V k dt (u - target) = rho V load for the fluid rows into ``out`` (from its values).
 
         ``drag`` = (k, target) per particle (wall friction, solver.friction); ``reuse`` holds a
-        preconditioner's setup from an earlier solve on the same rows (filled when empty). Returns the PCG iterations.
+        preconditioner's setup from an earlier solve on the same rows (filled when empty). Returns the PCG iterations
+        (the three components' sum).
         """
         st, nb = ctx.state, ctx.nb
         rows, indptr, indices, data, rhs = assemble_implicit(
             nb.start, nb.nbr, nb.dx, ctx.fv, st.vol, st.kind, st.normal, st.depth, st.noslip, st.v, load, mu,
             self.kappa, self.rho, dt, MIN_HEIGHT * self.r0, row_of, drag[0], drag[1])
-        iterations = 0
         # residuals against the whole vector right-hand side: a component that
         # is round-off (no flow across a channel) cannot be solved relative to itself
         norm_ref = float(np.linalg.norm(rhs))
-        for d, (x, it, residual) in enumerate(self._solve(indptr, indices, data, rhs, out[rows], norm_ref, reuse)):
-            if not converged(it, residual, self.tolerance, self.max_iterations):
-                raise SolverDiverged(f"implicit viscous PCG ({'xyz'[d]}) did not reach viscosity.tolerance = {self.tolerance:g} "
-                                     f"(limit {self.max_iterations} iterations): relative residual {residual:.2e} after {it}")
-            out[rows, d] = x
-            iterations += it
-        return iterations
-
-    def _solve_jacobi(self, indptr, indices, data, rhs, x0, norm_ref, reuse):
-        """The three components by Jacobi-PCG (solver.sparse.pcg), residuals relative to norm_ref."""
+        b = np.ascontiguousarray(rhs.T)
+        x0 = out[rows]
+        x0[:, ~b.any(axis=0)] = 0.0  # a component with no load is zero, at no iteration
+        a = (indptr, indices, data)
+        x, iterations = self._solve(a, b, x0, self.tolerance * norm_ref, reuse)
+        ax = np.empty_like(x)
+        matmul(*a, x, ax)
+        residual = np.sqrt(((b - ax) ** 2).sum(axis=0)) / norm_ref
         for d in range(3):
-            yield pcg(indptr, indices, data, rhs[d], x0[:, d].copy(), self.tolerance, self.max_iterations, norm_ref)
+            if not converged(iterations[d], residual[d], self.tolerance, self.max_iterations):
+                raise SolverDiverged(f"implicit viscous PCG ({'xyz'[d]}) did not reach viscosity.tolerance = {self.tolerance:g} "
+                                     f"(limit {self.max_iterations} iterations): relative residual {residual[d]:.2e} after {iterations[d]}")
+        out[rows] = x
+        return int(iterations.sum())
 
-    def _solve_amg(self, indptr, indices, data, rhs, x0, norm_ref, reuse):
-        """The three components by CG preconditioned with one smoothed-aggregation AMG V-cycle.
+    def _solve_jacobi(self, a, b, x0, atol, reuse):
+        """The three components by Jacobi-PCG in lockstep (solver.sparse.block_pcg): (x, iterations per component)."""
+        return block_pcg(a, b, x0, jacobi(a), atol, self.max_iterations)
+
+    def _solve_amg(self, a, b, x0, atol, reuse):
+        """The three components by CG in lockstep preconditioned with a smoothed-aggregation AMG V-cycle (solver.multigrid).
 
         The aggregation is built once per step, on its first Picard iterate, and
-        serves the three components and the step's other iterates, each with the
-        Galerkin operators of its own matrix (:func:`regalerkin`). BLAS is held to
-        one thread during the solve: its thread wake-ups cost more than the vector
-        operations at these sizes (benchmarks/README.md).
+        serves the step's other iterates, each with the Galerkin operators of
+        its own matrix (:meth:`multigrid.Hierarchy.regalerkin`).
         """
-        import scipy.sparse as sp
-        import scipy.sparse.linalg as spla
-        from threadpoolctl import threadpool_limits
-
-        n = len(indptr) - 1
-        a = sp.csr_matrix((data, indices, indptr), shape=(n, n))
-        with threadpool_limits(limits=1, user_api="blas"):
-            if "amg" not in reuse:
-                reuse["amg"] = amg_hierarchy(a)
-            else:
-                regalerkin(reuse["amg"], a)
-            hierarchy = reuse["amg"]
-            m = spla.LinearOperator(a.shape, lambda b: v_cycle(hierarchy, b), dtype=a.dtype)
-            for d in range(3):
-                b = rhs[d]
-                if not b.any():
-                    yield np.zeros(n), 0, 0.0
-                    continue
-                count = [0]
-                x, info = spla.cg(a, b, x0=x0[:, d].copy(), rtol=0.0, atol=self.tolerance * norm_ref, maxiter=self.max_iterations, M=m,
-                                  callback=lambda _: count.__setitem__(0, count[0] + 1))
-                # info > 0: the iteration limit, reported as such to sparse.converged
-                yield x, self.max_iterations if info > 0 else count[0], float(np.linalg.norm(b - a @ x) / norm_ref)
+        matrix = csr_matrix(a[::-1], shape=(len(b),) * 2)  # (data, indices, indptr)
+        if "amg" not in reuse:
+            reuse["amg"] = multigrid.Hierarchy(matrix)
+        else:
+            reuse["amg"].regalerkin(matrix)
+        return block_pcg(a, b, x0, reuse["amg"].v_cycle, atol, self.max_iterations)
 
     def dt_limit(self, ctx):
         # Eq. (13), second criterion: only the explicit update needs it
