@@ -41,7 +41,7 @@ case is a part of this file and its own pytest test (`PARTS`).
 - Solver iterations bounded: the pressure PCG count, and the viscous PCG
   count per linear solve (per Picard iterate), of the second half of the run
   are at most 1.5 times those of the first half (no growth as the material
-  stiffens into its plug: the viscosity contrast does not degrade the AMG-CG),
+  stiffens into its plug: the viscosity contrast does not degrade the viscous CG),
   and one viscous solve stays far below its limit (`viscosity.max_iterations`
   = 5000). The Picard iterates per step are reported: they do grow as a
   collapse decelerates towards its stop, where the shear rate hovers near
