@@ -7,8 +7,8 @@ Each round times one implicit solve of the three components at dt = 1 ms
 (the step of the force criterion; the explicit limit at this mu would be 1e-9 s),
 from the same v*. extra_info holds the iterations, the yielded fraction and the
 viscosity range. Both solve the three components in lockstep
-(solver.sparse.block_pcg); the faster is the default of
-``viscosity.preconditioner``.
+(solver.sparse.block_pcg). Jacobi is the faster here, but AMG is the default
+of ``viscosity.preconditioner`` (why: solver/viscosity.py, benchmarks/README.md).
 """
 import tomllib
 from pathlib import Path

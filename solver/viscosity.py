@@ -39,15 +39,17 @@ Solvers (``viscosity.solver``):
             for the three components by PCG from v*: no viscous limit on dt,
             whatever mu. The three share the matrix, and their CG recurrences
             run in lockstep (solver.sparse.block_pcg): each product reads the
-            matrix once for the three. ``viscosity.preconditioner`` picks
-            Jacobi (the default) or a smoothed-aggregation AMG V-cycle
-            (solver.multigrid). AMG takes a tenth of Jacobi's iterations, but
-            its set-up per step and its serial Gauss-Seidel sweeps cost more
-            than Jacobi's extra iterations in every state measured: the Mix 1
-            and Mix 4 slump steps, and the Bingham column at dt = 1, 7 and
-            30 ms, where Jacobi took about 50, 80 and 100 iterations per
-            solve against AMG's 8 to 12 (benchmarks/README.md). AMG's count
-            does not grow with resolution, Jacobi's grows as 1/r0.
+            matrix once for the three. ``viscosity.preconditioner`` picks a
+            smoothed-aggregation AMG V-cycle (solver.multigrid, the default)
+            or Jacobi. Jacobi is the cheaper per step in every state measured
+            (the Mix 1 and Mix 4 slump steps, the Bingham column at dt = 1, 7
+            and 30 ms, where it took about 50, 80 and 100 iterations per solve
+            against AMG's 8 to 12), but to the same residual tolerance
+            (1e-5 in the mix scenes) the Mix 1 headline run blew up with it
+            at 0.57 s, twice, and went on with AMG from the same checkpoint
+            (pressures of 1e8 Pa, hundreds of particles above 1 m/s near the
+            lifting cone's rim: benchmarks/README.md). AMG's count does not
+            grow with resolution, Jacobi's grows as 1/r0.
 """
 import numpy as np
 from numba import njit, prange
@@ -182,7 +184,7 @@ class Viscosity(Effect):
     keys = (
         Key("viscosity", "model", one_of(*MODELS), "newtonian", "-", "constitutive model (solver.rheology)"),
         Key("viscosity", "solver", one_of("explicit", "implicit"), "explicit", "-", "time integration of the viscous term"),
-        Key("viscosity", "preconditioner", one_of("jacobi", "amg"), "jacobi", "-",
+        Key("viscosity", "preconditioner", one_of("jacobi", "amg"), "amg", "-",
             "implicit PCG preconditioner, the three components in lockstep: Jacobi, or a smoothed-aggregation AMG V-cycle "
             "(pyamg's set-up; benchmarks/test_viscous_solve.py compares them)"),
         Key("viscosity", "tolerance", positive, 1e-8, "-", "residual of the implicit PCG, relative to the norm of the three components' right-hand side together"),
