@@ -6,8 +6,8 @@ collapse, so that the effective viscosity spans eta to eta + m tau0 = 2e7 Pa s.
 Each round times one implicit solve of the three components at dt = 1 ms
 (the step of the force criterion; the explicit limit at this mu would be 1e-9 s),
 from the same v*. extra_info holds the iterations, the yielded fraction and the
-viscosity range. Both solve the three components in lockstep
-(solver.sparse.block_pcg). Jacobi is the faster here, but AMG is the default
+viscosity range. Jacobi solves the three components in lockstep
+(solver.sparse.block_pcg), AMG one after the other. Jacobi is the faster here, but AMG is the default
 of ``viscosity.preconditioner`` (why: solver/viscosity.py, benchmarks/README.md).
 """
 import tomllib

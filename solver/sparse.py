@@ -165,8 +165,8 @@ def block_pcg(a, b, x, precondition, atol, max_iterations):
     """Preconditioned CG on A x_c = b_c for the columns c of the blocks b, x (n, k), in lockstep, from x.
 
     ``a`` = (indptr, indices, data) of the SPD CSR matrix; ``precondition``
-    maps a residual block to its preconditioned block (:func:`jacobi`,
-    solver.multigrid.Hierarchy.v_cycle). Column c stops when |b_c - A x_c| <=
+    maps a residual block to its preconditioned block (:func:`jacobi`).
+    Column c stops when |b_c - A x_c| <=
     atol (the recursive residual, as scipy's cg tests it) or after
     ``max_iterations``; a stopped column is no longer updated, so that each
     column's iterates are those of CG on that column alone. Returns (x,

@@ -37,25 +37,25 @@ Solvers (``viscosity.solver``):
   implicit  (rho V_a) v_a - dt sum_b w_ab (v_b - v_a) = rho V_a v*_a, a symmetric
             positive-definite system (mass matrix plus a graph Laplacian) solved
             for the three components by PCG from v*: no viscous limit on dt,
-            whatever mu. The three share the matrix, and their CG recurrences
-            run in lockstep (solver.sparse.block_pcg): each product reads the
-            matrix once for the three. ``viscosity.preconditioner`` picks a
-            smoothed-aggregation AMG V-cycle (solver.multigrid, the default)
-            or Jacobi. Jacobi is the cheaper per step in every state measured
-            (the Mix 1 and Mix 4 slump steps, the Bingham column at dt = 1, 7
-            and 30 ms, where it took about 50, 80 and 100 iterations per solve
-            against AMG's 8 to 12), but to the same residual tolerance
-            (1e-5 in the mix scenes) the Mix 1 headline run blew up with it
-            at 0.57 s, twice, and went on with AMG from the same checkpoint
-            (pressures of 1e8 Pa, hundreds of particles above 1 m/s near the
-            lifting cone's rim: benchmarks/README.md). AMG's count does not
+            whatever mu. ``viscosity.preconditioner`` picks a smoothed-
+            aggregation AMG V-cycle (pyamg, the default) or Jacobi, whose CG
+            runs the three components in lockstep (solver.sparse.block_pcg:
+            each product reads the matrix once for the three). Jacobi is the
+            cheaper per step in every state measured (the Mix 1 and Mix 4
+            slump steps, the Bingham column at dt = 1, 7 and 30 ms, where it
+            took about 50, 80 and 100 iterations per solve against AMG's 8 to
+            12), but to the same residual tolerance (1e-5 in the mix scenes)
+            the Mix 1 headline run blew up with it at 0.57 s, twice, and went
+            on with AMG from the same checkpoint (pressures of 1e8 Pa,
+            hundreds of particles above 1 m/s near the lifting cone's rim:
+            benchmarks/README.md). AMG's count does not
             grow with resolution, Jacobi's grows as 1/r0.
 """
 import numpy as np
 from numba import njit, prange
 from scipy.sparse import csr_matrix
 
-from . import correction, multigrid
+from . import correction
 from .effects import Effect, register
 from .projection import SolverDiverged
 from .sparse import block_pcg, converged, csr_pattern, jacobi, matmul
@@ -141,6 +141,72 @@ def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wa
     return rows, indptr, indices, data, rhs
 
 
+COARSE_SOLVER = "pinv"  # pyamg's default: a dense pseudo-inverse of the coarsest level (a few rows)
+
+
+def amg_hierarchy(a):
+    """The smoothed-aggregation AMG hierarchy (pyamg) of the viscous matrix ``a`` (scipy CSR, SPD).
+
+    One forward Gauss-Seidel sweep before the coarse correction and one
+    backward after keep the V-cycle symmetric (CG needs that) at half the
+    fine-level sweeps of pyamg's default symmetric pre- and post-smoothing: on
+    Mix 1 at 23,581 particles 16 % more iterations, 11 % less time
+    (benchmarks/README.md).
+    """
+    import pyamg
+
+    return pyamg.smoothed_aggregation_solver(
+        a, symmetry="symmetric", presmoother=("gauss_seidel", {"sweep": "forward"}),
+        postsmoother=("gauss_seidel", {"sweep": "backward"}), coarse_solver=COARSE_SOLVER)
+
+
+def regalerkin(hierarchy, a):
+    """Put the matrix ``a`` on the fine level of a pyamg hierarchy built for another matrix of the same rows and pattern.
+
+    The aggregates and the smoothed prolongators P (R = P^T) are kept; the
+    coarse operators are redone, A_l+1 = R_l A_l P_l, and with them the
+    coarsest level's pseudo-inverse. The V-cycle stays symmetric positive
+    definite for ``a``, so CG may use it. Within a step the Picard iterates
+    change only the viscosities: a hierarchy reused whole preconditions the
+    later iterates by the first iterate's matrix, and their solves took 2 to 3
+    times the iterations of a fresh hierarchy (Mix 1, 23,581 particles, at
+    0.6 s: 4-5, 8-11 and 12-15 per component); redone here they take what a
+    fresh one takes, at a fifth of its setup cost.
+    """
+    import pyamg
+
+    levels = hierarchy.levels
+    levels[0].A = a
+    for fine, coarse in zip(levels[:-1], levels[1:]):
+        coarse.A = (fine.R @ fine.A @ fine.P).tocsr()
+    hierarchy.coarse_solver = pyamg.coarse_grid_solver(COARSE_SOLVER)
+
+
+def v_cycle(hierarchy, b, level=0):
+    """One V-cycle of a pyamg hierarchy on A x = b from x = 0: the AMG preconditioner.
+
+    pyamg's own preconditioner (``aspreconditioner``) runs its solve() with one
+    cycle, which also forms the residual b - A x before and after the cycle for a
+    stopping test that one cycle never uses: two fine-level products in a cycle
+    of about five (the two smoothing sweeps, the residual, the transfers). This
+    is the same cycle without them.
+    """
+    levels = hierarchy.levels
+    if len(levels) == 1:
+        return hierarchy.coarse_solver(levels[0].A, b)
+    lv = levels[level]
+    x = np.zeros_like(b)
+    lv.presmoother(lv.A, x, b)
+    coarse_b = lv.R @ (b - lv.A @ x)
+    if level == len(levels) - 2:
+        coarse_x = hierarchy.coarse_solver(levels[-1].A, coarse_b)
+    else:
+        coarse_x = v_cycle(hierarchy, coarse_b, level + 1)
+    x += lv.P @ coarse_x
+    lv.postsmoother(lv.A, x, b)
+    return x
+
+
 class Anderson:
     """Anderson acceleration of a damped fixed-point iteration u = F(u) (Walker & Ni 2011), over ``depth`` earlier iterates.
 
@@ -185,8 +251,8 @@ class Viscosity(Effect):
         Key("viscosity", "model", one_of(*MODELS), "newtonian", "-", "constitutive model (solver.rheology)"),
         Key("viscosity", "solver", one_of("explicit", "implicit"), "explicit", "-", "time integration of the viscous term"),
         Key("viscosity", "preconditioner", one_of("jacobi", "amg"), "amg", "-",
-            "implicit PCG preconditioner, the three components in lockstep: Jacobi, or a smoothed-aggregation AMG V-cycle "
-            "(pyamg's set-up; benchmarks/test_viscous_solve.py compares them)"),
+            "implicit PCG preconditioner: a smoothed-aggregation AMG V-cycle (pyamg), or Jacobi with the three components "
+            "in lockstep (benchmarks/test_viscous_solve.py compares them)"),
         Key("viscosity", "tolerance", positive, 1e-8, "-", "residual of the implicit PCG, relative to the norm of the three components' right-hand side together"),
         Key("viscosity", "max_iterations", Number(1, integer=True), 5000, "-", "implicit PCG iteration limit; exceeding it stops the run"),
         Key("viscosity", "nonlinear", one_of("picard", "lagged"), "picard", "-",
@@ -386,18 +452,36 @@ class Viscosity(Effect):
         return block_pcg(a, b, x0, jacobi(a), atol, self.max_iterations)
 
     def _solve_amg(self, a, b, x0, atol, reuse):
-        """The three components by CG in lockstep preconditioned with a smoothed-aggregation AMG V-cycle (solver.multigrid).
+        """The three components by CG preconditioned with one smoothed-aggregation AMG V-cycle (pyamg, scipy's cg), one after the other.
 
         The aggregation is built once per step, on its first Picard iterate, and
-        serves the step's other iterates, each with the Galerkin operators of
-        its own matrix (:meth:`multigrid.Hierarchy.regalerkin`).
+        serves the three components and the step's other iterates, each with the
+        Galerkin operators of its own matrix (:func:`regalerkin`). Not in
+        lockstep: a V-cycle on three columns at once in Numba (its Gauss-Seidel
+        sweeps serial) took twice pyamg's time per column, and the step 1.3 times
+        as long (benchmarks/README.md). Returns (x, iterations per component).
         """
-        matrix = csr_matrix(a[::-1], shape=(len(b),) * 2)  # (data, indices, indptr)
+        import scipy.sparse.linalg as spla
+
+        indptr, indices, data = a
+        n = len(indptr) - 1
+        matrix = csr_matrix((data, indices, indptr), shape=(n, n))
         if "amg" not in reuse:
-            reuse["amg"] = multigrid.Hierarchy(matrix)
+            reuse["amg"] = amg_hierarchy(matrix)
         else:
-            reuse["amg"].regalerkin(matrix)
-        return block_pcg(a, b, x0, reuse["amg"].v_cycle, atol, self.max_iterations)
+            regalerkin(reuse["amg"], matrix)
+        hierarchy = reuse["amg"]
+        m = spla.LinearOperator(matrix.shape, lambda r: v_cycle(hierarchy, r), dtype=matrix.dtype)
+        x, iterations = x0.copy(), np.zeros(3, dtype=np.int64)
+        for d in range(3):
+            if not b[:, d].any():
+                continue  # zero from _linear_solve, at no iteration
+            count = [0]
+            x[:, d], info = spla.cg(matrix, b[:, d], x0=x0[:, d].copy(), rtol=0.0, atol=atol, maxiter=self.max_iterations, M=m,
+                                    callback=lambda _: count.__setitem__(0, count[0] + 1))
+            # info > 0: the iteration limit, reported as such to sparse.converged
+            iterations[d] = self.max_iterations if info > 0 else count[0]
+        return x, iterations
 
     def dt_limit(self, ctx):
         # Eq. (13), second criterion: only the explicit update needs it

@@ -141,62 +141,56 @@ def _cg_iterations(a, b, preconditioner):
 def test_amg_v_cycle_is_pyamgs_and_a_regalerkined_hierarchy_preconditions_as_a_fresh_one():
     """Setup: an unyielded plug (mu = 1e3, the rest 1) in a mass-plus-Laplacian matrix, as two Picard
     iterates see it: in the second the plug's edge has moved by one layer (particles flipping between
-    yielded and unyielded). Reference: pyamg's own V-cycle, column by column, and a hierarchy built afresh
-    on the second matrix. Verdict: solver.multigrid's block V-cycle gives pyamg's preconditioner to
-    round-off on each of three columns; the first iterate's hierarchy, reused whole on the second matrix,
-    takes several times the iterations of a fresh one (79 against 11 to 1e-8), and regalerkin() wins back
-    at least 90 % of that loss (14: its prolongators are still smoothed with the first matrix; in the
-    Mix 1 slump step, where the Picard iterates differ less, it takes what a fresh hierarchy takes,
-    benchmarks/README.md). Every CG here converges, so each V-cycle is a valid (SPD) preconditioner of
-    the second matrix."""
-    from solver.multigrid import Hierarchy
+    yielded and unyielded). Reference: pyamg's own V-cycle, and a hierarchy built afresh on the second
+    matrix. Verdict: solver.viscosity.v_cycle gives pyamg's preconditioner to round-off; the first
+    iterate's hierarchy, reused whole on the second matrix, takes several times the iterations of a
+    fresh one (79 against 11 to 1e-8), and regalerkin() wins back at least 90 % of that loss (14: its
+    prolongators are still smoothed with the first matrix; in the Mix 1 slump step, where the Picard
+    iterates differ less, it takes what a fresh hierarchy takes, benchmarks/README.md). Every CG here
+    converges, so each V-cycle is a valid (SPD) preconditioner of the second matrix."""
+    from solver.viscosity import amg_hierarchy, regalerkin, v_cycle
 
     z = np.arange(14)[None, None, :] * np.ones((14, 14, 14))
     first, second = (np.where(z < edge, 1e3, 1.0) for edge in (7, 8))
     a1, a2 = _viscous_matrix(first), _viscous_matrix(second)
-    rng = np.random.default_rng(1)
-    block = rng.standard_normal((a1.shape[0], 3))
-    b = block[:, 0]
+    b = np.random.default_rng(1).standard_normal(a1.shape[0])
 
-    h = Hierarchy(a1)
-    cycled = h.v_cycle(block)
-    for c in range(3):
-        pyamg_cycle = h.pyamg.aspreconditioner(cycle="V") @ block[:, c]
-        assert np.abs(cycled[:, c] - pyamg_cycle).max() <= 1e-12 * np.abs(pyamg_cycle).max()
+    h = amg_hierarchy(a1)
+    pyamg_cycle = h.aspreconditioner(cycle="V") @ b
+    assert np.abs(v_cycle(h, b) - pyamg_cycle).max() <= 1e-12 * np.abs(pyamg_cycle).max()
 
-    def column(r):
-        return h.v_cycle(r[:, None])[:, 0]
-
-    stale = _cg_iterations(a2, b, column)
-    h.regalerkin(a2)
-    redone = _cg_iterations(a2, b, column)
-    fresh_h = Hierarchy(a2)
-    fresh = _cg_iterations(a2, b, lambda r: fresh_h.v_cycle(r[:, None])[:, 0])
+    stale = _cg_iterations(a2, b, lambda r: v_cycle(h, r))
+    regalerkin(h, a2)
+    redone = _cg_iterations(a2, b, lambda r: v_cycle(h, r))
+    fresh_h = amg_hierarchy(a2)
+    fresh = _cg_iterations(a2, b, lambda r: v_cycle(fresh_h, r))
     assert stale - redone >= 0.9 * (stale - fresh)
 
 
 def test_block_pcg_runs_each_column_as_cg_on_it_alone():
     """Setup: the plug matrix above, three right-hand sides of different sizes (one zero) and a start x0.
-    Reference: scipy's cg on each column alone, the same V-cycle, the same absolute tolerance. Verdict:
-    solver.sparse.block_pcg takes each column's iteration count exactly and its solution to 1e-10 of
-    its size; the zero column, started from zero, takes no iteration."""
+    Reference: scipy's cg on each column alone, with the same Jacobi preconditioner and the same absolute
+    tolerance. Verdict: solver.sparse.block_pcg takes each column's iteration count exactly and its
+    solution to 1e-10 of its size; the zero column, started from zero, takes no iteration."""
     import scipy.sparse.linalg as spla
-    from solver.multigrid import Hierarchy
-    from solver.sparse import block_pcg
+    from solver.sparse import block_pcg, jacobi
 
     z = np.arange(14)[None, None, :] * np.ones((14, 14, 14))
     a = _viscous_matrix(np.where(z < 7, 1e3, 1.0))
     rng = np.random.default_rng(2)
     b = rng.standard_normal((a.shape[0], 3)) * np.array([1.0, 1e-3, 0.0])
     x0 = rng.standard_normal(b.shape) * np.array([1e-2, 0.0, 0.0])
-    h = Hierarchy(a)
+    # the solver's layout: the diagonal first in each row
+    order = np.concatenate([np.r_[[k for k in range(a.indptr[i], a.indptr[i + 1]) if a.indices[k] == i],
+                                  [k for k in range(a.indptr[i], a.indptr[i + 1]) if a.indices[k] != i]] for i in range(a.shape[0])])
+    csr = (a.indptr, a.indices[order], a.data[order])
     atol = 1e-9 * np.linalg.norm(b)
-    x, iterations = block_pcg((a.indptr, a.indices, a.data), b.copy(), x0.copy(), h.v_cycle, atol, 500)
+    x, iterations = block_pcg(csr, b.copy(), x0.copy(), jacobi(csr), atol, 2000)
     assert iterations[2] == 0 and not x[:, 2].any()
-    m = spla.LinearOperator(a.shape, lambda r: h.v_cycle(r[:, None])[:, 0], dtype=float)
+    m = spla.LinearOperator(a.shape, lambda r: r / a.diagonal(), dtype=float)
     for c in range(2):
         count = [0]
-        ref, info = spla.cg(a, b[:, c], x0=x0[:, c].copy(), rtol=0.0, atol=atol, maxiter=500, M=m,
+        ref, info = spla.cg(a, b[:, c], x0=x0[:, c].copy(), rtol=0.0, atol=atol, maxiter=2000, M=m,
                             callback=lambda _: count.__setitem__(0, count[0] + 1))
         assert info == 0 and iterations[c] == count[0]
         assert np.abs(x[:, c] - ref).max() <= 1e-10 * np.abs(ref).max()
