@@ -48,8 +48,8 @@ Solvers (``viscosity.solver``):
             the Mix 1 headline run blew up with it at 0.57 s, twice, and went
             on with AMG from the same checkpoint (pressures of 1e8 Pa,
             hundreds of particles above 1 m/s near the lifting cone's rim:
-            benchmarks/README.md). AMG's count does not
-            grow with resolution, Jacobi's grows as 1/r0.
+            benchmarks/README.md). AMG's count does not grow with
+            resolution, Jacobi's grows as 1/r0.
 """
 import numpy as np
 from numba import njit, prange
