@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 export NUMBA_CACHE_DIR := $(CURDIR)/$(VENV)/numba-cache
 
-.PHONY: demo test bench bench-compare bench-headline bench-page docs clean verify verify-quick validate validate-quick
+.PHONY: demo test bench bench-compare bench-headline bench-peer bench-page docs clean verify verify-quick validate validate-quick
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -53,6 +53,12 @@ HEADLINE ?=  # one headline run by name (HEADLINE=mix1_paper_run); empty: all of
 bench-headline: $(STAMP)  ## whole Mix 1 slump runs at the paper's resolution, timed (hours; resumes), JSON under benchmarks/results/
 	SCC_HEADLINE=1 $(BIN)/python -m pytest benchmarks/test_headline.py -q --benchmark-only $(if $(HEADLINE),-k '$(HEADLINE)') \
 	  --benchmark-storage=file://benchmarks/results --benchmark-save=headline
+	$(BIN)/python -m benchmarks.page
+
+bench-peer: $(STAMP)  ## the dam break in scc-sph and in PySPH side by side (installs PySPH from source, minutes), JSON under benchmarks/results/
+	$(BIN)/pip install --quiet -e '.[test,peer]'
+	SCC_PEER=1 $(BIN)/python -m pytest benchmarks/test_peer.py -q --benchmark-only \
+	  --benchmark-storage=file://benchmarks/results --benchmark-save=peer
 	$(BIN)/python -m benchmarks.page
 
 bench-page: $(STAMP)  ## reports/benchmarks/index.md from the saved runs, nothing run

@@ -11,6 +11,8 @@ the page says what was measured, when, on which commit, and nothing else:
   the latest run holding each case, and its time split per part of the step;
 - one against two Numba threads, where runs of both are saved;
 - the headline runs (test_headline.py) next to the paper's wall times;
+- the peer (test_peer.py): the dam break in scc-sph and PySPH, wall time and
+  front against Martin & Moyce (1952);
 - the history of each case's full step over the saved runs.
 
 Times are wall seconds; a run records its machine, threads and commit, and
@@ -202,6 +204,36 @@ def headline(runs):
     return rows
 
 
+PEER_CODES = ("scc-sph", "pysph")
+
+
+def peer(runs):
+    """{code: (run, extra_info)} of the latest peer benchmark of each code."""
+    out = {}
+    for code in PEER_CODES:
+        run, b = latest(runs, f"test_peer[{code}]")
+        if b is not None:
+            out[code] = (run, b["extra_info"])
+    return out
+
+
+def peer_figure(found):
+    """The front Z = x / a against T = t sqrt(2 g / a) of each code, with Martin & Moyce's points."""
+    from benchmarks.dambreak import MARTIN_MOYCE
+
+    fig, ax = plt.subplots(figsize=(5.5, 3.8))
+    for code, (_, e) in found.items():
+        ax.plot(e["front"]["T"], e["front"]["Z"], label=f"{e['code']} ({e['fluid_particles']:,} fluid particles)")
+    ax.plot(MARTIN_MOYCE[:, 0], MARTIN_MOYCE[:, 1], "ko", label="Martin & Moyce (1952), a = 2.25 in")
+    ax.set_xlabel("T = t sqrt(2 g / a)")
+    ax.set_ylabel("Z = front / a")
+    ax.set_xlim(0.0, max(e["simulated_T"] for _, e in found.values()) + 0.2)
+    ax.legend(fontsize=8)
+    ax.set_title("dam break, n^2 = 2")
+    fig.tight_layout()
+    return fig
+
+
 def history(runs):
     """{case: [(run id, date, commit, mean s)]} of every saved test_step."""
     out = {}
@@ -267,6 +299,28 @@ def page(runs):
                          f"{_f(1e3 * e['final_spread_m'] if e.get('final_spread_m') is not None else None, '.0f')} | {stopped} | {against} | {_cite(run)} |")
     else:
         lines += ["No headline run is saved yet (`make bench-headline`)."]
+    lines += ["", "## The peer: a dam break in scc-sph and in PySPH (`test_peer.py`)", ""]
+    found = peer(runs)
+    if found:
+        lines += ["The same 3D Newtonian dam break (benchmarks/dambreak.py: Martin & Moyce's n^2 = 2 column of water, "
+                  "a = 2.25 in, the same fluid lattice) in both codes, to the same physical time, one after the other on "
+                  "this machine; the wall time is that of the time steps (compilation excluded). The front error is the "
+                  "RMS of Z(T_i) - Z_i over Martin & Moyce's points within the run, in units of a.", "",
+                  "| code | fluid / wall particles | simulated T (s) | steps | wall time of the steps (s) | s per step | "
+                  "front error (a) | source |", "|---|---|---|---|---|---|---|---|"]
+        for code, (run, e) in found.items():
+            lines.append(f"| {e['code']} | {e['fluid_particles']:,} / {e['wall_particles']:,} | {e['simulated_T']:.2f} "
+                         f"({e['simulated_s']:.3f}) | {e['steps']:,} | {e['wall_time_s']:.1f} | {e['wall_per_step_s']:.3f} | "
+                         f"{_f(e['front_error'], '.3f')} | {_cite(run)} |")
+        if len(found) == len(PEER_CODES):
+            ours, theirs = found["scc-sph"][1], found["pysph"][1]
+            ratio = ours["wall_time_s"] / theirs["wall_time_s"]
+            lines += ["", f"Wall-time ratio scc-sph / PySPH: **{ratio:.2f}** "
+                      f"({'scc-sph faster' if ratio < 1 else 'PySPH faster'}, by {max(ratio, 1 / ratio):.2f} times)."]
+        figs.append(("peer_front.png", peer_figure(found)))
+        lines += ["", "![the front of each code against Martin & Moyce](peer_front.png)"]
+    else:
+        lines += ["No peer run is saved yet (`make bench-peer`)."]
     lines += ["", "## History of the full step", "", "Each saved `test_step`, mean in s (the host's speed varies by up to two "
               "times between sessions: benchmarks/README.md).", ""]
     hist = history(runs)
