@@ -26,17 +26,12 @@ from pysph.sph.integrator import EPECIntegrator
 from pysph.sph.scheme import WCSPHScheme
 
 from benchmarks import dambreak as case
+from solver.geometry import lattice
 
 HDX = 1.3  # h / r0
 ALPHA = 0.25  # artificial viscosity
 GAMMA = 7.0  # Tait exponent
 LAYERS = 3  # dummy layers
-
-
-def _lattice(lo, hi, dx):
-    """Points lo + (i + 1/2) dx inside [lo, hi] (m)."""
-    axes = [lo[d] + dx * (np.arange(int(np.floor((hi[d] - lo[d]) / dx + 1e-9))) + 0.5) for d in range(3)]
-    return np.stack([g.ravel() for g in np.meshgrid(*axes, indexing="ij")], axis=1)
 
 
 class DamBreak(Application):
@@ -64,9 +59,9 @@ class DamBreak(Application):
     def create_particles(self):
         dx, rho0 = self.dx, case.DENSITY
         (flo, fhi), (tlo, thi) = case.fluid_box(), case.tank_box()
-        fluid = _lattice(flo, fhi, dx)
+        fluid = lattice(flo, fhi, dx)
         depth = LAYERS * dx
-        shell = _lattice(np.subtract(tlo, depth), np.add(thi, [depth, depth, 0.0]), dx)
+        shell = lattice(np.subtract(tlo, depth), np.add(thi, [depth, depth, 0.0]), dx)
         inside = np.all(shell[:, :2] > tlo[:2], axis=1) & np.all(shell[:, :2] < thi[:2], axis=1) & (shell[:, 2] > tlo[2])
         wall = shell[~inside]
         # hydrostatic start: p = rho0 g (H - z), rho from the Tait equation p = B ((rho / rho0)^gamma - 1)
