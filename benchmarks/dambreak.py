@@ -85,9 +85,8 @@ def run_scc(cells, t_end=T_END, max_steps=None):
     The wall time is that of the time steps only (the set-up and Numba's compilation are not in it).
     """
     sim = Simulation(scc_scene(cells, t_end))
-    st = sim.state
     tau, end = time_scale(), t_end * time_scale()
-    times, fronts = [0.0], [float(st.x[st.kind == FLUID, 0].max()) / A]
+    times, fronts = [0.0], [_front(sim.state)]
     steps = pcg = 0
     start = time.perf_counter()
     while sim.t < end * (1 - 1e-12) and (max_steps is None or steps < max_steps):
@@ -95,13 +94,17 @@ def run_scc(cells, t_end=T_END, max_steps=None):
         info = sim.step(dt_cap=min(next_sample, end) - sim.t)
         steps += 1
         pcg += info.pcg_iterations
-        st = sim.state
         times.append(sim.t / tau)
-        fronts.append(float(st.x[st.kind == FLUID, 0].max()) / A)
+        fronts.append(_front(sim.state))
     wall = time.perf_counter() - start
     fluid = int(np.count_nonzero(sim.state.kind == FLUID))
     return record("scc-sph", cells, times, fronts, wall, steps, fluid, len(sim.state) - fluid,
                   {"pcg_iterations_mean": pcg / max(steps, 1)})
+
+
+def _front(state):
+    """Z: the largest x of the fluid particles over a."""
+    return float(state.x[state.kind == FLUID, 0].max()) / A
 
 
 def record(code, cells, times, fronts, wall, steps, fluid, wall_particles, extra=None):

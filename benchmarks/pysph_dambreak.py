@@ -38,7 +38,7 @@ class DamBreak(Application):
     """The case as a PySPH application; ``times`` and ``fronts`` hold T and Z after each step."""
 
     def __init__(self, cells, t_end, output_dir):
-        self.cells, self.t_end = cells, t_end
+        self.t_end = t_end
         self.dx = case.spacing(cells)
         self.c0 = 10.0 * np.sqrt(2.0 * case.GRAVITY * 2.0 * case.A)
         self.times, self.fronts = [], []
