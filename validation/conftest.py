@@ -8,6 +8,7 @@ made by older code. The runs go on beside the other tests, which leave a core
 idle much of the time (serial Python, small problems); a test that needs them
 (the ``quick_matrix`` fixture) waits for the matrix to finish.
 """
+import json
 import shutil
 import tempfile
 import threading
@@ -15,6 +16,7 @@ from pathlib import Path
 
 import pytest
 
+from solver.run import SUMMARY
 from validation import slumpcase, sweep
 from verification.framework import discover
 
@@ -56,5 +58,15 @@ def quick_matrix():
     _matrix["thread"].join()
     if "error" in _matrix:
         raise _matrix["error"]
-    states = _matrix["states"]
-    assert all(s == "finished" for s in states.values()), states
+    unfinished = {folder: state for folder, state in _matrix["states"].items() if state != "finished"}
+    assert not unfinished, "runs of the quick matrix that did not finish:\n" + "\n".join(
+        f"{folder.name}: {state}: {_diagnosis(folder)}" for folder, state in unfinished.items())
+
+
+def _diagnosis(folder):
+    """The summary's diagnosis of a run that did not finish, else the last lines of its log."""
+    summary = folder / SUMMARY
+    if summary.exists() and json.loads(summary.read_text()).get("diagnosis"):
+        return json.loads(summary.read_text())["diagnosis"]
+    log = folder / sweep.LOG
+    return " | ".join(log.read_text().splitlines()[-3:]) if log.exists() else "no summary and no log"
