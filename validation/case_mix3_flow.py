@@ -11,8 +11,9 @@ spread reaches 500 mm, 17 s), and the worked example of `validation/README.md`
 **How it is regenerated.** `validation/scenes/mix3.toml` (random fill, packed,
 the paper's friction, no aggregate particles: the paper resolved Table 2's
 classes for Mix 1 only), `cone.lift_speed` 0.15 and 1 m/s, to 17 s; the runs
-are shared with `case_results.py`. Level `quick`: 1,000 particles, 0.25 s
-(validation/slumpcase.py).
+are shared with `case_results.py`. Level `quick`: 1,000 particles, 0.2 s
+(validation/slumpcase.py, `QUICK_END_OF`: after 0.2 s, at this resolution, the
+lump the 1 m/s cone carries can blow up).
 
 **Comparison and tolerances.** What holds of every slump run and the
 lift-speed effect, as for Mix 1 (`case_mix1_flow.py`). t500 and the final
