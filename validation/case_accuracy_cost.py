@@ -1,0 +1,138 @@
+"""# What accuracy costs in the slump test: t500 and the spread against wall time, one curve per knob
+
+**Why.** `reports/verification/accuracy_cost.md` puts the error of the Bingham
+channel against wall time for each knob of the solve; this page does the same
+for the observables a user of the slump test reads: the spread at the end of
+the run and, at the full level, t500. A knob's error is its run's value minus
+the value of the finest resolution of `case_resolution.py` (the nearest thing
+to the exact answer that there is); the default's own error is the
+discretisation's, and a knob's curve shows what turning it adds or saves.
+
+**Runs.** Mix 1 (`validation/scenes/mix1.toml`), homogeneous, as in
+`case_resolution.py`, whose runs make the resolution curve. Full level: lift
+0.15 m/s to 17 s, the solver knobs at 5,895 particles (the coarsest count of
+the resolution study), the finest value at 47,162. Quick level: the quick
+set-up of the figure cases (1,000 particles, 1 m/s, 0.25 s:
+validation/slumpcase.py), the finest at 2,000 particles.
+
+| knob | key | full level | quick level (the test) | default |
+|---|---|---|---|---|
+| Picard tolerance | `viscosity.nonlinear_tolerance` | 1e-2, 1e-4 | 1e-2, 1e-4 | 1e-3 |
+| viscous PCG tolerance | `viscosity.tolerance` | 1e-3, 1e-4, 1e-6 | 1e-3 | 1e-5 (the mix scenes') |
+| regularisation m (s) | `material.papanastasiou_m` | 1e3, 1e4 | 1e3 | 1e5 (the paper's) |
+| kernel correction | `kernel.correction` | false | false | true |
+
+A knob is one line of `KNOBS`; its runs join the case matrix (validation/sweep.py).
+The wall time is the run's own, and the runs share the machine through the
+sweep (one run per core): times move by 15 % or so from run to run.
+
+**Check.** The default settings solve the discrete model to within the
+reading of the test: their spread at the end lies within 10 mm (EN 12350-8
+reads the spread to 10 mm) of the spread with the Picard iteration ten times
+tighter. Every other value is reported, not judged: which setting is cheapest
+for a given error is what the table and the figure show.
+
+**What the quick level showed** (2026-12-17, this machine): at 1,000
+particles the spread at 0.25 s is 11 mm short of the 2,000-particle run's
+(452 mm), and 61 mm at 500 particles. Against that discretisation error the
+solver knobs move the spread by at most 2 mm (Picard 1e-2: 443 mm in 19 s;
+1e-4: 442 mm in 31 s; the default 441 mm in 20 s; PCG 1e-3, m = 1e3 s the
+same within 1.5 mm and 2 s). Without the kernel correction the spread falls
+to 403 mm: an error of 49 mm, four times the default's, at the same cost.
+At this size the default's tolerances cost nothing that the resolution would
+not dwarf; the full level says whether that holds at 5,895 particles.
+"""
+import math
+
+from . import case_resolution, slumpcase, sweep
+
+KNOBS = {  # name: (scene key, {level: values}, the default as the scenes have it)
+    "Picard tolerance": ("viscosity.nonlinear_tolerance", {"full": [1e-2, 1e-4], "quick": [1e-2, 1e-4]}, 1e-3),
+    "viscous PCG tolerance": ("viscosity.tolerance", {"full": [1e-3, 1e-4, 1e-6], "quick": [1e-3]}, 1e-5),
+    "regularisation m (s)": ("material.papanastasiou_m", {"full": [1e3, 1e4], "quick": [1e3]}, 1e5),
+    "kernel correction": ("kernel.correction", {"full": [False], "quick": [False]}, True),
+}
+REFERENCE = ("Picard tolerance", 1e-4)  # the default's solve, ten times tighter
+READING = 0.01  # m: EN 12350-8 reads the spread to 10 mm
+
+
+def _value(v):
+    return str(v).lower() if isinstance(v, bool) else f"{v:g}"
+
+
+def _base(level):
+    """The default run: the resolution study's coarsest (full) or the figure cases' 1,000-particle fast lift (quick)."""
+    return case_resolution.RUNS(level)[0 if level == "full" else 1]
+
+
+def _finest(level):
+    return case_resolution.RUNS(level)[-1]
+
+
+def _knob_runs(level):
+    """{(knob, value): Run} for every knob setting but the default."""
+    base = _base(level)
+    return {(name, v): sweep.Run(f"{base.label}-{key.split('.')[1]}-{_value(v)}", base.scene, base.overrides + (f"{key}={_value(v)}",))
+            for name, (key, values, _) in KNOBS.items() for v in values[level]}
+
+
+def RUNS(level):
+    return case_resolution.RUNS(level) + list(_knob_runs(level).values())
+
+
+def _observables(level):
+    end = slumpcase.QUICK_END if level == "quick" else 17.0
+    out = {f"spread at {end:g} s (m)": lambda s: sweep.spread_at(s, end)}
+    if level == "full":
+        out["t500 (s)"] = lambda s: s["t500_s"] if s.get("t500_s") is not None else math.nan
+    return out
+
+
+def run(level):
+    from verification.framework import Result
+
+    res = Result("accuracy_cost", level)
+    knob_runs = _knob_runs(level)
+    summaries = sweep.results(RUNS(level), level)
+    base, finest = summaries[_base(level).label], summaries[_finest(level).label]
+    observables = _observables(level)
+    resolution = [summaries[r.label] for r in case_resolution.RUNS(level)]
+    curves = {"resolution": [(f"{s['particles']['fluid']} particles", s) for s in resolution]}
+    for name, (_, values, default) in KNOBS.items():
+        points = [(_value(v), summaries[knob_runs[(name, v)].label]) for v in values[level]] + [(f"{_value(default)} (default)", base)]
+        curves[name] = sorted(points, key=lambda p: p[1]["wall_time_s"])
+    for s in summaries.values():
+        res.check(f"{s['folder'].rsplit('/', 1)[-1]}: the run finished (no blow-up)", 0.0 if s["status"] == "finished" else 1.0, 0.0)
+    first = next(iter(observables))
+    reference = summaries[knob_runs[REFERENCE].label]
+    res.check(f"{first}: default minus Picard tolerance {REFERENCE[1]:g}, abs (m)",
+              abs(observables[first](base) - observables[first](reference)), READING)
+    head = " | ".join(f"{o} | error" for o in observables)
+    lines = [f"The error: the value minus the finest run's ({finest['particles']['fluid']} particles).", "",
+             f"| knob | setting | {head} | steps | wall time (s) |", "|---|---|" + "---|---|" * len(observables) + "---|---|"]
+    for knob, points in curves.items():
+        for setting, s in points:
+            cells = " | ".join(f"{f(s):.4g} | {f(s) - f(finest):+.3g}" for f in observables.values())
+            lines.append(f"| {knob} | {setting} | {cells} | {s['steps']} | {s['wall_time_s']:.0f} |")
+    for o, f in observables.items():
+        res.check(f"{o}: default minus the finest run", f(base) - f(finest))
+    res.markdown("## Error against wall time\n\n" + "\n".join(lines))
+    _figure(res, curves, observables, finest)
+    return res
+
+
+def _figure(res, curves, observables, finest):
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(observables), figsize=(5.2 * len(observables), 3.8), squeeze=False)
+    for ax, (o, f) in zip(axes[0], observables.items()):
+        for knob, points in curves.items():
+            pts = [(s["wall_time_s"], abs(f(s) - f(finest))) for _, s in points if s is not finest]
+            ax.plot(*zip(*pts), "o-", label=knob)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("wall time of the run (s)")
+        ax.set_ylabel(f"|{o} - finest run's|")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    res.figure("accuracy_cost.png", fig)
