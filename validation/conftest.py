@@ -66,7 +66,8 @@ def quick_matrix():
 def _diagnosis(folder):
     """The summary's diagnosis of a run that did not finish, else the last lines of its log."""
     summary = folder / SUMMARY
-    if summary.exists() and json.loads(summary.read_text()).get("diagnosis"):
-        return json.loads(summary.read_text())["diagnosis"]
+    diagnosis = json.loads(summary.read_text()).get("diagnosis") if summary.exists() else None
+    if diagnosis:
+        return diagnosis
     log = folder / sweep.LOG
     return " | ".join(log.read_text().splitlines()[-3:]) if log.exists() else "no summary and no log"
