@@ -57,7 +57,7 @@ bench-headline: $(STAMP)  ## whole Mix 1 slump runs at the paper's resolution, t
 
 bench-peer: $(STAMP)  ## the dam break in scc-sph and in PySPH side by side (installs PySPH from source, minutes), JSON under benchmarks/results/
 	$(BIN)/pip install --quiet -e '.[test,peer]'
-	SCC_PEER=1 $(BIN)/python -m pytest benchmarks/test_peer.py -q --benchmark-only \
+	SCC_PEER=1 $(BIN)/python -m pytest benchmarks/test_peer.py -q -s --benchmark-only \
 	  --benchmark-storage=file://benchmarks/results --benchmark-save=peer
 	$(BIN)/python -m benchmarks.page
 

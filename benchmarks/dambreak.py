@@ -28,6 +28,7 @@ from solver.particles import FLUID
 from solver.simulation import Simulation
 
 A = 0.05715  # column width a, m (2.25 in)
+PROGRESS_EVERY = 10.0  # s of wall time between run_scc's progress lines
 DENSITY = 1000.0  # water, kg/m^3
 VISCOSITY = 1.0e-3  # water, Pa s
 GRAVITY = 9.81  # m/s^2
@@ -79,16 +80,17 @@ def scc_scene(cells, t_end=T_END):
     })
 
 
-def run_scc(cells, t_end=T_END, max_steps=None):
+def run_scc(cells, t_end=T_END, max_steps=None, progress=False):
     """Run the case in scc-sph; returns the record (front series, wall time of the steps, counts).
 
     The wall time is that of the time steps only (the set-up and Numba's compilation are not in it).
+    ``progress``: a line on stdout every PROGRESS_EVERY seconds of wall time (simulated T, step, dt, PCG, front, ETA).
     """
     sim = Simulation(scc_scene(cells, t_end))
     tau, end = time_scale(), t_end * time_scale()
     times, fronts = [0.0], [_front(sim.state)]
     steps = pcg = 0
-    start = time.perf_counter()
+    start = last = time.perf_counter()
     while sim.t < end * (1 - 1e-12) and (max_steps is None or steps < max_steps):
         next_sample = SAMPLE * tau * (np.floor(sim.t / (SAMPLE * tau) * (1 + 1e-9)) + 1)
         info = sim.step(dt_cap=min(next_sample, end) - sim.t)
@@ -96,6 +98,12 @@ def run_scc(cells, t_end=T_END, max_steps=None):
         pcg += info.pcg_iterations
         times.append(sim.t / tau)
         fronts.append(_front(sim.state))
+        now = time.perf_counter()
+        if progress and now - last >= PROGRESS_EVERY:
+            last, wall = now, now - start
+            eta = wall * (end - sim.t) / sim.t
+            print(f"scc-sph dam break, {cells} across: T = {sim.t / tau:.3f}/{t_end:g}  step {steps}  dt = {info.dt:.2e} s  "
+                  f"PCG {info.pcg_iterations} it  front Z = {fronts[-1]:.3f}  wall {wall:.0f} s  ETA {eta:.0f} s", flush=True)
     wall = time.perf_counter() - start
     fluid = int(np.count_nonzero(sim.state.kind == FLUID))
     return record("scc-sph", cells, times, fronts, wall, steps, fluid, len(sim.state) - fluid,

@@ -88,12 +88,15 @@ class DamBreak(Application):
         self._sample(solver)
 
 
-def run_pysph(cells, t_end=case.T_END, max_steps=None):
-    """Run the case in PySPH; returns the record of dambreak.record (the wall time of the steps only, not the code generation)."""
+def run_pysph(cells, t_end=case.T_END, max_steps=None, progress=False):
+    """Run the case in PySPH; returns the record of dambreak.record (the wall time of the steps only, not the code generation).
+
+    ``progress``: PySPH's own progress bar on stdout.
+    """
     get_config().use_openmp = True  # PySPH's generated loops on the OpenMP threads
     with tempfile.TemporaryDirectory() as out:
         app = DamBreak(cells, t_end, out)
-        argv = ["--disable-output", "-q"] + (["--max-steps", str(max_steps)] if max_steps else [])
+        argv = ["--disable-output"] + ([] if progress else ["-q"]) + (["--max-steps", str(max_steps)] if max_steps else [])
         app.run(argv)
     fluid, wall = (len(pa.x) for pa in app.particles)
     return case.record("PySPH", cells, app.times, app.fronts, app.finished - app.started, len(app.times) - 1, fluid, wall,

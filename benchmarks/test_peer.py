@@ -10,8 +10,10 @@ excluded: each code compiles once, before it is timed). The benchmark page
 (benchmarks/page.py) puts the two side by side with their wall-time ratio.
 
 ``make bench-peer`` installs PySPH (the ``peer`` extra, built from source) and
-runs this (SCC_PEER=1); ``make bench`` skips it. SCC_PEER_CELLS sets the
-particles across the column (default 20: 16,000 fluid particles).
+runs this (SCC_PEER=1, with pytest's ``-s``, so that each timed run's progress
+shows: scc-sph's line every 10 s, PySPH's own bar); ``make bench`` skips it.
+SCC_PEER_CELLS sets the particles across the column (default 20: 16,000 fluid
+particles).
 """
 import os
 import platform
@@ -35,7 +37,7 @@ def _runner(code):
 def test_peer(benchmark, code):
     run = _runner(code)
     run(4, max_steps=3)  # compile (Numba) or generate and build (PySPH) outside the timing
-    rec = benchmark.pedantic(run, args=(CELLS,), rounds=1, iterations=1)
+    rec = benchmark.pedantic(run, args=(CELLS,), kwargs={"progress": True}, rounds=1, iterations=1)
     benchmark.extra_info.update(rec)
     benchmark.extra_info.update({
         "threads": {k: os.environ.get(k) for k in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS")},
