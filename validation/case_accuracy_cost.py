@@ -65,10 +65,6 @@ def _base(level):
     return case_resolution.RUNS(level)[0 if level == "full" else 1]
 
 
-def _finest(level):
-    return case_resolution.RUNS(level)[-1]
-
-
 def _knob_runs(level):
     """{(knob, value): Run} for every knob setting but the default."""
     base = _base(level)
@@ -94,9 +90,9 @@ def run(level):
     res = Result("accuracy_cost", level)
     knob_runs = _knob_runs(level)
     summaries = sweep.results(RUNS(level), level)
-    base, finest = summaries[_base(level).label], summaries[_finest(level).label]
-    observables = _observables(level)
     resolution = [summaries[r.label] for r in case_resolution.RUNS(level)]
+    base, finest = summaries[_base(level).label], resolution[-1]
+    observables = _observables(level)
     curves = {"resolution": [(f"{s['particles']['fluid']} particles", s) for s in resolution]}
     for name, (_, values, default) in KNOBS.items():
         points = [(_value(v), summaries[knob_runs[(name, v)].label]) for v in values[level]] + [(f"{_value(default)} (default)", base)]
