@@ -76,6 +76,46 @@ not depend on the unknowns the pair adds nothing to the matrix, only to the
 right-hand side, and the matrix stays the symmetric fluid graph Laplacian,
 positive definite once one Dirichlet node is connected.
 
+Unilateral contact (``projection.wall_contact``). The normal term holds the
+fluid's normal velocity to the wall's both ways ("bilateral", the default): into
+the wall, where the wall pushes, and away from it, where it pulls, with a
+pressure down to about -rho / dt (v*_a - v_w) . n times a spacing. A real wall
+pushes but does not pull: air at P = 0 gets into any gap that opens between the
+concrete and the steel. "unilateral" releases a pair whose wall would pull: the
+contact pressure, the pressure continued along the normal to the wall's surface,
+P_s = P_a - rho / dt (v*_a - v_w) . n h_a (h_a the height of a above the
+surface), is below zero while a moves away from the wall. A released pair keeps
+only the tangential continuation, so that a particle may leave the wall; since
+P_s is the same for every dummy of a wall that a sees, it leaves with all of
+them. Pairs are released after a solve and the solve repeated (warm-started;
+only the right-hand side changes), until no new pair is in tension or after
+``CONTACT_PASSES`` solves. Without a free surface (a closed or periodic
+channel) the pressure level, and so its sign, is arbitrary, and every pair
+stays in contact. In a tank at rest the two agree to the bit (no pair is in
+tension); a layer on a plate pulled away at 1 m/s falls freely when unilateral,
+and is sucked after the plate at 3.4 times the free fall when bilateral
+(solver/tests/test_wall_contact.py).
+Why it exists. Bilateral, the Abrams cone lifted at 1 m/s holds Mix 3 by
+suction: on the 1,000-particle quick run (0.25 s) the lowest pressure next to
+the cone's wall was -1e4 to -1e5 Pa from 0.01 s on (the hydrostatic pressure at
+the plate is +7 kPa), speeds reached 2.6 m/s within 0.02 s, a lump rode up
+inside the cone, and from about 0.2 s it could run away (pressures of 1e7 Pa,
+particles out of the domain at 60 m/s: the reason validation/slumpcase.py stops
+that run at 0.2 s). Unilateral, the same run stays between -3.2 kPa and +4 kPa,
+its largest speed follows the concrete's fall out of the cone (1.4 m/s at
+0.25 s), and it takes 89 steps against 222.
+Why it is not the default. With it the 5,000-particle Mix 1 slump
+(validation/test_coarse_slump.py, lift 0.15 m/s, friction walls) goes wrong:
+to 0.42 s its pressures stay within -8 kPa and +19 kPa, but then particles next
+to the cone's wall (up to 979 of the 5,000 released from a wall) reach
+-2e5 Pa in the fluid itself (P_a, not the contact pressure) and 6-8 m/s by
+0.43 s (stopped at 0.45 s); two earlier forms of the release (P_w < 0, and P_a
+plus the normal term, pair by pair) blew up at 0.30 and 0.39 s. That was not
+traced further; the friction of the cone,
+which still drags a released particle's neighbourhood up with the wall, is
+the first suspect. Until it is, the bilateral condition and its suction stay
+the default, and the pages that depend on it say so.
+
 Deficient supports. Next to the free surface the Laplacian's support is cut
 off: the fluid graph Laplacian then sees no neighbours on the air side, which
 acts as a zero-flux condition there and raises the pressure below the surface
@@ -128,6 +168,8 @@ from .sparse import converged, csr_pattern, pcg
 
 # Marrone et al. (2010): a smallest eigenvalue of M_a at most this is free surface without a scan
 SURELY_SURFACE = 0.2
+# unilateral wall contact: at most this many pressure solves a step (the contact set is then kept as it stands)
+CONTACT_PASSES = 4
 
 
 @dataclass
@@ -136,6 +178,8 @@ class ProjectionInfo:
     residual: float  # relative residual |b - A p| / |b|
     surface: int  # number of free-surface particles
     near_surface: np.ndarray  # mask: free-surface particles and those whose support holds one
+    contact_passes: int = 1  # pressure solves of the step (unilateral wall contact: one more per change of the contact set)
+    separated: int = 0  # fluid particles with at least one wall pair released (separated from the wall)
 
 
 def wetness(kind, shepard, full_sum, wet_sum):
@@ -213,11 +257,12 @@ def scan_covered(start, nbr, dx, fv, kind, o, candidate, h, vol, sure):
 
 
 @njit(cache=True, inline="always")
-def _ghost(k, a, b, dx, vstar, normal, tangential, dt, rho):
+def _ghost(k, a, b, dx, vstar, normal, tangential, dt, rho, released):
     """G_aw = P_w - P_a for the fluid-wall pair k = (a, w), in Pa.
 
     ``tangential[a]`` is the pressure gradient whose tangential part is continued
-    into the wall (Pa/m).
+    into the wall (Pa/m). A ``released`` pair (separating from the wall) has no
+    normal reaction term: only the tangential continuation.
     """
     nx = 0.0  # n . (x_w - x_a)
     nv = 0.0  # n . (v*_a - v_w)
@@ -229,6 +274,8 @@ def _ghost(k, a, b, dx, vstar, normal, tangential, dt, rho):
     tx = 0.0  # grad_t P_a . (x_w - x_a)
     for d in range(3):
         tx -= (tangential[a, d] - ng * normal[b, d]) * dx[k, d]
+    if released:
+        return tx
     return rho / dt * nv * nx + tx
 
 
@@ -269,7 +316,7 @@ def _assemble(start, nbr, fv, vol, kind, row_of, kappa, air, full_f):
 
 
 @njit(cache=True, parallel=True)
-def _wall_flux(rows, start, nbr, dx, fv, vol, kind, vstar, normal, tangential, dt, rho, kappa):
+def _wall_flux(rows, start, nbr, dx, fv, vol, kind, vstar, normal, tangential, dt, rho, kappa, released):
     """sum over wall neighbours w of w_aw G_aw, for every unknown row (Pa m^3)."""
     out = np.zeros(rows.shape[0])
     for i in prange(rows.shape[0]):
@@ -279,13 +326,13 @@ def _wall_flux(rows, start, nbr, dx, fv, vol, kind, vstar, normal, tangential, d
             b = nbr[k]
             if kind[b] != 0:
                 wab = 2.0 * kappa * vol[a] * vol[b] * fv[k]
-                acc_i += wab * _ghost(k, a, b, dx, vstar, normal, tangential, dt, rho)
+                acc_i += wab * _ghost(k, a, b, dx, vstar, normal, tangential, dt, rho, released[k])
         out[i] = acc_i
     return out
 
 
 @njit(cache=True, parallel=True)
-def _correct(start, nbr, dx, gw, vol, kind, p, vstar, normal, tangential, dt, rho):
+def _correct(start, nbr, dx, gw, vol, kind, p, vstar, normal, tangential, dt, rho, released):
     """Eq. (11): v = v* - dt/rho grad P for fluid particles (walls keep v*)."""
     n = start.shape[0] - 1
     v = vstar.copy()
@@ -299,7 +346,7 @@ def _correct(start, nbr, dx, gw, vol, kind, p, vstar, normal, tangential, dt, rh
             if kind[b] == 0:
                 dp = p[b] - p[a]
             else:
-                dp = _ghost(k, a, b, dx, vstar, normal, tangential, dt, rho)
+                dp = _ghost(k, a, b, dx, vstar, normal, tangential, dt, rho, released[k])
             for d in range(3):
                 g[d] += vol[b] * dp * gw[k, d]
         for d in range(3):
@@ -307,11 +354,43 @@ def _correct(start, nbr, dx, gw, vol, kind, p, vstar, normal, tangential, dt, rh
     return v, grad
 
 
+@njit(cache=True, parallel=True)
+def _in_tension(start, nbr, dx, kind, depth, p, vstar, normal, dt, rho, released):
+    """Wall pairs k = (a, w) of fluid a, not yet released, whose wall would pull a: the contact pressure is below zero.
+
+    The contact pressure is the pressure continued to the wall's surface along
+    the normal, P_s = P_a - rho / dt (v*_a - v_w) . n  h_a, with h_a =
+    -n . (x_w - x_a) - d_w the height of a above the surface (d_w the depth of
+    w, m). It is the same for every dummy of one wall that a sees, so a
+    particle leaves a wall with all of that wall's pairs, and only while it
+    moves away from it, (v*_a - v_w) . n > 0.
+    """
+    n = start.shape[0] - 1
+    out = np.zeros(nbr.shape[0], dtype=np.bool_)
+    for a in prange(n):
+        if kind[a] != 0:
+            continue
+        for k in range(start[a], start[a + 1]):
+            b = nbr[k]
+            if kind[b] == 0 or released[k]:
+                continue
+            height = -depth[b]  # h_a = n . (x_a - x_w) - d_w
+            nv = 0.0  # n . (v*_a - v_w)
+            for d in range(3):
+                height += normal[b, d] * dx[k, d]
+                nv += normal[b, d] * (vstar[a, d] - vstar[b, d])
+            out[k] = nv > 0.0 and p[a] - rho / dt * nv * max(height, 0.0) < 0.0
+    return out
+
+
 class Projection:
     """Eqs. (9)-(11) with the options of the scene's ``[projection]`` table."""
 
-    def __init__(self, density, smoothing_ratio, tolerance, max_iterations, surface_threshold, density_relaxation):
+    def __init__(self, density, smoothing_ratio, tolerance, max_iterations, surface_threshold, density_relaxation,
+                 wall_contact, contact_passes=CONTACT_PASSES):
         self.rho = float(density)
+        self.unilateral = wall_contact == "unilateral"
+        self.contact_passes = int(contact_passes)
         self.gamma = float(density_relaxation)
         self.tolerance = float(tolerance)
         self.max_iterations = int(max_iterations)
@@ -345,28 +424,49 @@ class Projection:
         # Tangential pressure gradient for the wall ghosts: lagged, except in rows
         # cut by the free surface (thin films), where the lag fed back on itself.
         tangential = np.where(touches_surface[:, None], self.rho * np.asarray(body), state.gradp)
+        p = np.zeros(len(state))
+        iterations, residual = 0, 0.0
+        neumann = not surface.any()
+        # Unilateral contact: without a free surface the pressure level is arbitrary, and so is its sign.
+        unilateral = self.unilateral and not neumann
         rows, indptr, indices, data = _assemble(nb.start, nb.nbr, fv, state.vol, state.kind, row_of, self.kappa, touches_surface, self._full_f / dx**2)
         excess = shepard[rows] - self._full
         excess = np.where(touches_surface[rows], np.maximum(excess, 0.0), excess)
         relax = self.gamma * excess / (shepard[rows] * max(dt, relax_time))
-        rhs = -state.vol[rows] * self.rho / dt * (div[rows] - relax)
-        rhs += _wall_flux(rows, nb.start, nb.nbr, nb.dx, fv, state.vol, state.kind, vstar, state.normal, tangential, dt, self.rho, self.kappa)
-        p = np.zeros(len(state))
-        iterations, residual = 0, 0.0
-        if len(rows):
-            neumann = not surface.any()
-            if neumann:
-                rhs -= rhs.mean()
-            x, iterations, residual = self._pcg(indptr, indices, data, rhs, state.p[rows])
-            if neumann:
-                x -= x.mean()
-            p[rows] = x
+        source = -state.vol[rows] * self.rho / dt * (div[rows] - relax)
+        # Released wall pairs change only the right-hand side: the matrix is the fluid graph Laplacian either way.
+        released = np.zeros(len(nb.nbr), dtype=bool)
+        passes = 0
+        x = state.p  # each solve starts from the latest pressure
+        while True:
+            passes += 1
+            rhs = source + _wall_flux(rows, nb.start, nb.nbr, nb.dx, fv, state.vol, state.kind, vstar, state.normal, tangential, dt, self.rho, self.kappa, released)
+            if len(rows):
+                if neumann:
+                    rhs -= rhs.mean()
+                # later passes measure their residual against the first one's right-hand side: a
+                # re-solve whose released pairs leave almost nothing (a free fall) still stops
+                sol, its, residual = self._pcg(indptr, indices, data, rhs, x[rows], 0.0 if passes == 1 else norm_ref)
+                if passes == 1:
+                    norm_ref = float(np.linalg.norm(rhs))
+                iterations += its
+                if neumann:
+                    sol -= sol.mean()
+                p[rows] = sol
+            if not unilateral or passes == self.contact_passes:
+                break
+            tension = _in_tension(nb.start, nb.nbr, nb.dx, state.kind, state.depth, p, vstar, state.normal, dt, self.rho, released)
+            if not tension.any():
+                break
+            released |= tension
+            x = p.copy()
         state.p = p
-        v, state.gradp = _correct(nb.start, nb.nbr, nb.dx, gw, state.vol, state.kind, p, vstar, state.normal, tangential, dt, self.rho)
-        return v, ProjectionInfo(iterations, residual, int(surface.sum()), touches_surface)
+        v, state.gradp = _correct(nb.start, nb.nbr, nb.dx, gw, state.vol, state.kind, p, vstar, state.normal, tangential, dt, self.rho, released)
+        released_particles = np.unique(np.repeat(np.arange(len(state)), nb.counts)[released])
+        return v, ProjectionInfo(iterations, residual, int(surface.sum()), touches_surface, passes, len(released_particles))
 
-    def _pcg(self, indptr, indices, data, b, x0):
-        x, iterations, residual = pcg(indptr, indices, data, b, x0.copy(), self.tolerance, self.max_iterations)
+    def _pcg(self, indptr, indices, data, b, x0, norm_ref=0.0):
+        x, iterations, residual = pcg(indptr, indices, data, b, x0.copy(), self.tolerance, self.max_iterations, norm_ref)
         if not converged(iterations, residual, self.tolerance, self.max_iterations):
             raise SolverDiverged(
                 f"pressure PCG did not reach tolerance {self.tolerance:g} (limit {self.max_iterations} iterations): "

@@ -107,7 +107,8 @@ class Simulation:
         self.t = time_
         self.steps = step
         proj = scene["projection"]
-        self.projection = Projection(self.rho, scene["resolution"]["smoothing_ratio"], proj["tolerance"], proj["max_iterations"], proj["surface_threshold"], proj["density_relaxation"])
+        self.projection = Projection(self.rho, scene["resolution"]["smoothing_ratio"], proj["tolerance"], proj["max_iterations"], proj["surface_threshold"], proj["density_relaxation"],
+                                     proj["wall_contact"])
         self.ctx = Context(state=state, dx=self.dx, h=self.h, kappa=self.projection.kappa)
         registry = effect_registry()
         self.effects = [registry[name](scene, self.ctx) for name in scene["effects"]]
@@ -231,6 +232,9 @@ class Simulation:
         timings["update"] += time.perf_counter() - t5
         self._check()
         reported = {f"{e.name}.{k}": v for e in self.effects for k, v in e.last_info.items()}
+        if self.projection.unilateral:
+            reported["projection.contact_passes"] = info.contact_passes
+            reported["projection.separated"] = info.separated
         return StepInfo(dt, info.iterations, info.residual, info.surface, fallback, timings, reported)
 
     def _advance(self, st, dt, relax_time, timings, measure_force):

@@ -33,7 +33,9 @@ QUICK_END = 0.25  # s, run.end_time of the quick runs, but for the scenes of QUI
 # differ only in it, two blew up (numpy without AVX2: t = 0.227 s; killed at 0.1 s and resumed: t = 0.244 s), and
 # none of six other seeds did; the other twelve quick runs finished in every numerical environment tried (OpenBLAS
 # kernels and threads, numpy's SIMD). A CI run on another machine (2026-12-17) failed on a quick run that did not
-# finish; which one was not recorded. Mix 3's quick runs stop at the paper's first figure time.
+# finish; which one was not recorded. Mix 3's quick runs stop at the paper's first figure time. What carries the
+# lump is suction: the bilateral wall condition lets the lifted cone pull (-1e4 to -1e5 Pa next to its wall from
+# 0.01 s); projection.wall_contact = "unilateral" removes it, but is not yet stable in the slump (solver/projection.py).
 QUICK_END_OF = {"mix3.toml": 0.2}
 EN_DIAMETERS = 0.05  # m: EN 12350-8 repeats a test whose two diameters differ by more than 50 mm
 PAPER_PARTICLES = 23581
