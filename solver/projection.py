@@ -76,45 +76,45 @@ not depend on the unknowns the pair adds nothing to the matrix, only to the
 right-hand side, and the matrix stays the symmetric fluid graph Laplacian,
 positive definite once one Dirichlet node is connected.
 
-Unilateral contact (``projection.wall_contact``). The normal term holds the
-fluid's normal velocity to the wall's both ways ("bilateral", the default): into
-the wall, where the wall pushes, and away from it, where it pulls, with a
-pressure down to about -rho / dt (v*_a - v_w) . n times a spacing. A real wall
-pushes but does not pull: air at P = 0 gets into any gap that opens between the
-concrete and the steel. "unilateral" releases a pair whose wall would pull: the
-contact pressure, the pressure continued along the normal to the wall's surface,
-P_s = P_a - rho / dt (v*_a - v_w) . n h_a (h_a the height of a above the
-surface), is below zero while a moves away from the wall. A released pair keeps
-only the tangential continuation, so that a particle may leave the wall; since
-P_s is the same for every dummy of a wall that a sees, it leaves with all of
-them. Pairs are released after a solve and the solve repeated (warm-started;
-only the right-hand side changes), until no new pair is in tension or after
+Unilateral contact (``projection.wall_contact = "unilateral"``, the default).
+The normal term holds the fluid's normal velocity to the wall's both ways
+("bilateral"): into the wall, where the wall pushes, and away from it, where it
+pulls, with a pressure down to about -rho / dt (v*_a - v_w) . n times a
+spacing. A real wall pushes but does not pull: air at P = 0 gets into any gap
+that opens between the concrete and the steel. So a pair is released while its
+wall would pull, that is while a moves away from the wall,
+(v*_a - v_w) . n > 0, and the contact pressure, the pressure continued along
+the normal to the wall's surface, P_s = P_a - rho / dt (v*_a - v_w) . n h_a
+(h_a the height of a above the surface), is below zero; P_s is the same for
+every dummy of a wall that a sees, so a particle leaves a wall with all of them.
+A released pair of an unknown particle is air: a P = 0 neighbour in the matrix
+and in the corrector, and its row, like a row next to the free surface,
+corrects only compression in the density relaxation (the gap is not an
+expansion to undo). A free-surface particle (P = 0 already) keeps the
+tangential continuation of a released pair, without its normal term: air there
+would break the hydrostatic gradient along the top edge of a tank's wall, where
+round-off motion releases pairs. Pairs are released after a solve and the
+solve repeated (warm-started), until no new pair is in tension or after
 ``CONTACT_PASSES`` solves. Without a free surface (a closed or periodic
 channel) the pressure level, and so its sign, is arbitrary, and every pair
-stays in contact. In a tank at rest the two agree to the bit (no pair is in
-tension); a layer on a plate pulled away at 1 m/s falls freely when unilateral,
-and is sucked after the plate at 3.4 times the free fall when bilateral
-(solver/tests/test_wall_contact.py).
-Why it exists. Bilateral, the Abrams cone lifted at 1 m/s holds Mix 3 by
-suction: on the 1,000-particle quick run (0.25 s) the lowest pressure next to
-the cone's wall was -1e4 to -1e5 Pa from 0.01 s on (the hydrostatic pressure at
-the plate is +7 kPa), speeds reached 2.6 m/s within 0.02 s, a lump rode up
-inside the cone, and from about 0.2 s it could run away (pressures of 1e7 Pa,
-particles out of the domain at 60 m/s: the reason validation/slumpcase.py stops
-that run at 0.2 s). Unilateral, the same run stays between -3.2 kPa and +4 kPa,
-its largest speed follows the concrete's fall out of the cone (1.4 m/s at
-0.25 s), and it takes 89 steps against 222.
-Why it is not the default. With it the 5,000-particle Mix 1 slump
-(validation/test_coarse_slump.py, lift 0.15 m/s, friction walls) goes wrong:
-to 0.42 s its pressures stay within -8 kPa and +19 kPa, but then particles next
-to the cone's wall (up to 979 of the 5,000 released from a wall) reach
--2e5 Pa in the fluid itself (P_a, not the contact pressure) and 6-8 m/s by
-0.43 s (stopped at 0.45 s); two earlier forms of the release (P_w < 0, and P_a
-plus the normal term, pair by pair) blew up at 0.30 and 0.39 s. That was not
-traced further; the friction of the cone,
-which still drags a released particle's neighbourhood up with the wall, is
-the first suspect. Until it is, the bilateral condition and its suction stay
-the default, and the pages that depend on it say so.
+stays in contact. In a tank at rest the two conditions agree to the bit; a
+layer on a plate pulled away at 1 m/s falls freely (exactly) when unilateral
+and is sucked after the plate at 3.4 times the free fall, with P down to
+-4 kPa, when bilateral (solver/tests/test_wall_contact.py).
+Why. Bilateral, the Abrams cone lifted at 1 m/s held Mix 3 by suction: on the
+1,000-particle quick run (0.25 s) the lowest pressure next to the cone's wall
+was -1e4 to -1e5 Pa from 0.01 s on (the hydrostatic pressure at the plate is
++7 kPa), speeds reached 2.6 m/s within 0.02 s, a lump rode up inside the cone,
+and from about 0.2 s it could run away (pressures of 1e7 Pa, particles out of
+the domain at 60 m/s). Unilateral, the same run stays between -0.3 and
++11 kPa (the concrete landing on the plate), its largest speed follows the
+concrete's fall out of the cone (1.7 m/s at 0.25 s), and it takes 106 steps
+against 222. Two simpler releases failed on the 5,000-particle Mix 1 slump
+(validation/test_coarse_slump.py): releasing a pair to air wherever the ghost
+pressure P_w was below zero blew it up at 0.30 s, and keeping the tangential
+continuation for every released pair let the loosened layer next to the cone
+reach -2e5 Pa and 6-8 m/s by 0.43 s. With the form above it runs to 0.6 s
+between -9 and +6 kPa, at most 1.8 m/s.
 
 Deficient supports. Next to the free surface the Laplacian's support is cut
 off: the fluid graph Laplacian then sees no neighbours on the air side, which
@@ -180,6 +180,7 @@ class ProjectionInfo:
     near_surface: np.ndarray  # mask: free-surface particles and those whose support holds one
     contact_passes: int = 1  # pressure solves of the step (unilateral wall contact: one more per change of the contact set)
     separated: int = 0  # fluid particles with at least one wall pair released (separated from the wall)
+    released: np.ndarray = None  # per neighbour pair: the wall pairs released (unilateral contact)
 
 
 def wetness(kind, shepard, full_sum, wet_sum):
@@ -261,8 +262,8 @@ def _ghost(k, a, b, dx, vstar, normal, tangential, dt, rho, released):
     """G_aw = P_w - P_a for the fluid-wall pair k = (a, w), in Pa.
 
     ``tangential[a]`` is the pressure gradient whose tangential part is continued
-    into the wall (Pa/m). A ``released`` pair (separating from the wall) has no
-    normal reaction term: only the tangential continuation.
+    into the wall (Pa/m). ``released``: without the normal term (a free-surface
+    particle leaving the wall), the tangential continuation alone.
     """
     nx = 0.0  # n . (x_w - x_a)
     nv = 0.0  # n . (v*_a - v_w)
@@ -280,11 +281,12 @@ def _ghost(k, a, b, dx, vstar, normal, tangential, dt, rho, released):
 
 
 @njit(cache=True, parallel=True)
-def _assemble(start, nbr, fv, vol, kind, row_of, kappa, air, full_f):
+def _assemble(start, nbr, fv, vol, kind, row_of, kappa, air, full_f, released):
     """CSR rows of the Laplacian for the unknown particles (row_of >= 0).
 
     Rows with ``air[a]`` get the weight missing from their support against a
-    full lattice (``full_f`` = sum_lattice V_b F_ab, 1/m^2) as P = 0 neighbours.
+    full lattice (``full_f`` = sum_lattice V_b F_ab, 1/m^2) as P = 0 neighbours;
+    so does each ``released`` wall pair (air in the gap at the wall).
     """
     rows, indptr = csr_pattern(start, nbr, row_of)
     nrow = rows.shape[0]
@@ -300,7 +302,10 @@ def _assemble(start, nbr, fv, vol, kind, row_of, kappa, air, full_f):
         for k in range(start[a], start[a + 1]):
             b = nbr[k]
             if kind[b] != 0:
-                present += 2.0 * kappa * vol[a] * vol[b] * fv[k]
+                wab = 2.0 * kappa * vol[a] * vol[b] * fv[k]
+                present += wab
+                if released[k]:
+                    diag += wab  # the gap is air: a P = 0 neighbour
                 continue  # walls: ghost pairs add nothing to the matrix
             wab = 2.0 * kappa * vol[a] * vol[b] * fv[k]
             present += wab
@@ -317,23 +322,24 @@ def _assemble(start, nbr, fv, vol, kind, row_of, kappa, air, full_f):
 
 @njit(cache=True, parallel=True)
 def _wall_flux(rows, start, nbr, dx, fv, vol, kind, vstar, normal, tangential, dt, rho, kappa, released):
-    """sum over wall neighbours w of w_aw G_aw, for every unknown row (Pa m^3)."""
+    """sum over the wall neighbours w in contact (not ``released``) of w_aw G_aw, for every unknown row (Pa m^3)."""
     out = np.zeros(rows.shape[0])
     for i in prange(rows.shape[0]):
         a = rows[i]
         acc_i = 0.0
         for k in range(start[a], start[a + 1]):
             b = nbr[k]
-            if kind[b] != 0:
+            if kind[b] != 0 and not released[k]:
                 wab = 2.0 * kappa * vol[a] * vol[b] * fv[k]
-                acc_i += wab * _ghost(k, a, b, dx, vstar, normal, tangential, dt, rho, released[k])
+                acc_i += wab * _ghost(k, a, b, dx, vstar, normal, tangential, dt, rho, False)
         out[i] = acc_i
     return out
 
 
 @njit(cache=True, parallel=True)
-def _correct(start, nbr, dx, gw, vol, kind, p, vstar, normal, tangential, dt, rho, released):
-    """Eq. (11): v = v* - dt/rho grad P for fluid particles (walls keep v*)."""
+def _correct(start, nbr, dx, gw, vol, kind, p, vstar, normal, tangential, dt, rho, released, surface):
+    """Eq. (11): v = v* - dt/rho grad P for fluid particles (walls keep v*); a ``released`` wall pair is air
+    (P_w = 0) for an unknown particle and the tangential continuation for a ``surface`` one."""
     n = start.shape[0] - 1
     v = vstar.copy()
     grad = np.zeros((n, 3))
@@ -345,6 +351,8 @@ def _correct(start, nbr, dx, gw, vol, kind, p, vstar, normal, tangential, dt, rh
             b = nbr[k]
             if kind[b] == 0:
                 dp = p[b] - p[a]
+            elif released[k] and not surface[a]:
+                dp = -p[a]  # the gap is air
             else:
                 dp = _ghost(k, a, b, dx, vstar, normal, tangential, dt, rho, released[k])
             for d in range(3):
@@ -411,8 +419,12 @@ class Projection:
         candidate = (divr < self.surface_limit) & (state.kind == 0)
         return candidate & ~scan_covered(nb.start, nb.nbr, nb.dx, fv, state.kind, o, candidate, self.smoothing_ratio * dx, dx**3, SURELY_SURFACE)
 
-    def solve(self, state, nb, fv, gw, shepard, div, vstar, dt, surface, dx, body, relax_time):
-        """Pressure (into state.p) and the corrected velocity for v*; returns (v, info)."""
+    def solve(self, state, nb, fv, gw, shepard, div, vstar, dt, surface, dx, body, relax_time, contact=None):
+        """Pressure (into state.p) and the corrected velocity for v*; returns (v, info).
+
+        ``contact``: the released wall pairs of an earlier attempt at the same step (same pairs), kept as they
+        are in one solve, so that an effect that iterates the step (the fibre penalty) sees a smooth response.
+        """
         fluid = state.kind == 0
         unknown = fluid & ~surface
         row_of = np.full(len(state), -1, dtype=np.int64)
@@ -429,17 +441,17 @@ class Projection:
         neumann = not surface.any()
         # Unilateral contact: without a free surface the pressure level is arbitrary, and so is its sign.
         unilateral = self.unilateral and not neumann
-        rows, indptr, indices, data = _assemble(nb.start, nb.nbr, fv, state.vol, state.kind, row_of, self.kappa, touches_surface, self._full_f / dx**2)
-        excess = shepard[rows] - self._full
-        excess = np.where(touches_surface[rows], np.maximum(excess, 0.0), excess)
-        relax = self.gamma * excess / (shepard[rows] * max(dt, relax_time))
-        source = -state.vol[rows] * self.rho / dt * (div[rows] - relax)
-        # Released wall pairs change only the right-hand side: the matrix is the fluid graph Laplacian either way.
-        released = np.zeros(len(nb.nbr), dtype=bool)
+        released = np.zeros(len(nb.nbr), dtype=bool) if contact is None else contact.copy()
+        touches_surface[np.repeat(np.arange(len(state)), nb.counts)[released]] = True
         passes = 0
         x = state.p  # each solve starts from the latest pressure
         while True:
             passes += 1
+            rows, indptr, indices, data = _assemble(nb.start, nb.nbr, fv, state.vol, state.kind, row_of, self.kappa, touches_surface, self._full_f / dx**2, released)
+            excess = shepard[rows] - self._full
+            excess = np.where(touches_surface[rows], np.maximum(excess, 0.0), excess)
+            relax = self.gamma * excess / (shepard[rows] * max(dt, relax_time))
+            source = -state.vol[rows] * self.rho / dt * (div[rows] - relax)
             rhs = source + _wall_flux(rows, nb.start, nb.nbr, nb.dx, fv, state.vol, state.kind, vstar, state.normal, tangential, dt, self.rho, self.kappa, released)
             if len(rows):
                 if neumann:
@@ -453,17 +465,19 @@ class Projection:
                 if neumann:
                     sol -= sol.mean()
                 p[rows] = sol
-            if not unilateral or passes == self.contact_passes:
+            if not unilateral or contact is not None or passes == self.contact_passes:
                 break
             tension = _in_tension(nb.start, nb.nbr, nb.dx, state.kind, state.depth, p, vstar, state.normal, dt, self.rho, released)
             if not tension.any():
                 break
             released |= tension
+            # a particle that leaves a wall has air beside it: compression only, as next to the free surface
+            touches_surface[np.repeat(np.arange(len(state)), nb.counts)[released]] = True
             x = p.copy()
         state.p = p
-        v, state.gradp = _correct(nb.start, nb.nbr, nb.dx, gw, state.vol, state.kind, p, vstar, state.normal, tangential, dt, self.rho, released)
+        v, state.gradp = _correct(nb.start, nb.nbr, nb.dx, gw, state.vol, state.kind, p, vstar, state.normal, tangential, dt, self.rho, released, surface)
         released_particles = np.unique(np.repeat(np.arange(len(state)), nb.counts)[released])
-        return v, ProjectionInfo(iterations, residual, int(surface.sum()), touches_surface, passes, len(released_particles))
+        return v, ProjectionInfo(iterations, residual, int(surface.sum()), touches_surface, passes, len(released_particles), released)
 
     def _pcg(self, indptr, indices, data, b, x0, norm_ref=0.0):
         x, iterations, residual = pcg(indptr, indices, data, b, x0.copy(), self.tolerance, self.max_iterations, norm_ref)

@@ -159,10 +159,10 @@ CORE_KEYS = (
     Key("projection", "tolerance", positive, 1e-8, "-", "relative residual at which the pressure PCG stops"),
     Key("projection", "max_iterations", Number(1, integer=True), 2000, "-", "PCG iteration limit; exceeding it stops the run"),
     Key("projection", "density_relaxation", Number(0.0, 1.0), 1.0, "-", "fraction gamma of the kernel-sum error removed per force time scale (0: divergence-free only)"),
-    Key("projection", "wall_contact", one_of("bilateral", "unilateral"), "bilateral", "-",
-        "every wall pair holds the fluid's normal velocity to the wall's, pulling as well as pushing (bilateral), or walls "
-        "push but do not pull, a pair whose contact pressure would be below zero letting the fluid go (unilateral; "
-        "not yet stable in the slump: solver/projection.py)"),
+    Key("projection", "wall_contact", one_of("unilateral", "bilateral"), "unilateral", "-",
+        "walls push but do not pull: a pair whose contact pressure would be below zero releases the fluid to air "
+        "(unilateral), or every wall pair holds the fluid's normal velocity to the wall's, pulling too (bilateral): "
+        "solver/projection.py"),
     Key("projection", "surface_threshold", Number(0.0, 1.0, lo_open=True), 0.8, "-", "free-surface candidates where div r < threshold x its full-support value (then the scan of Marrone et al. 2010: solver/projection.py)"),
     Key("run", "end_time", positive, REQUIRED, "s", "simulated time at which the run ends"),
     Key("run", "max_steps", Number(1, integer=True), 10_000_000, "-", "step limit (a safety cap)"),

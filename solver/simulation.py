@@ -219,7 +219,7 @@ class Simulation:
         attempt = 0
         while True:  # once, unless an effect iterates a constraint through the step (Effect.accept)
             attempt += 1
-            info = self._advance(st, dt, relax_time, timings, measure_force=attempt == 1)
+            info = self._advance(st, dt, relax_time, timings, first=attempt == 1)
             if all([e.accept(ctx, dt) for e in self.effects]):
                 break
             for name, value in initial.items():
@@ -237,13 +237,17 @@ class Simulation:
             reported["projection.separated"] = info.separated
         return StepInfo(dt, info.iterations, info.residual, info.surface, fallback, timings, reported)
 
-    def _advance(self, st, dt, relax_time, timings, measure_force):
-        """Predictor, projection, velocity corrections and positions of one attempt at the step (in place on ``st``)."""
+    def _advance(self, st, dt, relax_time, timings, first):
+        """Predictor, projection, velocity corrections and positions of one attempt at the step (in place on ``st``).
+
+        A later attempt (``first`` false) keeps the first one's wall contact: the effect that asked for it
+        iterates on a response that the release of wall pairs would make jump.
+        """
         ctx = self.ctx
         vstar = st.v.copy()
         for e in self.effects:
             _timed(timings, e.name, e.accelerate, ctx, vstar, dt)
-        if measure_force:
+        if first:
             # Force criterion from the physical forces of the predictor; the pressure
             # impulse is excluded, since it does not scale with dt near a wall.
             force = np.linalg.norm(vstar[ctx.fluid] - st.v[ctx.fluid], axis=1)
@@ -251,7 +255,9 @@ class Simulation:
         t2 = time.perf_counter()
         surface = self.projection.free_surface(st, ctx.nb, ctx.fv, ctx.shepard, self.dx)
         div = correction.fluid_divergence(ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.gs, st.vol, st.kind, vstar, self.max_condition)
-        v, info = self.projection.solve(st, ctx.nb, ctx.fv, ctx.gw, ctx.shepard, div, vstar, dt, surface, self.dx, self.body_acceleration, relax_time)
+        v, info = self.projection.solve(st, ctx.nb, ctx.fv, ctx.gw, ctx.shepard, div, vstar, dt, surface, self.dx, self.body_acceleration, relax_time,
+                                        contact=None if first else self._contact)
+        self._contact = info.released
         t3 = time.perf_counter()
         timings["pressure"] = timings.get("pressure", 0.0) + t3 - t2
         for e in self.effects:

@@ -11,10 +11,10 @@ spread reaches 500 mm, 17 s), and the worked example of `validation/README.md`
 **How it is regenerated.** `validation/scenes/mix3.toml` (random fill, packed,
 the paper's friction, no aggregate particles: the paper resolved Table 2's
 classes for Mix 1 only), `cone.lift_speed` 0.15 and 1 m/s, to 17 s; the runs
-are shared with `case_results.py`. Level `quick`: 1,000 particles, 0.2 s
-(validation/slumpcase.py, `QUICK_END_OF`: after 0.2 s, at this resolution, the
-lump the 1 m/s cone carries can blow up; the cone carries it by the suction of
-the bilateral wall condition, solver/projection.py, `projection.wall_contact`).
+are shared with `case_results.py`. Level `quick`: 1,000 particles, 0.25 s.
+Until the wall contact was made unilateral (solver/projection.py,
+`projection.wall_contact`) the quick runs stopped at 0.2 s: the 1 m/s cone
+held a lump of this mix by suction, and after 0.2 s it could blow up.
 
 **Comparison and tolerances.** What holds of every slump run and the
 lift-speed effect, as for Mix 1 (`case_mix1_flow.py`). t500 and the final

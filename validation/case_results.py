@@ -30,7 +30,7 @@ final spread (only where the run stopped) against Table 1's, within the same
 50 mm. And one fact of the physics at every level: with the same yield stress
 and 5.6 times its plastic viscosity (54.3 against 9.77 Pa s), Mix 4 has spread
 less than Mix 1 at 2.2 s (or at the end of a shorter run) at either lift speed.
-The quick level (1,000 particles, 0.25 s, Mix 3 0.2 s: validation/slumpcase.py) reaches
+The quick level (1,000 particles, 0.25 s: validation/slumpcase.py) reaches
 none of the paper's numbers; it reports the table. The cost, wall time per
 simulated second of each run, is next to the paper's: 40 h for 2.2 s of Mix 1
 (65,455 s per simulated s) and 65 h for 3 s with fibres (78,000 s), on a

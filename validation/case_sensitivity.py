@@ -67,6 +67,13 @@ then no-slip for the yielded concrete), a tenth of it lets nearly all the
 concrete leave the cone. This page's full level measures the same at the
 paper's resolution and lift speed, to 17 s.
 
+Those runs had the bilateral wall contact, whose receding walls pull
+(solver/projection.py): most of the concrete they carried was held by suction,
+not by friction. With the unilateral contact (2026-12-17) the quick run with
+the paper's friction carries none above the cone's top at 0.25 s (against
+18.6 %; spread 366 mm), and the 5,000-particle run spreads to 499 mm at 1 s
+(t500 0.72 s) against 441 mm with the bilateral contact on the same code.
+
 **Measurements.** From the summary: t500 and the spread at the end. From the
 last frame: the fraction of the concrete above the cone's initial top (z > H =
 0.3 m, where no concrete was at the start) and the highest concrete particle.

@@ -41,16 +41,18 @@ that the spread never decreases (to a tenth of EN 12350-8's 10 mm reading
 step). For the smoothed run that last one is reported, not checked: the
 smoothing averages a front particle's velocity with its slower neighbours'
 behind it, so it can pull the front back, and whether it does is part of what
-this page measures (at the quick level it did, by 1.5 mm, 0.08 r0). The
+this page measures (at the quick level it did not; with the bilateral wall
+contact it had, by 1.5 mm, 0.08 r0). The
 effect of the smoothing is reported, not checked.
 
-**What the quick level showed** (1,000 particles, 1 m/s, 0.25 s): smoothed,
-the spread at 0.25 s is 238 mm against 419 mm; the smoothing adds 84 Pa s at
-the run's mean step (2.27 ms: the slower flow takes larger CFL steps, 110
-against 207), nine times the plastic viscosity, so the flow barely leaves the
-cone; the front's roughness is the same (15.2 mm mean over the run in both,
-0.86 r0); a step costs 10 % more. That is the coarse end of the prediction;
-the full level measures it where the paper ran.
+**What the quick level showed** (1,000 particles, 1 m/s, 0.25 s, with the
+unilateral wall contact of solver/projection.py): smoothed, the spread at
+0.25 s is 270 mm against 366 mm; the smoothing adds 65 Pa s at the run's mean
+step (2.98 ms: the slower flow takes larger CFL steps, 84 against 106), seven
+times the plastic viscosity, so the flow barely leaves the cone; the front's
+roughness is about the same (14.8 against 15.7 mm mean over the run, 0.8 r0);
+a step costs 25 % more. That is the coarse end of the prediction; the full
+level measures it where the paper ran.
 """
 import math
 

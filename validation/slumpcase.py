@@ -9,7 +9,7 @@ describes, and the figures: top and side views at the figure times
 
 Levels. ``full``: the scene as it is (the paper's 23,581 particles, to 17 s).
 ``quick`` (pytest, ``make validate-quick``): 1,000 particles on a 0.5 m plate,
-to 0.25 s (Mix 3 to 0.2 s: ``QUICK_END_OF``), without the aggregates, which need 20,508 particles to be resolved
+to 0.25 s, without the aggregates, which need 20,508 particles to be resolved
 (solver/aggregates.py); the fibre mixes keep their fibres (5 and 25). The
 quick runs check the machinery and what holds of any run; they cannot reach
 500 mm, and the comparison with the paper is the full level's.
@@ -25,18 +25,7 @@ from . import sweep
 
 SPEEDS = (0.15, 1.0)  # m/s, the paper's two cone-lift rates
 QUICK = ("resolution.particles=1000", "plate.size=0.5", "output.every=0.05")
-QUICK_END = 0.25  # s, run.end_time of the quick runs, but for the scenes of QUICK_END_OF
-# At 1,000 particles the lump of Mix 3 (the stiffest and least viscous mix: tau0 = 200 Pa, eta = 3.1 Pa s) that
-# the 1 m/s cone carries up is unresolved (the cone's upper radius is 3 spacings). From about 0.2 s its pressure
-# can run away: 1e7-4e7 Pa against a hydrostatic 7 kPa, the time step falls from 3e-4 to 1e-5 s and a particle
-# leaves the domain at 60-200 m/s. Whether it does is decided by round-off: of six runs of the seed-0 fill that
-# differ only in it, two blew up (numpy without AVX2: t = 0.227 s; killed at 0.1 s and resumed: t = 0.244 s), and
-# none of six other seeds did; the other twelve quick runs finished in every numerical environment tried (OpenBLAS
-# kernels and threads, numpy's SIMD). A CI run on another machine (2026-12-17) failed on a quick run that did not
-# finish; which one was not recorded. Mix 3's quick runs stop at the paper's first figure time. What carries the
-# lump is suction: the bilateral wall condition lets the lifted cone pull (-1e4 to -1e5 Pa next to its wall from
-# 0.01 s); projection.wall_contact = "unilateral" removes it, but is not yet stable in the slump (solver/projection.py).
-QUICK_END_OF = {"mix3.toml": 0.2}
+QUICK_END = 0.25  # s, run.end_time of the quick runs
 EN_DIAMETERS = 0.05  # m: EN 12350-8 repeats a test whose two diameters differ by more than 50 mm
 PAPER_PARTICLES = 23581
 STEADY_DECREASE = 1e-3  # m: the spread "never decreases", read to a tenth of EN 12350-8's 10 mm reading step
@@ -62,7 +51,7 @@ def runs(scene, level):
     extra = ()
     if level == "quick":
         effects = [e for e in scenes.load(sweep.SCENES / scene)["effects"] if e != "aggregates"]
-        extra = QUICK + (f"run.end_time={QUICK_END_OF.get(scene, QUICK_END):g}", "effects=[" + ", ".join(f'"{e}"' for e in effects) + "]")
+        extra = QUICK + (f"run.end_time={QUICK_END:g}", "effects=[" + ", ".join(f'"{e}"' for e in effects) + "]")
     return [sweep.Run(f"{mix}-lift{speed:g}", scene, extra + (f"cone.lift_speed={speed:g}",)) for speed in SPEEDS]
 
 

@@ -63,7 +63,9 @@ rate removed from the ends, `"rigid"`, had 3 stray ends in both runs.) These
 runs used the friction law as it was before 2026-12-15, a traction spread over
 the kernel support alone; the law now acts in series with the no-slip viscous
 stress (solver/friction.py), which lowers the quick share above the cone's top
-to 18.6 %, the no-slip wall's. This page has not been re-run with it.
+to 18.6 %, the no-slip wall's. This page has not been re-run with it, nor
+with the unilateral wall contact (solver/projection.py), with which that
+quick run carries none: most of what the cone held was its suction.
 
 **Tolerances.** The paper's 1e-5 for both methods; the projection is exact, so
 its error is round-off (the check keeps the paper's tolerance). No end may

@@ -35,7 +35,7 @@ def _solve(n):
     row_of[inside] = np.arange(inside.sum())
     kappa = 3.0 / kernels.lattice_moment(H_RATIO)
     kind = np.zeros(len(x), dtype=np.int8)
-    rows, indptr, indices, data = _assemble(nb.start, nb.nbr, fv, vol, kind, row_of, kappa, np.zeros(len(x), bool), 0.0)
+    rows, indptr, indices, data = _assemble(nb.start, nb.nbr, fv, vol, kind, row_of, kappa, np.zeros(len(x), bool), 0.0, np.zeros(len(nb.nbr), bool))
     a = sp.csr_matrix((data, indices, indptr), shape=(len(rows), len(rows)))
     # rows: -L P = -V f, plus the Dirichlet neighbours' known values
     rhs = vol[rows] * 3 * np.pi**2 * exact[rows]

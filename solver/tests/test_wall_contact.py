@@ -7,7 +7,7 @@ Reference: air gets under the water, which falls freely: a uniform velocity
 -g t, and P = 0 throughout.
 Verdict: unilateral, every particle's vertical velocity is -g T to 1e-6 (the
 free fall is uniform and so divergence-free, and with every plate pair released
-nothing else acts: measured 4e-14); bilateral
+nothing else acts: measured exact); bilateral
 (every wall pair holding the fluid's normal velocity to the wall's), the plate
 sucks the water down with it, faster than the free fall, with a pressure below
 zero: the behaviour that held concrete in the lifted Abrams cone (measured:
