@@ -395,10 +395,9 @@ class Projection:
     """Eqs. (9)-(11) with the options of the scene's ``[projection]`` table."""
 
     def __init__(self, density, smoothing_ratio, tolerance, max_iterations, surface_threshold, density_relaxation,
-                 wall_contact, contact_passes=CONTACT_PASSES):
+                 wall_contact):
         self.rho = float(density)
         self.unilateral = wall_contact == "unilateral"
-        self.contact_passes = int(contact_passes)
         self.gamma = float(density_relaxation)
         self.tolerance = float(tolerance)
         self.max_iterations = int(max_iterations)
@@ -431,7 +430,8 @@ class Projection:
         row_of[unknown] = np.arange(int(unknown.sum()))
         # Rows whose support holds a free-surface particle: air neighbours, compression only.
         touches_surface = np.zeros(len(state), dtype=bool)
-        touches_surface[np.repeat(np.arange(len(state)), nb.counts)[surface[nb.nbr]]] = True
+        owner = np.repeat(np.arange(len(state)), nb.counts)  # the particle a of each pair (a, b)
+        touches_surface[owner[surface[nb.nbr]]] = True
         touches_surface |= surface
         # Tangential pressure gradient for the wall ghosts: lagged, except in rows
         # cut by the free surface (thin films), where the lag fed back on itself.
@@ -442,7 +442,7 @@ class Projection:
         # Unilateral contact: without a free surface the pressure level is arbitrary, and so is its sign.
         unilateral = self.unilateral and not neumann
         released = np.zeros(len(nb.nbr), dtype=bool) if contact is None else contact.copy()
-        touches_surface[np.repeat(np.arange(len(state)), nb.counts)[released]] = True
+        touches_surface[owner[released]] = True
         passes = 0
         x = state.p  # each solve starts from the latest pressure
         while True:
@@ -465,18 +465,18 @@ class Projection:
                 if neumann:
                     sol -= sol.mean()
                 p[rows] = sol
-            if not unilateral or contact is not None or passes == self.contact_passes:
+            if not unilateral or contact is not None or passes == CONTACT_PASSES:
                 break
             tension = _in_tension(nb.start, nb.nbr, nb.dx, state.kind, state.depth, p, vstar, state.normal, dt, self.rho, released)
             if not tension.any():
                 break
             released |= tension
             # a particle that leaves a wall has air beside it: compression only, as next to the free surface
-            touches_surface[np.repeat(np.arange(len(state)), nb.counts)[released]] = True
+            touches_surface[owner[released]] = True
             x = p.copy()
         state.p = p
         v, state.gradp = _correct(nb.start, nb.nbr, nb.dx, gw, state.vol, state.kind, p, vstar, state.normal, tangential, dt, self.rho, released, surface)
-        released_particles = np.unique(np.repeat(np.arange(len(state)), nb.counts)[released])
+        released_particles = np.unique(owner[released])
         return v, ProjectionInfo(iterations, residual, int(surface.sum()), touches_surface, passes, len(released_particles), released)
 
     def _pcg(self, indptr, indices, data, b, x0, norm_ref=0.0):
