@@ -48,8 +48,13 @@ Solvers (``viscosity.solver``):
             the Mix 1 headline run blew up with it at 0.57 s, twice, and went
             on with AMG from the same checkpoint (pressures of 1e8 Pa,
             hundreds of particles above 1 m/s near the lifting cone's rim:
-            benchmarks/README.md). AMG's count does not grow with
-            resolution, Jacobi's grows as 1/r0.
+            benchmarks/README.md). It happened where the bilateral wall
+            condition sucked the concrete after the receding rim
+            (solver/projection.py): under the unilateral
+            contact Jacobi runs past it, matches AMG's spread to 0.2 mm and
+            steps 1.6 times faster, and the mix scenes use it. AMG stays the
+            default: its count does not grow with resolution, Jacobi's grows
+            as 1/r0.
 """
 import numpy as np
 from numba import njit, prange
