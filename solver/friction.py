@@ -47,6 +47,9 @@ ghost of the Navier condition, u_ghost = u_a (b - d_w) / (b + h_a):
   carried a kernel-deep sleeve of concrete (verification/case_wall_friction.py).
 n and v_w are the g-weighted means over the particle's wall neighbours. The
 law needs the viscosity effect (mu_a): a scene with friction walls declares it.
+A pair out of contact (``Context.detached``, released by the pressure's
+unilateral contact: the fluid leaves the wall, air between) carries no
+traction: a lifted cone does not drag the concrete that has left its wall.
 
 Impermeability. The viscous term treats a friction wall as free-slip in every
 component, the normal one included (no ghost coupling), so nothing in the
@@ -82,11 +85,12 @@ from .viscosity import MIN_HEIGHT, ghost_beta
 
 
 @njit(cache=True, parallel=True)
-def wall_drag(start, nbr, dx, fv, vol, kind, wall, normal, depth, v, coefficient, mu, kappa, rho, h_min):
+def wall_drag(start, nbr, dx, fv, vol, kind, wall, normal, depth, v, coefficient, mu, kappa, rho, h_min, detached):
     """Per fluid particle: drag rate k_a = sum_w g_aw / (rho V_a) (1/s), the wall normal and velocity (g-weighted), delta_a (1/m),
     and the height above the nearest friction wall's surface (m; inf away from them).
 
-    ``mu`` (Pa s) the effective viscosity per particle, ``h_min`` (m) the floor of a's height above the wall in beta.
+    ``mu`` (Pa s) the effective viscosity per particle, ``h_min`` (m) the floor of a's height above the wall in beta;
+    pairs ``detached`` (out of contact, solver.projection) are skipped.
     """
     n = start.shape[0] - 1
     k_out = np.zeros(n)
@@ -100,7 +104,7 @@ def wall_drag(start, nbr, dx, fv, vol, kind, wall, normal, depth, v, coefficient
         g_sum = 0.0
         for k in range(start[a], start[a + 1]):
             b = nbr[k]
-            if kind[b] == 0 or wall[b] < 0 or coefficient[wall[b]] == 0.0:
+            if kind[b] == 0 or wall[b] < 0 or coefficient[wall[b]] == 0.0 or detached[k]:
                 continue
             proj = max(dx[k, 0] * normal[b, 0] + dx[k, 1] * normal[b, 1] + dx[k, 2] * normal[b, 2], 0.0)
             area = 2.0 * kappa * vol[b] * fv[k] * proj  # this pair's share of delta_a
@@ -138,7 +142,7 @@ class WallSlip:
         """(k (1/s), target (m/s)) per particle for the viscosities ``mu`` (Pa s); the target's normal part is v's."""
         st, nb, e = self.ctx.state, self.ctx.nb, self.effect
         k, normal, vw, delta, height = wall_drag(nb.start, nb.nbr, nb.dx, self.ctx.fv, st.vol, st.kind, st.wall, st.normal, st.depth,
-                                                 st.v, e.coefficient, mu, self.ctx.kappa, e.rho, MIN_HEIGHT * self.ctx.dx)
+                                                 st.v, e.coefficient, mu, self.ctx.kappa, e.rho, MIN_HEIGHT * self.ctx.dx, self.ctx.detached)
         # the wetted friction area (m^2): sum_a V_a delta_a
         e.last_info["friction_area_m2"] = float((st.vol * delta).sum())
         self.normal, self.wall_velocity, self.height = normal, vw, height

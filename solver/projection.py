@@ -97,7 +97,10 @@ round-off motion releases pairs. Pairs are released after a solve and the
 solve repeated (warm-started), until no new pair is in tension or after
 ``CONTACT_PASSES`` solves. Without a free surface (a closed or periodic
 channel) the pressure level, and so its sign, is arbitrary, and every pair
-stays in contact. In a tank at rest the two conditions agree to the bit; a
+stays in contact. The released pairs are the step's ``Context.detached``: a
+wall out of contact exerts no stress either, so the effects after the
+projection skip them (the friction's traction, the viscous no-slip ghost).
+In a tank at rest the two conditions agree to the bit; a
 layer on a plate pulled away at 1 m/s falls freely (exactly) when unilateral
 and is sucked after the plate at 3.4 times the free fall, with P down to
 -4 kPa, when bilateral (solver/tests/test_wall_contact.py).
@@ -114,7 +117,12 @@ against 222. Two simpler releases failed on the 5,000-particle Mix 1 slump
 pressure P_w was below zero blew it up at 0.30 s, and keeping the tangential
 continuation for every released pair let the loosened layer next to the cone
 reach -2e5 Pa and 6-8 m/s by 0.43 s. With the form above it runs to 0.6 s
-between -9 and +6 kPa, at most 1.8 m/s.
+between -9 and +6 kPa, at most 1.8 m/s. Friction kept across released pairs
+still let the cone drag the concrete that had left its wall: at 1 m/s the
+quick Mix 1 run had 12 % of its concrete above 0.1 m at 0.25 s and spread to
+366 mm; without it none, and 463 mm (the cone's pairs alone account for all
+of that; the plate's, at the front, for 8 mm of the 0.15 m/s run's 115 mm
+radius).
 
 Deficient supports. Next to the free surface the Laplacian's support is cut
 off: the fluid graph Laplacian then sees no neighbours on the air side, which

@@ -45,6 +45,7 @@ class Context:
     shepard: np.ndarray = None  # kernel sum per particle
     fluid: np.ndarray = None  # mask of fluid particles
     near_surface: np.ndarray = None  # fluid whose support holds free-surface particles
+    detached: np.ndarray = None  # per pair: wall pairs out of contact (solver.projection's unilateral contact); all in contact until the projection
     dx: float = 0.0  # initial spacing r0, m
     h: float = 0.0  # smoothing length, m
     kappa: float = 1.0  # lattice renormalisation of the Laplacian
@@ -167,6 +168,7 @@ class Simulation:
             ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.wv, ctx.fv, st.vol, self.w0, self.max_condition, self.correct
         )
         ctx.fluid = st.kind == particles.FLUID
+        ctx.detached = np.zeros(len(ctx.nb.nbr), dtype=bool)
         ctx.state = st
         return int(fallback.sum()), perm
 
@@ -258,6 +260,7 @@ class Simulation:
         v, info = self.projection.solve(st, ctx.nb, ctx.fv, ctx.gw, ctx.shepard, div, vstar, dt, surface, self.dx, self.body_acceleration, relax_time,
                                         contact=None if first else self._contact)
         self._contact = info.released
+        ctx.detached = info.released  # a wall out of contact exerts no stress: the effects after the projection skip these pairs
         t3 = time.perf_counter()
         timings["pressure"] = timings.get("pressure", 0.0) + t3 - t2
         for e in self.effects:

@@ -22,7 +22,10 @@ particle closing in on the wall does not get an unbounded beta. (Morris et al.
 cap beta at 1.5 instead; with four dummy layers that cap removes most of the
 wall's shear, beta being 2 to 8 for the layers a lattice particle sees, and
 the channel flows slipped by about a spacing.) On a free-slip wall the ghost
-carries v_a (no shear stress).
+carries v_a (no shear stress), and so does a pair out of contact in the
+implicit solve (``Context.detached``, the projection's unilateral contact);
+the explicit update runs in the predictor, before the step's contact is
+known, and keeps every pair.
 
 mu comes from the corrected velocity gradient of solver.correction over fluid
 neighbours and the shear rate of solver.rheology: from the velocity at the
@@ -108,10 +111,11 @@ def explicit_increment(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v, 
 
 
 @njit(cache=True, parallel=True)
-def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wall, vstar, mu, kappa, rho, dt, h_min, row_of, drag, target):
+def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wall, vstar, mu, kappa, rho, dt, h_min, row_of, drag, target, detached):
     """CSR matrix (diagonal first in each row) and the three right-hand sides of the implicit solve.
 
-    ``drag`` (1/s) and ``target`` (m/s) per particle add rho V k dt (u - target) (wall friction).
+    ``drag`` (1/s) and ``target`` (m/s) per particle add rho V k dt (u - target) (wall friction); wall pairs
+    ``detached`` (out of contact, solver.projection) carry no ghost.
     """
     rows, indptr = csr_pattern(start, nbr, row_of)
     nrow = rows.shape[0]
@@ -135,7 +139,7 @@ def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wa
                 indices[p] = row_of[b]
                 data[p] = -wk
                 p += 1
-            elif kind[b] != 0 and noslip[b] > 0.0:
+            elif kind[b] != 0 and noslip[b] > 0.0 and not detached[k]:
                 beta = ghost_beta(k, b, dx, normal, depth, h_min) * noslip[b]
                 diag += wk * beta
                 for d in range(3):
@@ -433,7 +437,7 @@ class Viscosity(Effect):
         st, nb = ctx.state, ctx.nb
         rows, indptr, indices, data, rhs = assemble_implicit(
             nb.start, nb.nbr, nb.dx, ctx.fv, st.vol, st.kind, st.normal, st.depth, st.noslip, st.v, load, mu,
-            self.kappa, self.rho, dt, MIN_HEIGHT * self.r0, row_of, drag[0], drag[1])
+            self.kappa, self.rho, dt, MIN_HEIGHT * self.r0, row_of, drag[0], drag[1], ctx.detached)
         # residuals against the whole vector right-hand side: a component that
         # is round-off (no flow across a channel) cannot be solved relative to itself
         norm_ref = float(np.linalg.norm(rhs))

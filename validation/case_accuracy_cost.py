@@ -33,17 +33,19 @@ tighter. Every other value is reported, not judged: which setting is cheapest
 for a given error is what the table and the figure show.
 
 **What the quick level showed** (2026-12-17, this machine, with the
-unilateral wall contact of solver/projection.py): at 1,000 particles the
-spread at 0.25 s is 18 mm short of the 2,000-particle run's (383 mm), and
-44 mm at 500 particles. Against that discretisation error the solver knobs
-move the spread by at most 0.6 mm (Picard 1e-2: 366 mm in 7 s; 1e-4: 366 mm
-in 9 s; the default 366 mm in 8 s; PCG 1e-3, m = 1e3 s the same within
-0.6 mm and 2 s). Without the kernel correction the spread falls to 335 mm: an
-error of 49 mm, nearly three times the default's, at the same cost. At this
-size the default's tolerances cost nothing that the resolution would not
-dwarf; the full level says whether that holds at 5,895 particles. (With the
-bilateral contact, before, the same runs spread to 441 mm at the default in
-20 s: the lifted cone's suction threw the concrete out faster, in more and
+unilateral wall contact of solver/projection.py and no friction across the
+wall pairs it releases): at 1,000 particles the spread at 0.25 s is 7 mm
+short of the 2,000-particle run's (470 mm), and 20 mm at 500 particles.
+Against that discretisation error the solver knobs move the spread by at
+most 1.4 mm (Picard 1e-2 and 1e-4: 464 and 463 mm in 6 and 8 s; the default
+463 mm in 8 s; PCG 1e-3: 465 mm; m = 1e3 s the same to 0.1 mm). Without the
+kernel correction the spread falls to 442 mm: an error of 28 mm, four times
+the default's, at the same cost. At this size the default's tolerances cost
+nothing that the resolution would not dwarf; the full level says whether
+that holds at 5,895 particles. (Before, the same runs spread to 366 mm at
+the default, with friction across released pairs, the lifted cone dragging
+the concrete that had left its wall; and to 441 mm in 20 s with the
+bilateral contact, whose suction threw the concrete out faster, in more and
 shorter steps.)
 """
 import math

@@ -73,6 +73,12 @@ not by friction. With the unilateral contact (2026-12-17) the quick run with
 the paper's friction carries none above the cone's top at 0.25 s (against
 18.6 %; spread 366 mm), and the 5,000-particle run spreads to 499 mm at 1 s
 (t500 0.72 s) against 441 mm with the bilateral contact on the same code.
+What was left of the cone's hold was friction across the pairs the contact
+had released: a wall out of contact now exerts none (solver/simulation.py,
+`Context.detached`). The quick run then spreads to 463 mm at 0.25 s, its
+highest concrete 0.049 m above the plate against 0.187 m, and free-slip
+walls give 503 mm; the 5,000-particle run reaches 496 mm at 1 s, with t500
+0.88 s, in 479 steps against 558.
 
 **Measurements.** From the summary: t500 and the spread at the end. From the
 last frame: the fraction of the concrete above the cone's initial top (z > H =

@@ -11,21 +11,27 @@ test below; it is run with the quick case matrix (validation/conftest.py,
 
 References, each a property of the physical test, not of the paper's numbers:
 - the spread starts at the cone's base diameter, 0.2 m (within a spacing: the
-  measure adds half a spacing beyond the outermost particle centres) and never
-  decreases: concrete that has touched the plate stays there (the measure
-  counts the two lowest layers and ignores detached groups of up to three
-  particles). "Never" is read to a hundredth of a spacing (0.1 mm here, a
-  hundredth of the EN reading step): a front particle settles by the solvers'
-  noise (none decreased in the last run measured; with the bilateral wall
-  contact one did, by 0.018 mm, at 0.04 s, while the lifted cone slid past
-  the front);
+  measure adds half a spacing beyond the outermost particle centres), and the
+  front never recedes: concrete that has touched the plate stays there (the
+  measure counts the two lowest layers and ignores detached groups of up to
+  three particles). The front is the largest diameter and the mean over 5
+  degree sectors of the front radius; "never" is read to a hundredth of a
+  spacing (0.1 mm here, a hundredth of the EN reading step), for a front
+  particle that settles by the solvers' noise (measured: both grew by at least
+  0.3 mm every 0.02 s). The EN spread itself, the mean of the largest diameter
+  and the one at 90 degrees to it, need not grow with the front: the second
+  diameter turns with the first. It dipped by 0.104 mm between 0.98 and 1 s,
+  1.01 % of a spacing, as the flow came to rest (its second diameter fell by
+  0.78 mm as the first rose by 0.57 mm);
 - the largest diameter and the one at 90 degrees to it agree within EN
   12350-8's 50 mm (it repeats a test whose two diameters differ by more). The
   mix is homogeneous and the set-up axisymmetric, but the concrete leaves the
   lifted cone's wall where its contact pressure first turns negative, not all
-  round at once (solver/projection.py, unilateral contact): measured, 23.5 mm
-  (6.3 %) at 0.46 s, 14 mm at 1 s. With the bilateral contact, which held the
-  concrete to the cone all round, it was 9.7 mm at most;
+  round at once (solver/projection.py, unilateral contact): measured, 7.6 mm
+  (1.7 %) at 0.6 s, 2.4 mm at 1 s. While the friction still acted across the
+  released pairs, the cone dragged the concrete on the side still on its wall
+  and the difference reached 23.5 mm (6.3 %) at 0.46 s; with the bilateral
+  contact, which held the concrete to the cone all round, 9.7 mm;
 - the concrete is incompressible: its bulk number density (the kernel sum of
   the particles whose support holds neither a free surface nor a wall,
   against a full lattice's of the spacing r0, whose volume per particle is the
@@ -33,7 +39,7 @@ References, each a property of the physical test, not of the paper's numbers:
   lattice's at every frame where the bulk holds at least 400 particles: the
   per-particle sums scatter by about 2 % in a disordered set, so the mean of
   400 is good to 0.1 %, a tenth of the tolerance. Measured: +0.61 % at t = 0
-  (the ring fill), within 0.14 % from 0.05 s on. Why the bulk: next to the
+  (the ring fill), within 0.28 % from 0.05 s on. Why the bulk: next to the
   plate the sum also reads the fluid's offset against the dummy lattice (over
   every particle without a free surface in its support, the two bottom layers
   read -0.4 % and -1.8 % at 1 s). Why the lattice and not the first frame:
@@ -63,12 +69,14 @@ def run(quick_matrix):
 
 
 @pytest.mark.slow
-def test_spread_starts_at_the_cone_base_and_never_decreases(run):
+def test_spread_starts_at_the_cone_base_and_the_front_never_recedes(run):
     summary, _ = run
-    d, r0 = summary["spread"]["diameter_m"], summary["spacing_m"]
+    sp, r0 = summary["spread"], summary["spacing_m"]
+    d = sp["diameter_m"]
     assert len(d) == 51  # every 0.02 s from t = 0 to 1 s
     assert d[0] == pytest.approx(0.2, abs=r0)
-    assert all(b >= a - 0.01 * r0 for a, b in zip(d, d[1:]))
+    for front in (sp["d1_m"], sp["front_radius_m"]):
+        assert all(b >= a - 0.01 * r0 for a, b in zip(front, front[1:]))
     assert d[-1] > 0.2 + 2 * r0  # it flowed
     assert summary["t500_s"] is None or summary["t500_s"] <= 1.0
     assert summary["stopped"] is False

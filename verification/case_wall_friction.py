@@ -21,9 +21,12 @@ spacing r0 = (5.498e-3 m^3 / 23,581)^(1/3) = 6.155 mm:
     c = c_f / r0^2 = 0.55 / 6.155e-3^2 = 14,519 Pa s/m   (walls.friction_coefficient's default).
 
 **Part 1: a sliding plug.** A layer of depth H = 50 mm (rho = 1000 kg/m^3),
-periodic along a friction plate, no gravity, sliding at u0 = 0.1 m/s, with a
-viscosity (1e4 Pa s) whose slip length mu / c = 10 m is far beyond H, so that
-it moves as a rigid plug. The traction decelerates it as rho H du/dt = -c u:
+periodic along a friction plate, held on it by gravity, sliding at u0 = 0.1
+m/s, with a viscosity (1e4 Pa s) whose slip length mu / c = 10 m is far beyond
+H, so that it moves as a rigid plug. (Without gravity nothing presses the
+layer on the plate: the density relaxation's round-off push lifts it off, the
+pressure's unilateral contact lets it go, and a wall out of contact has no
+friction, solver/projection.py.) The traction decelerates it as rho H du/dt = -c u:
 
     u(t) = u0 exp(-c t / (rho H)).
 
@@ -102,7 +105,7 @@ def plug(layers, coefficient):
     """The plug's mean velocity against time (s, m/s) on a plate of friction ``coefficient``."""
     r0 = DEPTH / layers
     raw = {
-        "effects": ["viscosity", "friction"],
+        "effects": ["gravity", "viscosity", "friction"],
         "domain": {"lo": [0.0, 0.0, -4 * r0], "hi": [8 * r0, 8 * r0, 2 * DEPTH], "periodic": [True, True, False]},
         "resolution": {"spacing": r0},
         "material": {"density": RHO, "plastic_viscosity": ETA},

@@ -1,7 +1,9 @@
 """Wall friction (solver/friction.py): the traction -c (v - v_w)_t, independent of resolution.
 
-Setup: a layer of depth h on a friction plate, periodic along the plate, no
-gravity, sliding at u0. With a viscosity whose slip length mu / c is far larger
+Setup: a layer of depth h on a friction plate, periodic along the plate, held
+on it by gravity, sliding at u0. (Without gravity nothing presses it on the
+plate: the density relaxation's round-off push lifted it off at 0.5 mm/s, the
+unilateral contact let it go, and a wall out of contact has no friction.) With a viscosity whose slip length mu / c is far larger
 than h the layer moves as a rigid plug, and the traction c u over the plate's
 area decelerates it as rho h du/dt = -c u:
 
@@ -29,7 +31,7 @@ RHO, DEPTH, C, U0, ETA = 1000.0, 0.05, 1000.0, 0.1, 1e4
 
 def _layer(r0):
     raw = {
-        "effects": ["viscosity", "friction"],
+        "effects": ["gravity", "viscosity", "friction"],
         "domain": {"lo": [0.0, 0.0, -4 * r0], "hi": [8 * r0, 8 * r0, 2 * DEPTH], "periodic": [True, True, False]},
         "resolution": {"spacing": r0},
         "material": {"density": RHO, "plastic_viscosity": ETA},
