@@ -12,7 +12,9 @@ same step sequence, and so ends where an uninterrupted run ends. A resume may
 change the ``run`` and ``output`` keys (and nothing else): that extends a run,
 finished or not, to a later ``run.end_time`` or on until the flow stops, its
 frames from then on at multiples of the new ``output.every``. A key that the
-checkpoint's scene lacks (added to the solver since) must hold its default. (Every particle
+checkpoint's scene lacks (added to the solver since) must hold its default. A
+checkpoint of another model revision (``MODEL_REVISION``: the physics changed
+without a key to show it) is refused. (Every particle
 sum runs sequentially inside one particle's loop and the sort is stable, so the
 two runs agree to round-off; in practice bit for bit.)
 """
@@ -33,6 +35,11 @@ from .simulation import BlowUp, Simulation
 SERIES = "particles.vtkhdf"
 CHECKPOINT = "checkpoint.npz"
 EXTENDABLE = ("run", "output")  # scene sections that a resume may change: when to stop and what to write
+# The discrete model's revision: changed with every change of what the solver computes that no scene key
+# expresses (a wall condition, a discretisation), so that a checkpoint of the old model is not resumed by the new
+# one and a sweep does not reuse a run of it (validation/sweep.py puts it in the run's key). Checkpoints before
+# the stamp carry none.
+MODEL_REVISION = "2026-12-17: walls out of contact exert no stress (friction, viscous no-slip ghost)"
 SUMMARY = "summary.json"
 
 
@@ -81,6 +88,10 @@ class Runner:
 
     def _resume(self):
         arrays, meta = io.load_checkpoint(self.out / CHECKPOINT)
+        if meta.get("model_revision") != MODEL_REVISION:
+            raise SceneError(f"--resume {str(self.out)!r}: the checkpoint was written by the solver's model revision "
+                             f"{meta.get('model_revision', 'none (before revisions were recorded)')!r}, this solver's is {MODEL_REVISION!r}:"
+                             f" the physics changed since; run it afresh (without --resume, into an empty folder)")
         then, now = (_physics(s) for s in (meta["scene"], _jsonable(self.scene)))
         now = _without_added_defaults(now, then)
         if then != now:
@@ -100,7 +111,7 @@ class Runner:
         points, data = _frame(sim)
         self.series.append(sim.t, points, data)
         self.frames += 1
-        meta = {"scene": _jsonable(self.scene), "time_s": sim.t, "frames": self.frames, "stats": self.stats,
+        meta = {"scene": _jsonable(self.scene), "model_revision": MODEL_REVISION, "time_s": sim.t, "frames": self.frames, "stats": self.stats,
                 "diagnostics": self.diagnostics, "max_acceleration": sim.max_acceleration,
                 "slump": self.slump.state() if self.slump is not None else None}
         io.save_checkpoint(self.out / CHECKPOINT, sim.state.arrays(), meta)
@@ -112,6 +123,7 @@ class Runner:
         summary = {
             "status": status,
             "diagnosis": diagnosis,
+            "model_revision": MODEL_REVISION,
             "scene": _jsonable(self.scene),
             "particles": {"fluid": fluid, "wall": len(sim.state) - fluid},
             "spacing_m": sim.dx,

@@ -15,14 +15,16 @@ workers see this folder. The cases then find their runs finished.
 Where a run lives: ``runs/sweep/<level>/<scene>-<key>/``, a normal run folder
 (solver/run.py: frames, checkpoint, summary.json, report, and ``run.log``, its
 progress). ``key`` is the first 12 hex digits of the SHA-256 of the resolved
-scene (every key with its default filled in, as ``summary.json`` stores it), so
-a run is reused exactly while its inputs are the same and a changed input,
-default or override, is a new run beside the old one. A run interrupted (a
+scene (every key with its default filled in, as ``summary.json`` stores it) and
+of the solver's model revision (``solver.run.MODEL_REVISION``), so a run is
+reused exactly while its inputs are the same and a changed input, default or
+override, or a changed model is a new run beside the old one. A run interrupted (a
 killed worker, Ctrl-C) resumes from its last frame's checkpoint. A run that
 blew up is kept with its diagnosis (``status = "blew-up"`` in summary.json) and
 not retried: with the same inputs it would blow up again; the case reports it.
-The solver's source is not part of the key: after a change to the solver,
-``--fresh`` runs everything again.
+The solver's source is not part of the key, only its model revision: after a
+change that does not move it (a speed-up), the runs stand; ``--fresh`` runs
+everything again.
 """
 import hashlib
 import json
@@ -34,7 +36,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from solver import scene as scenes
-from solver.run import CHECKPOINT, SUMMARY, RunFailed, Runner
+from solver.run import CHECKPOINT, MODEL_REVISION, SUMMARY, RunFailed, Runner
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = ROOT / "validation" / "scenes"
@@ -55,7 +57,8 @@ class Run:
         return scenes.load(SCENES / self.scene, list(self.overrides))
 
     def key(self):
-        text = json.dumps(self.resolved(), sort_keys=True, default=str)
+        """A hash of the resolved scene and the solver's model revision: what the run computes."""
+        text = json.dumps({"scene": self.resolved(), "model": MODEL_REVISION}, sort_keys=True, default=str)
         return hashlib.sha256(text.encode()).hexdigest()[:12]
 
     def folder(self, level, store=None):

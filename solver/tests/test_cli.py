@@ -18,6 +18,7 @@ import pytest
 
 from solver import io, scene
 from solver.cli import main
+from solver.run import MODEL_REVISION
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -393,6 +394,23 @@ def test_resume_with_changed_scene_names_the_key_and_changes_nothing(uninterrupt
     assert rc == 2
     line = error_line(err)
     assert "material.density" in line and "1001" in line and "run and output" in line
+    assert tree(b) == before
+
+
+def test_resume_of_another_model_revision_names_both_and_changes_nothing(uninterrupted, tmp_path, capsys):
+    path, a = uninterrupted
+    b = tmp_path / "B"
+    shutil.copytree(a, b)
+    arrays, meta = io.load_checkpoint(b / "checkpoint.npz")
+    meta["model_revision"] = "an older model"
+    io.save_checkpoint(b / "checkpoint.npz", arrays, meta)
+    before = tree(b)
+
+    rc, _, err = cli(capsys, "run", path, "--resume", b)
+
+    assert rc == 2
+    line = error_line(err)
+    assert "an older model" in line and MODEL_REVISION in line and "afresh" in line
     assert tree(b) == before
 
 
