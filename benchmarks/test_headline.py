@@ -18,7 +18,8 @@ runs here, with validation/scenes/mix1.toml as it reads when they run:
 
 They take hours, so they are opt-in: ``make bench-headline`` (SCC_HEADLINE=1);
 ``make bench`` skips them. Each run is a normal run in runs/headline/<name>/: an
-interrupted benchmark resumes from its checkpoint when started again, and the
+interrupted benchmark resumes from its checkpoint when started again (a run of
+another model revision, solver.run.MODEL_REVISION, starts afresh), and the
 wall time recorded (``extra_info.wall_time_s``, from the run's summary.json) is
 that of all its segments together; the benchmark's own timing is the last
 segment only. ``extra_info`` also holds the steps, the time-step range, the PCG
@@ -33,7 +34,7 @@ from pathlib import Path
 import pytest
 
 from solver import scene
-from solver.run import CHECKPOINT, SUMMARY, Runner
+from solver.run import CHECKPOINT, MODEL_REVISION, SUMMARY, Runner
 
 ROOT = Path(__file__).resolve().parents[1]
 MIX1 = ROOT / "validation" / "scenes" / "mix1.toml"
@@ -47,9 +48,17 @@ EXTENDS = {"mix1_to_stop": "mix1_paper_run"}  # a run that goes on from where an
 pytestmark = pytest.mark.skipif(os.environ.get("SCC_HEADLINE") != "1", reason="hours: run with make bench-headline (SCC_HEADLINE=1)")
 
 
+def _of_this_model(folder):
+    """Keep ``folder`` if its run is of this solver's model revision (or it holds none yet); else delete it, so the run starts afresh."""
+    if (folder / SUMMARY).exists() and json.loads((folder / SUMMARY).read_text()).get("model_revision") != MODEL_REVISION:
+        shutil.rmtree(folder)
+
+
 def _run(name):
     out = OUT / name
     first = OUT / EXTENDS.get(name, name)
+    _of_this_model(first)
+    _of_this_model(out)
     if not (out / CHECKPOINT).exists() and first != out and (first / SUMMARY).exists() \
             and json.loads((first / SUMMARY).read_text())["status"] == "finished":
         shutil.copytree(first, out, dirs_exist_ok=True)
