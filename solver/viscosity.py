@@ -71,6 +71,9 @@ from .rheology import MODELS, Rheology, shear_rate
 from .scene import Key, Number, one_of, positive
 
 MIN_HEIGHT = 0.5  # in r0: fluid heights above a wall below this count as this, in the ghost extrapolation
+# Picard: iterates without a new smallest change after which the step stops and keeps its best (by then the
+# damping has halved the update as often, to a thirtieth of the Picard step: the iteration no longer moves)
+STALLED = 5
 
 
 @njit(cache=True, inline="always")
@@ -349,9 +352,16 @@ class Viscosity(Effect):
         the viscosity of its own velocity. It stops when the fixed-point
         residual max |F(u_k) - u_k| (F the solve above) falls below
         ``nonlinear_tolerance`` times max |F(u_k)| or times
-        ``nonlinear_velocity_floor``, whichever is larger, keeping F(u_k), or
-        after ``nonlinear_max_iterations`` (the last iterate is kept; the step
-        records the iterations and the last change). Damping
+        ``nonlinear_velocity_floor``, whichever is larger, keeping F(u_k). If it
+        does not, it stops after ``nonlinear_max_iterations``, or once
+        ``STALLED`` (5) iterates in a row have not lowered the smallest change
+        so far, and keeps the F(u_k) of that smallest change (the step records
+        the iterations and that change). Before (to 2026-12-17) it kept the
+        last iterate: in the slow flow of the paper-resolution Mix 1 run after
+        1.1 s the change grew after 8 iterates (4.1e-3 to 6.0e-3), each growth
+        halved the damping, the damping froze the iterate at a change of 1.1e-2
+        by the 13th, and the step ran on to the limit of 30 (4 s of its 6.8)
+        to keep a velocity 2.7 times as far from the fixed point as its best. Damping
         (``nonlinear_damping``, d): the next iterate is u_k + omega (F(u_k) -
         u_k), omega = 1 until the residual grows and times d each time it
         does. Acceleration (``nonlinear_history``, n > 0): the next iterate
@@ -406,6 +416,7 @@ class Viscosity(Effect):
             self.last_info["viscous_iterations"] = iterations
             return
         iterations, change, last, omega = 0, np.inf, np.inf, 1.0
+        best, best_change, stalled = None, np.inf, 0  # the F(u_k) of smallest change, kept if the step does not converge
         reuse = {}  # the first iterate's AMG aggregation serves the step's others (same rows, same pattern)
         anderson = Anderson(self.history)
         for k in range(self.nonlinear_max_iterations):
@@ -416,6 +427,12 @@ class Viscosity(Effect):
             change = float(np.abs(vstar[ctx.fluid] - previous).max()) / scale  # the fixed-point residual |F(u_k) - u_k|
             if change <= self.nonlinear_tolerance:
                 break  # keeping F(u_k), the newer iterate
+            if change < best_change:
+                best, best_change, stalled = vstar[ctx.fluid].copy(), change, 0
+            else:
+                stalled += 1
+                if stalled == STALLED:
+                    break
             if change > last:  # oscillating: damp the update from here on
                 omega *= self.damping
             last = change
@@ -423,6 +440,8 @@ class Viscosity(Effect):
                 vstar[ctx.fluid] = anderson.next(previous, vstar[ctx.fluid], omega)
             elif omega < 1.0:
                 vstar[ctx.fluid] = previous + omega * (vstar[ctx.fluid] - previous)
+        if change > self.nonlinear_tolerance:  # not converged: the best iterate, not the last
+            vstar[ctx.fluid], change = best, best_change
         self.last_info["viscous_iterations"] = iterations
         self.last_info["nonlinear_iterations"] = k + 1
         self.last_info["nonlinear_change"] = change

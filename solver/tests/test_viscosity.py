@@ -18,7 +18,7 @@ import pytest
 from solver import rheology, scene
 from solver.particles import FLUID
 from solver.simulation import Simulation
-from solver.viscosity import Anderson
+from solver.viscosity import STALLED, Anderson
 
 R0 = 0.01
 L = 16 * R0
@@ -239,3 +239,31 @@ def test_anderson_picard_is_closer_to_the_converged_yielded_bingham_wave_in_fewe
     # Anderson 1.2e-3 in 28)
     assert errors[3] <= errors[0]
     assert counts[3] <= 0.8 * counts[0]
+
+
+def test_a_picard_step_that_does_not_converge_stops_when_stalled_and_keeps_its_best_iterate(tmp_path):
+    # Scripted linear solves: F(u_k) = u_k + c_k along x, the change c_k / max|F(u_k)| smallest at the third
+    # iterate and growing after it (the slow flow of the paper-resolution Mix 1 run: solver/viscosity.py).
+    # The step stops STALLED iterates after that best and keeps its F(u_k), the velocity nearest the fixed point.
+    path = tmp_path / "wave.toml"
+    path.write_text(WAVE)
+    sim = Simulation(scene.load(path, ["viscosity.model=bingham", "viscosity.solver=implicit", "material.yield_stress=200"]))
+    visc = next(e for e in sim.effects if e.name == "viscosity")
+    increments = [0.5, 0.1, 0.01] + [0.02 * k for k in range(1, 20)]
+    solves = []
+
+    def scripted(ctx, load, mu, out, dt, row_of, drag, reuse):
+        out[ctx.fluid, 0] += increments[len(solves)]
+        solves.append((ctx.state.pid[ctx.fluid].copy(), out[ctx.fluid].copy()))
+        return 1
+
+    visc._linear_solve = scripted
+    fluid = sim.state.kind == FLUID
+    sim.state.v[fluid, 0] = 1.0
+    info = sim.step(dt_cap=1e-3)
+    assert info.effects["viscosity.nonlinear_iterations"] == len(solves) == 3 + STALLED
+    pid, best = solves[2]
+    assert info.effects["viscosity.nonlinear_change"] == pytest.approx(0.01 / np.abs(best).max())
+    order = np.argsort(sim.state.pid)
+    kept = sim.state.v[order][np.searchsorted(sim.state.pid[order], pid)]
+    assert np.array_equal(kept, best)
