@@ -372,7 +372,8 @@ class Viscosity(Effect):
         against a run to a 1e-5 change both were off by 0.6-0.7 % of the
         largest speed on average. But in the Bingham channel start-up from
         rest (verification/case_accuracy_cost.py, N = 15) it took 3,480
-        iterates against 456, the limit of 30 at every step, and the flow
+        iterates against 456, the limit of 30 at every step (measured before
+        the stall rule above), and the flow
         never started (L2 error 100 % against 13 %): from rest, where
         mu = eta + m tau0 everywhere and the shear rate can grow only by
         about tau / tau0 per iterate, the combination of iterates held it

@@ -46,8 +46,9 @@ case is a part of this file and its own pytest test (`PARTS`).
   = 5000). The Picard iterates per step are reported: they do grow as a
   collapse decelerates towards its stop, where the shear rate hovers near
   yield and the iteration converges slowly (up to its limit of 30 per step,
-  `viscosity.nonlinear_max_iterations`), which is what the viscous cost per
-  step in the table and the figure shows.
+  `viscosity.nonlinear_max_iterations`, or until it stalls, five iterates
+  without a smaller change: solver/viscosity.py), which is what the viscous
+  cost per step in the table and the figure shows.
 
 **Levels.** Quick (the pytest tests): r0 = 2 cm (225 fluid particles in the
 column), 1 s of collapse, 0.3 s of decay. Full (the page): r0 = 1 cm, 3 s of
