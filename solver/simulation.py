@@ -258,8 +258,7 @@ class Simulation:
         surface = self.projection.free_surface(st, ctx.nb, ctx.fv, ctx.shepard, self.dx)
         div = correction.fluid_divergence(ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.gs, st.vol, st.kind, vstar, self.max_condition)
         v, info = self.projection.solve(st, ctx.nb, ctx.fv, ctx.gw, ctx.shepard, div, vstar, dt, surface, self.dx, self.body_acceleration, relax_time,
-                                        contact=None if first else self._contact)
-        self._contact = info.released
+                                        contact=None if first else ctx.detached)
         ctx.detached = info.released  # a wall out of contact exerts no stress: the effects after the projection skip these pairs
         t3 = time.perf_counter()
         timings["pressure"] = timings.get("pressure", 0.0) + t3 - t2
