@@ -4,8 +4,8 @@ Both the pressure equation (solver.projection) and the implicit viscous solve
 (solver.viscosity) have one row per unknown particle and one column per unknown
 neighbour, with the diagonal stored first in each row. The viscous solve has
 three right-hand sides (the velocity components) for one matrix:
-:func:`block_pcg` runs their CG recurrences in lockstep, so that each product
-A [x y z] reads the matrix once for the three.
+:func:`block_pcg` runs their Jacobi-PCG recurrences in lockstep, so that each
+product A [x y z] reads the matrix once for the three, all within Numba.
 """
 import numpy as np
 from numba import njit, prange
@@ -125,78 +125,101 @@ def matmul(indptr, indices, data, x, out):
                 out[i, c] += v * x[j, c]
 
 
-@njit(cache=True)
-def _column_dots(a, b):
-    out = np.zeros(a.shape[1])
-    for i in range(a.shape[0]):
-        for c in range(a.shape[1]):
-            out[c] += a[i, c] * b[i, c]
-    return out
+CHUNKS = 64  # row blocks of the lockstep PCG's reductions: fixed, so that its sums do not depend on the thread count
+
+
+@njit(cache=True, parallel=True)
+def _product_dots(indptr, indices, data, p, q, bounds):
+    """q = A p for the block p (n, k); returns p . q per column, summed block by block over ``bounds``."""
+    k = p.shape[1]
+    part = np.zeros((bounds.shape[0] - 1, k))
+    for c in prange(bounds.shape[0] - 1):
+        for i in range(bounds[c], bounds[c + 1]):
+            for col in range(k):
+                q[i, col] = 0.0
+            for e in range(indptr[i], indptr[i + 1]):
+                j, v = indices[e], data[e]
+                for col in range(k):
+                    q[i, col] += v * p[j, col]
+            for col in range(k):
+                part[c, col] += p[i, col] * q[i, col]
+    return part.sum(axis=0)
 
 
 @njit(cache=True)
-def _advance(x, r, p, q, alpha):
-    """x += alpha p, r -= alpha q, column by column; returns |r|^2 per column."""
-    out = np.zeros(x.shape[1])
+def _advance(x, r, p, q, inverse, alpha):
+    """x += alpha p, r -= alpha q column by column; returns (|r|^2, r . M^-1 r) per column (M the diagonal)."""
+    k = x.shape[1]
+    rr, rz = np.zeros(k), np.zeros(k)
     for i in range(x.shape[0]):
-        for c in range(x.shape[1]):
+        for c in range(k):
             x[i, c] += alpha[c] * p[i, c]
             r[i, c] -= alpha[c] * q[i, c]
-            out[c] += r[i, c] * r[i, c]
-    return out
+            rr[c] += r[i, c] * r[i, c]
+            rz[c] += r[i, c] * r[i, c] * inverse[i]
+    return rr, rz
 
 
 @njit(cache=True)
-def _direction(p, z, beta):
-    """p = z + beta p, column by column."""
+def _direction(p, r, inverse, beta):
+    """p = M^-1 r + beta p column by column."""
     for i in range(p.shape[0]):
         for c in range(p.shape[1]):
-            p[i, c] = z[i, c] + beta[c] * p[i, c]
+            p[i, c] = r[i, c] * inverse[i] + beta[c] * p[i, c]
 
 
-def jacobi(a):
-    """The Jacobi preconditioner of the CSR matrix ``a`` = (indptr, indices, data), diagonal first in each row, for block_pcg."""
-    indptr, _, data = a
-    inverse = (1.0 / data[indptr[:-1]])[:, None]
-    return lambda r: r * inverse
+@njit(cache=True)
+def block_pcg(indptr, indices, data, b, x, atol, max_iterations):
+    """Jacobi-preconditioned CG on A x_c = b_c for the columns c of the blocks b, x (n, k), in lockstep, from x.
 
-
-def block_pcg(a, b, x, precondition, atol, max_iterations):
-    """Preconditioned CG on A x_c = b_c for the columns c of the blocks b, x (n, k), in lockstep, from x.
-
-    ``a`` = (indptr, indices, data) of the SPD CSR matrix; ``precondition``
-    maps a residual block to its preconditioned block (:func:`jacobi`).
-    Column c stops when |b_c - A x_c| <=
-    atol (the recursive residual, as scipy's cg tests it) or after
-    ``max_iterations``; a stopped column is no longer updated, so that each
-    column's iterates are those of CG on that column alone. Returns (x,
-    iterations per column).
+    A is the SPD CSR matrix (indptr, indices, data) with the diagonal first in
+    each row. Column c stops when |b_c - A x_c| <= atol (the recursive
+    residual, as scipy's cg tests it) or after ``max_iterations``; a stopped
+    column is no longer updated, so that each column's iterates are those of CG
+    on that column alone. The whole recurrence runs here, not from Python: in
+    the slow flow of the paper-resolution Mix 1 run (about 1,000 lockstep
+    iterations a step) the Python loop around the product and the reductions
+    cost 0.4 of the product's own time. Returns (x, iterations per column).
     """
-    k = b.shape[1]
+    n, k = b.shape
+    inverse = np.empty(n)
+    for i in range(n):
+        inverse[i] = 1.0 / data[indptr[i]]
+    bounds = np.linspace(0, n, min(CHUNKS, n) + 1).astype(np.int64)
     r = np.empty_like(b)
-    matmul(*a, x, r)
-    r = b - r
-    active = np.sqrt(_column_dots(r, r)) > atol
+    _product_dots(indptr, indices, data, x, r, bounds)
     iterations = np.zeros(k, dtype=np.int64)
+    active = np.zeros(k, dtype=np.bool_)
+    rz = np.zeros(k)
+    for c in range(k):
+        norm = 0.0
+        for i in range(n):
+            r[i, c] = b[i, c] - r[i, c]
+            norm += r[i, c] * r[i, c]
+            rz[c] += r[i, c] * r[i, c] * inverse[i]
+        active[c] = np.sqrt(norm) > atol
     if not active.any():
         return x, iterations
-    z = precondition(r)
-    p = z.copy()
-    rz = _column_dots(r, z)
+    p = np.zeros_like(b)
+    _direction(p, r, inverse, np.zeros(k))
     q = np.empty_like(b)
+    alpha, beta = np.zeros(k), np.zeros(k)
     while True:
-        matmul(*a, p, q)
-        alpha = np.where(active, rz / np.where(active, _column_dots(p, q), 1.0), 0.0)
-        norms = np.sqrt(_advance(x, r, p, q, alpha))
-        iterations += active
-        active &= (norms > atol) & (iterations < max_iterations)
+        pq = _product_dots(indptr, indices, data, p, q, bounds)
+        for c in range(k):
+            alpha[c] = rz[c] / pq[c] if active[c] else 0.0
+        rr, rz_new = _advance(x, r, p, q, inverse, alpha)
+        for c in range(k):
+            if active[c]:
+                iterations[c] += 1
+                active[c] = np.sqrt(rr[c]) > atol and iterations[c] < max_iterations
         if not active.any():
             return x, iterations
-        z = precondition(r)
-        rz_new = _column_dots(r, z)
-        beta = np.where(active, rz_new / np.where(active, rz, 1.0), 0.0)
-        rz = np.where(active, rz_new, rz)
-        _direction(p, z, beta)
+        for c in range(k):
+            beta[c] = rz_new[c] / rz[c] if active[c] else 0.0
+            if active[c]:
+                rz[c] = rz_new[c]
+        _direction(p, r, inverse, beta)
 
 
 def converged(iterations, residual, tol, max_iterations):

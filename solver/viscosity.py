@@ -66,7 +66,7 @@ from scipy.sparse import csr_matrix
 from . import correction
 from .effects import Effect, register
 from .projection import SolverDiverged
-from .sparse import block_pcg, converged, csr_pattern, jacobi, matmul
+from .sparse import block_pcg, converged, csr_pattern, matmul
 from .rheology import MODELS, Rheology, shear_rate
 from .scene import Key, Number, one_of, positive
 
@@ -478,7 +478,7 @@ class Viscosity(Effect):
 
     def _solve_jacobi(self, a, b, x0, atol, reuse):
         """The three components by Jacobi-PCG in lockstep (solver.sparse.block_pcg): (x, iterations per component)."""
-        return block_pcg(a, b, x0, jacobi(a), atol, self.max_iterations)
+        return block_pcg(*a, b, x0, atol, self.max_iterations)
 
     def _solve_amg(self, a, b, x0, atol, reuse):
         """The three components by CG preconditioned with one smoothed-aggregation AMG V-cycle (pyamg, scipy's cg), one after the other.

@@ -173,7 +173,7 @@ def test_block_pcg_runs_each_column_as_cg_on_it_alone():
     tolerance. Verdict: solver.sparse.block_pcg takes each column's iteration count exactly and its
     solution to 1e-10 of its size; the zero column, started from zero, takes no iteration."""
     import scipy.sparse.linalg as spla
-    from solver.sparse import block_pcg, jacobi
+    from solver.sparse import block_pcg
 
     z = np.arange(14)[None, None, :] * np.ones((14, 14, 14))
     a = _viscous_matrix(np.where(z < 7, 1e3, 1.0))
@@ -185,7 +185,7 @@ def test_block_pcg_runs_each_column_as_cg_on_it_alone():
                                   [k for k in range(a.indptr[i], a.indptr[i + 1]) if a.indices[k] != i]] for i in range(a.shape[0])])
     csr = (a.indptr, a.indices[order], a.data[order])
     atol = 1e-9 * np.linalg.norm(b)
-    x, iterations = block_pcg(csr, b.copy(), x0.copy(), jacobi(csr), atol, 2000)
+    x, iterations = block_pcg(*csr, b.copy(), x0.copy(), atol, 2000)
     assert iterations[2] == 0 and not x[:, 2].any()
     m = spla.LinearOperator(a.shape, lambda r: r / a.diagonal(), dtype=float)
     for c in range(2):
