@@ -128,6 +128,13 @@ def _viscous_matrix(mu):
     return (sp.identity(m.size) + sp.diags(np.asarray(w.sum(axis=1)).ravel()) - w).tocsr()
 
 
+def _diagonal_first(a):
+    """(indptr, indices, data) of the scipy CSR matrix ``a`` in the solver's layout: the diagonal first in each row."""
+    order = np.concatenate([np.r_[[k for k in range(a.indptr[i], a.indptr[i + 1]) if a.indices[k] == i],
+                                  [k for k in range(a.indptr[i], a.indptr[i + 1]) if a.indices[k] != i]] for i in range(a.shape[0])])
+    return a.indptr, a.indices[order], a.data[order]
+
+
 def _cg_iterations(a, b, preconditioner):
     import scipy.sparse.linalg as spla
 
@@ -180,10 +187,7 @@ def test_block_pcg_runs_each_column_as_cg_on_it_alone():
     rng = np.random.default_rng(2)
     b = rng.standard_normal((a.shape[0], 3)) * np.array([1.0, 1e-3, 0.0])
     x0 = rng.standard_normal(b.shape) * np.array([1e-2, 0.0, 0.0])
-    # the solver's layout: the diagonal first in each row
-    order = np.concatenate([np.r_[[k for k in range(a.indptr[i], a.indptr[i + 1]) if a.indices[k] == i],
-                                  [k for k in range(a.indptr[i], a.indptr[i + 1]) if a.indices[k] != i]] for i in range(a.shape[0])])
-    csr = (a.indptr, a.indices[order], a.data[order])
+    csr = _diagonal_first(a)
     atol = 1e-9 * np.linalg.norm(b)
     x, iterations = block_pcg(*csr, b.copy(), x0.copy(), atol, 2000)
     assert iterations[2] == 0 and not x[:, 2].any()
@@ -194,6 +198,34 @@ def test_block_pcg_runs_each_column_as_cg_on_it_alone():
                             callback=lambda _: count.__setitem__(0, count[0] + 1))
         assert info == 0 and iterations[c] == count[0]
         assert np.abs(x[:, c] - ref).max() <= 1e-10 * np.abs(ref).max()
+
+
+def test_block_pcg_gives_the_same_bits_on_one_thread_and_on_two():
+    """Setup: the plug matrix above, three right-hand sides. Reference: the same solve on one Numba thread.
+    Verdict: on two threads the iterations and the solution are identical to the last bit: the
+    reductions are summed over fixed row blocks (solver.sparse.CHUNKS), not over whatever rows a thread
+    took, so the solve does not depend on the machine's core count."""
+    import numba
+
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("one Numba thread on this machine")
+    from solver.sparse import block_pcg
+
+    z = np.arange(14)[None, None, :] * np.ones((14, 14, 14))
+    a = _viscous_matrix(np.where(z < 7, 1e3, 1.0))
+    b = np.random.default_rng(3).standard_normal((a.shape[0], 3))
+    csr = _diagonal_first(a)
+    atol = 1e-9 * np.linalg.norm(b)
+    before = numba.get_num_threads()
+    out = {}
+    try:
+        for threads in (1, 2):
+            numba.set_num_threads(threads)
+            out[threads] = block_pcg(*csr, b.copy(), np.zeros_like(b), atol, 2000)
+    finally:
+        numba.set_num_threads(before)
+    (x1, it1), (x2, it2) = out[1], out[2]
+    assert (it1 == it2).all() and (x1 == x2).all()
 
 
 def test_anderson_solves_a_linear_fixed_point_in_as_many_steps_as_gmres():
