@@ -112,17 +112,23 @@ def pcg(indptr, indices, data, b, x, tol, max_iterations, norm_ref=0.0):
     return x, it, np.sqrt(res) / norm_b
 
 
+@njit(cache=True, inline="always")
+def _row_product(indptr, indices, data, x, out, i):
+    """Row i of out = A x for the CSR matrix A and a block x of shape (n, k)."""
+    k = x.shape[1]
+    for c in range(k):
+        out[i, c] = 0.0
+    for e in range(indptr[i], indptr[i + 1]):
+        j, v = indices[e], data[e]
+        for c in range(k):
+            out[i, c] += v * x[j, c]
+
+
 @njit(cache=True, parallel=True)
 def matmul(indptr, indices, data, x, out):
     """out = A x for the CSR matrix A and a block x of shape (n, k)."""
-    k = x.shape[1]
     for i in prange(indptr.shape[0] - 1):
-        for c in range(k):
-            out[i, c] = 0.0
-        for p in range(indptr[i], indptr[i + 1]):
-            j, v = indices[p], data[p]
-            for c in range(k):
-                out[i, c] += v * x[j, c]
+        _row_product(indptr, indices, data, x, out, i)
 
 
 CHUNKS = 64  # row blocks of the lockstep PCG's reductions: fixed, so that its sums do not depend on the thread count
@@ -135,35 +141,32 @@ def _product_dots(indptr, indices, data, p, q, bounds):
     part = np.zeros((bounds.shape[0] - 1, k))
     for c in prange(bounds.shape[0] - 1):
         for i in range(bounds[c], bounds[c + 1]):
-            for col in range(k):
-                q[i, col] = 0.0
-            for e in range(indptr[i], indptr[i + 1]):
-                j, v = indices[e], data[e]
-                for col in range(k):
-                    q[i, col] += v * p[j, col]
+            _row_product(indptr, indices, data, p, q, i)
             for col in range(k):
                 part[c, col] += p[i, col] * q[i, col]
     return part.sum(axis=0)
 
 
-@njit(cache=True)
-def _advance(x, r, p, q, inverse, alpha):
-    """x += alpha p, r -= alpha q column by column; returns (|r|^2, r . M^-1 r) per column (M the diagonal)."""
+@njit(cache=True, parallel=True)
+def _advance(x, r, p, q, inverse, alpha, bounds):
+    """x += alpha p, r -= alpha q column by column; returns (|r|^2, r . M^-1 r) per column (M the diagonal),
+    summed block by block over ``bounds``."""
     k = x.shape[1]
-    rr, rz = np.zeros(k), np.zeros(k)
-    for i in range(x.shape[0]):
-        for c in range(k):
-            x[i, c] += alpha[c] * p[i, c]
-            r[i, c] -= alpha[c] * q[i, c]
-            rr[c] += r[i, c] * r[i, c]
-            rz[c] += r[i, c] * r[i, c] * inverse[i]
-    return rr, rz
+    rr, rz = np.zeros((bounds.shape[0] - 1, k)), np.zeros((bounds.shape[0] - 1, k))
+    for b in prange(bounds.shape[0] - 1):
+        for i in range(bounds[b], bounds[b + 1]):
+            for c in range(k):
+                x[i, c] += alpha[c] * p[i, c]
+                r[i, c] -= alpha[c] * q[i, c]
+                rr[b, c] += r[i, c] * r[i, c]
+                rz[b, c] += r[i, c] * r[i, c] * inverse[i]
+    return rr.sum(axis=0), rz.sum(axis=0)
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def _direction(p, r, inverse, beta):
     """p = M^-1 r + beta p column by column."""
-    for i in range(p.shape[0]):
+    for i in prange(p.shape[0]):
         for c in range(p.shape[1]):
             p[i, c] = r[i, c] * inverse[i] + beta[c] * p[i, c]
 
@@ -208,7 +211,7 @@ def block_pcg(indptr, indices, data, b, x, atol, max_iterations):
         pq = _product_dots(indptr, indices, data, p, q, bounds)
         for c in range(k):
             alpha[c] = rz[c] / pq[c] if active[c] else 0.0
-        rr, rz_new = _advance(x, r, p, q, inverse, alpha)
+        rr, rz_new = _advance(x, r, p, q, inverse, alpha, bounds)
         for c in range(k):
             if active[c]:
                 iterations[c] += 1
