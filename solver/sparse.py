@@ -179,10 +179,11 @@ def block_pcg(indptr, indices, data, b, x, atol, max_iterations):
     each row. Column c stops when |b_c - A x_c| <= atol (the recursive
     residual, as scipy's cg tests it) or after ``max_iterations``; a stopped
     column is no longer updated, so that each column's iterates are those of CG
-    on that column alone. The whole recurrence runs here, not from Python: in
-    the slow flow of the paper-resolution Mix 1 run (about 1,000 lockstep
-    iterations a step) the Python loop around the product and the reductions
-    cost 0.4 of the product's own time. Returns (x, iterations per column).
+    on that column alone. The whole recurrence runs here, not from Python: on
+    the viscous system of the paper-resolution Mix 1 run (about 1,000 lockstep
+    iterations a step in its slow flow) a Python loop around the product left
+    1.0 ms an iteration above the product's 2.3 ms on an idle machine, this
+    0.55 ms (benchmarks/README.md). Returns (x, iterations per column).
     """
     n, k = b.shape
     inverse = np.empty(n)
