@@ -47,7 +47,7 @@ Solvers (``viscosity.solver``):
             cheaper per step in every state measured (the Mix 1 and Mix 4
             slump steps, the Bingham column at dt = 1, 7 and 30 ms, where it
             took about 50, 80 and 100 iterations per solve against AMG's 8 to
-            12), but to the same residual tolerance (1e-5, the mix scenes' then)
+            12), but to the same residual tolerance (1e-5 in the mix scenes)
             the Mix 1 headline run blew up with it at 0.57 s, twice, and went
             on with AMG from the same checkpoint (pressures of 1e8 Pa,
             hundreds of particles above 1 m/s near the lifting cone's rim:

@@ -79,11 +79,10 @@ had released: a wall out of contact now exerts none (solver/simulation.py,
 highest concrete 0.049 m above the plate against 0.187 m, and free-slip
 walls give 503 mm; the 5,000-particle run reaches 496 mm at 1 s, with t500
 0.88 s, in 479 steps against 558. With the mix scenes' Picard tolerance 1e-2
-and PCG tolerance 1e-3 (2026-12-17, benchmarks/README.md) the quick runs
-spread to 465 and 504 mm, the highest concrete 0.048 m above the plate, and
-the 5,000-particle run to 491 mm at 1 s, its farthest particle 1.0 mm short of
-t500's 250 mm radius (493 mm and 0.4 mm short with the tight tolerances on the
-same code: near the threshold t500 hangs on millimetres).
+(2026-12-17, benchmarks/README.md) the quick runs spread to 464 and 503 mm,
+and the 5,000-particle run to 491 mm at 1 s, its farthest particle 2.5 mm
+short of t500's 250 mm radius (493 mm and 0.4 mm short with Picard at 1e-3 on
+the same code: near the threshold t500 hangs on millimetres).
 
 **Measurements.** From the summary: t500 and the spread at the end. From the
 last frame: the fraction of the concrete above the cone's initial top (z > H =
