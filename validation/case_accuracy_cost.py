@@ -17,7 +17,7 @@ validation/slumpcase.py), the finest at 2,000 particles.
 
 | knob | key | full level | quick level (the test) | default |
 |---|---|---|---|---|
-| Picard tolerance | `viscosity.nonlinear_tolerance` | 1e-3, 1e-4 | 1e-3, 1e-4 | 1e-2 (the mix scenes') |
+| Picard tolerance | `viscosity.nonlinear_tolerance` | 1e-2, 1e-4 | 1e-2, 1e-4 | 1e-3 |
 | viscous PCG tolerance | `viscosity.tolerance` | 1e-3, 1e-4, 1e-6 | 1e-3 | 1e-5 (the mix scenes') |
 | regularisation m (s) | `material.papanastasiou_m` | 1e3, 1e4 | 1e3 | 1e5 (the paper's) |
 | kernel correction | `kernel.correction` | false | false | true |
@@ -34,15 +34,12 @@ for a given error is what the table and the figure show.
 
 **What the quick level showed** (2026-12-17, this machine, with the
 unilateral wall contact of solver/projection.py and no friction across the
-wall pairs it releases; the mix scenes' Picard tolerance 1e-2): at 1,000
-particles the spread at 0.25 s is 7 mm short of the 2,000-particle run's
-(470 mm), and 20 mm at 500 particles. Against that discretisation error the
-solver knobs move the spread by at most 1.1 mm (Picard 1e-3 and 1e-4: both
-463.5 mm against the default's 463.6 mm, 9-10 s each, in the same 152 steps:
-this fast flow converges before the tolerance matters, the slow flow of the
-full runs is where 1e-2 halves the cost, benchmarks/README.md; PCG 1e-3:
-464.7 mm; m = 1e3 s the same to 0.1 mm). Without the kernel correction the
-spread falls to 442 mm: an error of 28 mm, four times
+wall pairs it releases): at 1,000 particles the spread at 0.25 s is 7 mm
+short of the 2,000-particle run's (470 mm), and 20 mm at 500 particles.
+Against that discretisation error the solver knobs move the spread by at
+most 1.4 mm (Picard 1e-2 and 1e-4: 464 and 463 mm in 6 and 8 s; the default
+463 mm in 8 s; PCG 1e-3: 465 mm; m = 1e3 s the same to 0.1 mm). Without the
+kernel correction the spread falls to 442 mm: an error of 28 mm, four times
 the default's, at the same cost. At this size the default's tolerances cost
 nothing that the resolution would not dwarf; the full level says whether
 that holds at 5,895 particles. (Before, the same runs spread to 366 mm at
@@ -56,12 +53,12 @@ import math
 from . import case_resolution, slumpcase, sweep
 
 KNOBS = {  # name: (scene key, {level: values}, the default as the scenes have it)
-    "Picard tolerance": ("viscosity.nonlinear_tolerance", {"full": [1e-3, 1e-4], "quick": [1e-3, 1e-4]}, 1e-2),
+    "Picard tolerance": ("viscosity.nonlinear_tolerance", {"full": [1e-2, 1e-4], "quick": [1e-2, 1e-4]}, 1e-3),
     "viscous PCG tolerance": ("viscosity.tolerance", {"full": [1e-3, 1e-4, 1e-6], "quick": [1e-3]}, 1e-5),
     "regularisation m (s)": ("material.papanastasiou_m", {"full": [1e3, 1e4], "quick": [1e3]}, 1e5),
     "kernel correction": ("kernel.correction", {"full": [False], "quick": [False]}, True),
 }
-REFERENCE = ("Picard tolerance", 1e-3)  # the default's solve, ten times tighter
+REFERENCE = ("Picard tolerance", 1e-4)  # the default's solve, ten times tighter
 READING = 0.01  # m: EN 12350-8 reads the spread to 10 mm
 
 

@@ -78,11 +78,7 @@ had released: a wall out of contact now exerts none (solver/simulation.py,
 `Context.detached`). The quick run then spreads to 463 mm at 0.25 s, its
 highest concrete 0.049 m above the plate against 0.187 m, and free-slip
 walls give 503 mm; the 5,000-particle run reaches 496 mm at 1 s, with t500
-0.88 s, in 479 steps against 558. With the mix scenes' Picard tolerance 1e-2
-(2026-12-17, benchmarks/README.md) the quick runs spread to 464 and 503 mm,
-and the 5,000-particle run to 491 mm at 1 s, its farthest particle 2.5 mm
-short of t500's 250 mm radius (493 mm and 0.4 mm short with Picard at 1e-3 on
-the same code: near the threshold t500 hangs on millimetres).
+0.88 s, in 479 steps against 558.
 
 **Measurements.** From the summary: t500 and the spread at the end. From the
 last frame: the fraction of the concrete above the cone's initial top (z > H =

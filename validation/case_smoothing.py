@@ -47,13 +47,12 @@ effect of the smoothing is reported, not checked.
 
 **What the quick level showed** (1,000 particles, 1 m/s, 0.25 s, with the
 unilateral wall contact of solver/projection.py and no friction across the
-wall pairs it releases; the mix scenes' Picard tolerance 1e-2): smoothed,
-the spread at 0.25 s is 325 mm against 464 mm; the smoothing adds 89 Pa s at
-the run's mean step (2.16 ms: the slower flow takes larger CFL steps, 116
-against 152), nine times the plastic viscosity; the front's roughness is
-about the same over the run (11.1 against 11.6 mm mean, 0.65 r0) and half at
-the end (5.7 against 11.4 mm). The cost per step, smoothed over not, read
-0.53, 0.83, 1.25 and 1.13 in four
+wall pairs it releases): smoothed, the spread at 0.25 s is 325 mm against
+463 mm; the smoothing adds 89 Pa s at the run's mean step (2.16 ms: the
+slower flow takes larger CFL steps, 116 against 152), nine times the plastic
+viscosity; the front's roughness is about the same over the run (11.1
+against 11.8 mm mean, 0.65 r0) and half at the end (5.7 against 11.2 mm).
+The cost per step, smoothed over not, read 0.53, 0.83 and 1.25 in three
 measurements on this shared machine: at 0.25 s of flow it is noise. That is the coarse end of the prediction; the full
 level measures it where the paper ran.
 """
