@@ -191,7 +191,7 @@ def block_pcg(indptr, indices, data, b, x, atol, max_iterations):
         inverse[i] = 1.0 / data[indptr[i]]
     bounds = np.linspace(0, n, min(CHUNKS, n) + 1).astype(np.int64)
     r = np.empty_like(b)
-    _product_dots(indptr, indices, data, x, r, bounds)
+    matmul(indptr, indices, data, x, r)
     iterations = np.zeros(k, dtype=np.int64)
     active = np.zeros(k, dtype=np.bool_)
     rz = np.zeros(k)
