@@ -27,7 +27,7 @@ The pictures are drawn by `validation/render.py` (paste translucent grey,
 | quantity | tolerance | why |
 |---|---|---|
 | each run finishes | no blow-up | |
-| the spread never decreases | by 1 mm | concrete that touched the plate stays; read to a tenth of EN 12350-8's 10 mm step (a front particle settles by a fraction of a millimetre: 0.30 mm, 0.02 spacing, in a 2,000-particle trial) |
+| the front never recedes (the mean front radius over 5-degree sectors, as a diameter) | by 1 mm | concrete that touched the plate stays; read to a tenth of EN 12350-8's 10 mm step (a front particle settles by a fraction of a millimetre: 0.30 mm, 0.02 spacing, in a 2,000-particle trial). The EN reading itself is reported, not checked: its second diameter is taken at 90 degrees to the largest, and when that direction turns it can jump down with no concrete moving back (at the paper's resolution, 0.15 m/s, 2.42 s: 1.4 mm; validation/slumpcase.py) |
 | the two perpendicular diameters differ by | at most 50 mm | EN 12350-8 repeats a test whose two diameters differ by more |
 | spread at 0.2 s, 1 m/s against 0.15 m/s | larger | the paper's text (section 9.1) |
 | spread at 17 s, 1 m/s against 0.15 m/s | within 50 mm | "the effect diminishes after a few seconds"; the EN reading's bound |

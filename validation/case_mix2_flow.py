@@ -19,8 +19,8 @@ length is restored on positions after every step, reports/verification/fibre_she
 `quick`: 1,000 particles, 0.25 s, 5 fibres (validation/slumpcase.py).
 
 **Comparison and tolerances.** What holds of every slump run and the
-lift-speed effect, as for Mix 1 (`case_mix1_flow.py`: no blow-up, the spread
-never decreases by more than 1 mm, the two diameters within EN 12350-8's
+lift-speed effect, as for Mix 1 (`case_mix1_flow.py`: no blow-up, the front
+never recedes by more than 1 mm, the two diameters within EN 12350-8's
 50 mm, the faster lift ahead at 0.2 s, within 50 mm at 17 s). Homogeneity of
 the fibres: the distances of the fibre ends from the axis against the matrix
 particles', two-sample Kolmogorov-Smirnov; the placement already thins the

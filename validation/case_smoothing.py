@@ -37,12 +37,12 @@ the per-step benchmarks are benchmarks/'s).
 
 **Checks.** What holds of every slump run, for both (it finishes, the two
 diameters agree within EN 12350-8's 50 mm), and for the run without smoothing
-that the spread never decreases (to a tenth of EN 12350-8's 10 mm reading
-step). For the smoothed run that last one is reported, not checked: the
+that the front never recedes (the mean front radius over 72 sectors, as a
+diameter, to a tenth of EN 12350-8's 10 mm reading step). For the smoothed run that last one is reported, not checked: the
 smoothing averages a front particle's velocity with its slower neighbours'
 behind it, so it can pull the front back, and whether it does is part of what
 this page measures (at the quick level it did not; with the bilateral wall
-contact it had, by 1.5 mm, 0.08 r0). The
+contact its EN reading had, by 1.5 mm, 0.08 r0). The
 effect of the smoothing is reported, not checked.
 
 **What the quick level showed** (1,000 particles, 1 m/s, 0.25 s, with the

@@ -28,7 +28,7 @@ QUICK = ("resolution.particles=1000", "plate.size=0.5", "output.every=0.05")
 QUICK_END = 0.25  # s, run.end_time of the quick runs
 EN_DIAMETERS = 0.05  # m: EN 12350-8 repeats a test whose two diameters differ by more than 50 mm
 PAPER_PARTICLES = 23581
-STEADY_DECREASE = 1e-3  # m: the spread "never decreases", read to a tenth of EN 12350-8's 10 mm reading step
+STEADY_DECREASE = 1e-3  # m: the front "never recedes", read to a tenth of EN 12350-8's 10 mm reading step
 # m, EN 12350-8's cone at the plate. Until the spread first exceeds it, the outermost concrete is the layer
 # against the cone's wall, which the lifted cone drags up its 1:6 slope and so inwards: at 1 m/s and the quick
 # level's 1,000 particles the bottom ring rose 5-9 mm in 0.05 s and came in by 1.5 mm. The spread is the flow's
@@ -75,22 +75,34 @@ def moments(summary, times):
     return out
 
 
+def _largest_decrease(x):
+    """The largest fall of the series x below its running maximum (0 for an empty one)."""
+    return float(np.max(np.maximum.accumulate(x) - x)) if len(x) else 0.0
+
+
 def run_checks(res, summaries, monotone=True):
-    """What holds of every slump run: it finished, its spread never decreases once beyond the cone's base, its two
+    """What holds of every slump run: it finished, its front never recedes once beyond the cone's base, its two
     diameters agree.
 
-    ``monotone=False`` reports the largest decrease of the spread instead of checking it (a numerical variant
-    whose effect on the front is what a page measures: the velocity smoothing).
+    The front is the mean over 5-degree sectors of the farthest particle's distance from the axis (solver.slump),
+    checked as a diameter. The EN reading, the mean of the largest diameter d1 and the one at 90 degrees to it, is
+    reported, not checked: when the direction of d1 turns, d2 is taken along another direction and may jump down
+    while no concrete moves back (Mix 1, 0.15 m/s, 23,581 particles, 2.42 s: d2 from 540.7 to 537.5 mm as d1 grew
+    from 546.3 to 546.7 mm; the reading fell 1.4 mm, the mean front diameter did not fall).
+    ``monotone=False`` reports the front's largest recession instead of checking it (a numerical variant whose
+    effect on the front is what a page measures: the velocity smoothing).
     """
     for label, s in summaries.items():
         res.check(f"{label}: the run finished (no blow-up)", 0.0 if s["status"] == "finished" else 1.0, 0.0)
         d = np.asarray(s["spread"]["diameter_m"])
         inside = np.nonzero(d <= CONE_BASE_DIAMETER)[0]
-        held, free = (d[: inside[-1] + 1], d[inside[-1] + 1:]) if len(inside) else (d[:0], d)
-        if len(held):
-            res.check(f"{label}: largest decrease of the spread within the cone's base (m)", float(np.max(np.maximum.accumulate(held) - held)), None)
-        drop = float(np.max(np.maximum.accumulate(free) - free)) if len(free) else 0.0
-        res.check(f"{label}: largest decrease of the spread beyond the cone's base (m)", drop, STEADY_DECREASE if monotone else None)
+        free = inside[-1] + 1 if len(inside) else 0  # the first sample beyond the cone's base
+        if free:
+            res.check(f"{label}: largest decrease of the spread within the cone's base (m)", _largest_decrease(d[:free]), None)
+        front = 2.0 * np.asarray(s["spread"]["front_radius_m"])
+        res.check(f"{label}: largest decrease of the mean front diameter beyond the cone's base (m)", _largest_decrease(front[free:]),
+                  STEADY_DECREASE if monotone else None)
+        res.check(f"{label}: largest decrease of the spread (EN reading) beyond the cone's base (m)", _largest_decrease(d[free:]))
         gap = np.abs(np.asarray(s["spread"]["d1_m"]) - np.asarray(s["spread"]["d2_m"]))
         res.check(f"{label}: largest difference of the two perpendicular diameters (m)", float(gap.max()), EN_DIAMETERS)
 
