@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 export NUMBA_CACHE_DIR := $(CURDIR)/$(VENV)/numba-cache
 
-.PHONY: demo test bench bench-compare bench-headline bench-peer bench-page docs clean verify verify-quick validate validate-quick
+.PHONY: demo test bench bench-compare bench-headline bench-peer bench-page docs clean verify verify-quick validate validate-quick validate-stored
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -32,6 +32,9 @@ validate: $(STAMP)  ## validation cases (the paper's tables and figures) at full
 
 validate-quick: $(STAMP)  ## validation cases at the CI (pytest) size, pages under runs/validation-quick/
 	$(BIN)/python -m validation --quick --out runs/validation-quick
+
+validate-stored: $(STAMP)  ## the full-resolution validation pages from the runs stored so far, running none (partial pages say what they lack)
+	$(BIN)/python -m validation --stored
 
 # the saved run's name: benchmarks/results/<machine>/NNNN_<name>.json
 BENCH_SAVE ?= step

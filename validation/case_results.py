@@ -71,7 +71,9 @@ def run(level):
 
     res = Result("results", level)
     table1 = mixes.load()
-    summaries = sweep.results(RUNS(level), level)
+    wanted = RUNS(level)
+    summaries = sweep.results(wanted, level, partial=True)
+    slumpcase.lacking(res, wanted, summaries)
     lines = ["| run | particles | velocity smoothing, Eq. (21) | simulated to (s) | t500 (s) | Table 1 t500 (s) | paper's simulated t500 (s) | spread at 17 s (mm) | "
              "paper at 17 s (mm) | final spread (mm) | Table 1 spread (mm) | stopped at (s) | wall time per simulated s | the paper's |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -96,7 +98,9 @@ def run(level):
         if final is not None:
             res.check(f"{label}: abs(final spread minus Table 1's {m.spread_mm:g} mm) (m)", abs(final - m.spread), EN_DIAMETERS)
     for speed in slumpcase.SPEEDS:  # the same tau0, 5.6 times the plastic viscosity: Mix 4 must spread later than Mix 1
-        thin, thick = summaries[f"mix1-lift{speed:g}"], summaries[f"mix4-lift{speed:g}"]
+        thin, thick = summaries.get(f"mix1-lift{speed:g}"), summaries.get(f"mix4-lift{speed:g}")
+        if thin is None or thick is None:
+            continue  # one of them not run yet (--stored)
         t = min(2.2, thin["time_s"], thick["time_s"])
         res.check(f"lift {speed:g} m/s: spread of Mix 1 minus Mix 4 at {t:g} s (m)", sweep.spread_at(thin, t) - sweep.spread_at(thick, t),
                   0.0, op=">=")

@@ -75,6 +75,17 @@ def moments(summary, times):
     return out
 
 
+def lacking(res, wanted, summaries):
+    """Record on the page (Result.lacks) each wanted run that is not there or not finished (``--stored``)."""
+    for r in wanted:
+        s = summaries.get(r.label)
+        if s is None:
+            res.lacks(f"{r.label}: not run")
+        elif s["status"] == sweep.UNFINISHED:
+            res.lacks(f"{r.label}: unfinished, stored to t = {s['time_s']:.2f} s of {s['scene']['run']['end_time']:g} s "
+                      f"(step {s['steps']}, {s['wall_time_s'] / 3600:.1f} h of wall time)")
+
+
 def _largest_decrease(x):
     """The largest fall of the series x below its running maximum (0 for an empty one)."""
     return float(np.max(np.maximum.accumulate(x) - x)) if len(x) else 0.0
@@ -93,7 +104,8 @@ def run_checks(res, summaries, monotone=True):
     effect on the front is what a page measures: the velocity smoothing).
     """
     for label, s in summaries.items():
-        res.check(f"{label}: the run finished (no blow-up)", 0.0 if s["status"] == "finished" else 1.0, 0.0)
+        if s["status"] != sweep.UNFINISHED:  # one still going (--stored) is listed by lacks()
+            res.check(f"{label}: the run finished (no blow-up)", 0.0 if s["status"] == "finished" else 1.0, 0.0)
         d = np.asarray(s["spread"]["diameter_m"])
         inside = np.nonzero(d <= CONE_BASE_DIAMETER)[0]
         free = inside[-1] + 1 if len(inside) else 0  # the first sample beyond the cone's base
@@ -108,8 +120,10 @@ def run_checks(res, summaries, monotone=True):
 
 
 def checks(res, summaries):
-    """What holds of every slump run, and the lift-speed effect the paper describes (section 9.1)."""
+    """What holds of every slump run, and the lift-speed effect the paper describes (section 9.1), where both ran."""
     run_checks(res, summaries)
+    if len(summaries) < 2:
+        return
     slow, fast = (summaries[k] for k in sorted(summaries, key=lambda k: float(k.split("lift")[1])))
     early = min(0.2, slow["time_s"], fast["time_s"])
     # Paper: "a slightly larger flow diameter associated with the higher speed of lift ... at 0.2 s". Checked at
@@ -240,7 +254,9 @@ def figure_case(name, scene, times, level, paper=None, fibre_set=False):
     from verification.framework import Result
 
     res = Result(name, level)
-    summaries = sweep.results(runs(scene, level), level)
+    wanted = runs(scene, level)
+    summaries = sweep.results(wanted, level, partial=True)
+    lacking(res, wanted, summaries)
     checks(res, summaries)
     if fibre_set:
         fibre_checks(res, summaries)

@@ -25,6 +25,14 @@ not retried: with the same inputs it would blow up again; the case reports it.
 The solver's source is not part of the key, only its model revision: after a
 change that does not move it (a speed-up), the runs stand; ``--fresh`` runs
 everything again.
+
+Pages while the runs go on: ``python -m validation --stored`` (``STORED_ONLY``)
+runs nothing and draws the pages from what is stored. A case that can show a
+subset of its runs, some of them unfinished (a figure case, the results
+table), asks for them with ``results(..., partial=True)`` and gets every run
+that has a summary, an unfinished one (``status = "running"``) to its last
+checkpoint; any other case needs all its runs finished, and :class:`NotStored`
+skips it.
 """
 import hashlib
 import json
@@ -43,6 +51,16 @@ SCENES = ROOT / "validation" / "scenes"
 STORE = ROOT / "runs" / "sweep"  # where runs live; the test suite points it at a fresh folder per session
 LOG = "run.log"
 DONE = ("finished", "blew-up")  # a run in either state is not run again
+UNFINISHED = "running"  # the status in the summary of a run stopped before its end (read only when STORED_ONLY)
+STORED_ONLY = False  # True (python -m validation --stored): results() runs nothing and reads what is stored
+
+
+class NotStored(LookupError):
+    """Runs a case needs that are not stored (finished, or with a summary where the case takes partial runs)."""
+
+    def __init__(self, labels):
+        super().__init__(f"not stored: {', '.join(labels)}")
+        self.labels = labels
 
 
 @dataclass(frozen=True)
@@ -149,15 +167,27 @@ def execute(runs, level, scheduler=None, workers=None, fresh=False, say=print, s
     return states
 
 
-def results(runs, level, store=None):
-    """Label -> summary.json of each run (run here, one after another, if not done yet)."""
-    out = {}
+def results(runs, level, store=None, partial=False):
+    """Label -> summary.json of each run (run here, one after another, if not done yet).
+
+    With ``STORED_ONLY`` nothing is run: a run not done raises :class:`NotStored`,
+    unless ``partial``, where the runs with a summary are returned (an unfinished
+    one with ``status`` "running" and ``time_s`` its last checkpoint's) and the
+    others left out (NotStored if that leaves none).
+    """
+    out, missing = {}, []
     for r in runs:
         folder = r.folder(level, store)
-        run_one(SCENES / r.scene, r.overrides, folder)
+        if not STORED_ONLY:
+            run_one(SCENES / r.scene, r.overrides, folder)
+        elif not (status(folder) in DONE or partial and (folder / SUMMARY).exists()):
+            missing.append(r.label)
+            continue
         summary = json.loads((folder / SUMMARY).read_text())
         summary["folder"] = str(folder)
         out[r.label] = summary
+    if missing and not (partial and out):  # a partial case with none of its runs has nothing to show either
+        raise NotStored(missing)
     return out
 
 

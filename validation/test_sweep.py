@@ -17,6 +17,24 @@ def tiny(label="column", *more):
     return sweep.Run(label, "column_collapse.toml", TINY + more)
 
 
+def cut(store, monkeypatch):
+    """Run tiny() into ``store`` and stop it as Ctrl-C would in its 12th step, after its first frame (0.025 s)."""
+    from solver.simulation import Simulation
+
+    step, calls = Simulation.step, []
+
+    def interrupted(self, *args, **kwargs):
+        calls.append(1)
+        if len(calls) == 12:
+            raise KeyboardInterrupt
+        return step(self, *args, **kwargs)
+
+    monkeypatch.setattr(Simulation, "step", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        sweep.results([tiny()], "quick", store=store)
+    monkeypatch.setattr(Simulation, "step", step)
+
+
 def test_the_key_is_the_resolved_scene():
     """Same inputs, same run; an override equal to the default is the same input; any other change is a new run."""
     assert tiny().key() == tiny("other label").key()
@@ -43,21 +61,8 @@ def test_an_interrupted_run_resumes_from_its_checkpoint(tmp_path, monkeypatch):
     step count and wall time are those of both segments (the first segment's
     steps are not run again: the total equals an uninterrupted run's).
     """
-    from solver.simulation import Simulation
-
     whole = sweep.results([tiny("whole")], "quick", store=tmp_path / "a")["whole"]
-    step, calls = Simulation.step, []
-
-    def interrupted(self, *args, **kwargs):
-        calls.append(1)
-        if len(calls) == 12:
-            raise KeyboardInterrupt
-        return step(self, *args, **kwargs)
-
-    monkeypatch.setattr(Simulation, "step", interrupted)
-    with pytest.raises(KeyboardInterrupt):
-        sweep.results([tiny()], "quick", store=tmp_path / "b")
-    monkeypatch.setattr(Simulation, "step", step)
+    cut(tmp_path / "b", monkeypatch)
     folder = tiny().folder("quick", tmp_path / "b")
     assert sweep.status(folder) == "resumable"
     assert json.loads((folder / SUMMARY).read_text())["time_s"] == pytest.approx(0.025)
@@ -78,3 +83,33 @@ def test_execute_runs_the_matrix_on_a_local_dask_cluster(tmp_path):
     said.clear()
     sweep.execute(runs, "quick", workers=2, store=tmp_path, say=said.append)
     assert said == ["[sweep] 2 runs: 2 done and reused, 0 to run (quick)"]
+
+
+def test_stored_only_runs_nothing_and_reads_what_is_stored(tmp_path, monkeypatch):
+    """``python -m validation --stored``: an unfinished run is read to its last checkpoint, a missing one is left out.
+
+    Setup: a run cut after its first frame (0.025 s of 0.05 s) and one never started. Verdict: a case that takes
+    partial runs gets the cut one (status "running", 0.025 s) and not the other, whose folder is not even made;
+    a case that needs its runs finished is told which are not stored (NotStored); nothing is run.
+    """
+    from solver.simulation import Simulation
+
+    cut(tmp_path, monkeypatch)
+    never = tiny("never", "material.plastic_viscosity=50")
+    monkeypatch.setattr(sweep, "STORED_ONLY", True)
+
+    def no_step(self, *args, **kwargs):
+        raise AssertionError("a step was run with STORED_ONLY")
+
+    monkeypatch.setattr(Simulation, "step", no_step)
+
+    got = sweep.results([tiny(), never], "quick", store=tmp_path, partial=True)
+
+    assert list(got) == ["column"] and got["column"]["status"] == sweep.UNFINISHED
+    assert got["column"]["time_s"] == pytest.approx(0.025)
+    assert not never.folder("quick", tmp_path).exists()
+    with pytest.raises(sweep.NotStored, match="column, never"):
+        sweep.results([tiny(), never], "quick", store=tmp_path)
+    with pytest.raises(sweep.NotStored, match="never"):
+        sweep.results([never], "quick", store=tmp_path, partial=True)
+    assert sweep.status(tiny().folder("quick", tmp_path)) == "resumable"

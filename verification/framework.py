@@ -14,7 +14,9 @@ parts (the hard cases) lists their names in ``PARTS`` and accepts
 runs them all. A case built on whole simulation runs declares them in
 ``RUNS(level)`` (a list of ``validation.sweep.Run``): the command line runs the
 runs of every case it was asked for first, together, through Dask, and reuses
-finished ones (validation/sweep.py).
+finished ones (validation/sweep.py); ``python -m validation --stored`` runs none
+and draws what the stored runs allow (a case that shows unfinished runs lists
+them with :meth:`Result.lacks`, and its page and verdict say it is partial).
 """
 import importlib
 import math
@@ -70,6 +72,7 @@ class Result:
     rows: list = field(default_factory=list)
     figures: list = field(default_factory=list)  # (file name, matplotlib Figure)
     sections: list = field(default_factory=list)  # extra Markdown (tables of numbers)
+    partial: list = field(default_factory=list)  # what the page lacks: its runs not finished (python -m validation --stored)
     wall_s: float = 0.0
 
     def check(self, quantity, value, tolerance=None, op="<="):
@@ -81,6 +84,10 @@ class Result:
 
     def markdown(self, text):
         self.sections.append(text)
+
+    def lacks(self, what):
+        """Record that the page is drawn without something it needs (a run not finished or not run)."""
+        self.partial.append(what)
 
     @property
     def passed(self):
@@ -166,8 +173,12 @@ def write_page(result, module, out=REPORTS, prov=None):
     import io
 
     prov = prov or provenance()
-    verdict = "PASS" if result.passed else "FAIL"
-    parts = [(module.__doc__ or "").strip(), "", f"## Verdict: {verdict}", "", rows_table(result), ""]
+    verdict = ("PASS" if result.passed else "FAIL") + (" so far: a partial page" if result.partial else "")
+    parts = [(module.__doc__ or "").strip(), "", f"## Verdict: {verdict}", ""]
+    if result.partial:
+        parts += ["Drawn from the runs stored so far (`python -m validation --stored`), without:", ""]
+        parts += [f"- {what}" for what in result.partial] + [""]
+    parts += [rows_table(result), ""]
     parts += [s.strip() + "\n" for s in result.sections]
     for name, fig in result.figures:
         buf = io.BytesIO()
@@ -197,12 +208,18 @@ def write_index(results, out=REPORTS, prov=None, layer="verification"):
     prov = prov or provenance()
     kept = _kept_rows(Path(out) / "index.md", {r.case for r in results})
     ok = all(r.passed for r in results) and not any("| FAIL" in row for row in kept)
+    partial = [r.case for r in results if r.partial]
     lines = [
         f"# {layer.capitalize()}",
         "",
-        f"Overall: **{'PASS' if ok else 'FAIL'}**. Written by `python -m {layer}"
-        f"{' --quick' if results and results[0].level == 'quick' else ''}`; one page per case.",
+        f"Overall: **{'PASS' if ok else 'FAIL'}{' so far' if partial else ''}**. Written by `python -m {layer}"
+        f"{' --quick' if results and results[0].level == 'quick' else ''}{' --stored' if partial else ''}`; one page per case.",
         "",
+    ]
+    if partial:
+        lines += ["Partial pages, drawn from runs not all finished (each page lists what it lacks): "
+                  + ", ".join(f"[{c}]({c}.md)" for c in partial) + ".", ""]
+    lines += [
         "| case | quantity | value | tolerance | verdict | wall time |",
         "|---|---|---|---|---|---|",
     ]
@@ -234,7 +251,13 @@ def main(argv=None, layer="verification"):
                     "SCC_DASK_SCHEDULER, else a local cluster)")
     ap.add_argument("--workers", type=int, help="local cluster: worker processes (default: one per core)")
     ap.add_argument("--fresh", action="store_true", help="run the cases' runs again even where finished ones are stored")
+    if layer == "validation":
+        ap.add_argument("--stored", action="store_true", help="run nothing: draw the pages from the runs stored so far "
+                        "(unfinished ones to their last checkpoint); a case without its runs is skipped")
     args = ap.parse_args(argv)
+    stored = getattr(args, "stored", False)
+    if stored and args.fresh:
+        ap.error("--stored runs nothing and --fresh runs everything again: give one of them")
     level = "quick" if args.quick else "full"
     cases = discover(layer)
     if args.case:
@@ -244,18 +267,28 @@ def main(argv=None, layer="verification"):
         cases = {c: cases[c] for c in args.case}
     prov = provenance()
     runs = [r for module in cases.values() if callable(getattr(module, "RUNS", None)) for r in module.RUNS(level)]
-    if runs:  # the case matrix first, all at once (validation/sweep.py); the cases then read their runs
+    skipped = ()  # what a case raises when the runs it needs are not stored (--stored)
+    if stored:
+        from validation import sweep
+
+        sweep.STORED_ONLY, skipped = True, sweep.NotStored
+    elif runs:  # the case matrix first, all at once (validation/sweep.py); the cases then read their runs
         from validation import sweep
 
         sweep.execute(runs, level, scheduler=args.scheduler, workers=args.workers, fresh=args.fresh)
     results = []
     for name, module in cases.items():
         print(f"[{layer}] {name} ({level}) ...", flush=True)
-        result = run_case(name, module, level)
+        try:
+            result = run_case(name, module, level)
+        except skipped as err:
+            print(f"[{layer}] {name}: skipped, its runs are {err} (its page and index rows are kept)", flush=True)
+            continue
         page = write_page(result, module, args.out, prov)
         plt.close("all")
         results.append(result)
-        print(f"[{layer}] {name}: {'PASS' if result.passed else 'FAIL'} in {result.wall_s:.1f} s -> {page}", flush=True)
+        print(f"[{layer}] {name}: {'PASS' if result.passed else 'FAIL'}{' so far (partial)' if result.partial else ''} "
+              f"in {result.wall_s:.1f} s -> {page}", flush=True)
         for r in result.failures:
             print(f"    FAIL {r.quantity}: {_fmt(r.value)} (tolerance {r.op} {_fmt(r.tolerance)})", flush=True)
     write_index(results, args.out, prov, layer)
