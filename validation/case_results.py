@@ -89,12 +89,12 @@ def run(level):
                      f"{s['wall_time_s'] / s['time_s']:.0f} s | {_cost(mix)} |")
         res.check(f"{label}: wall time per simulated second (s)", s["wall_time_s"] / s["time_s"])
         res.check(f"{label}: simulated to (s)", s["time_s"])
-        if done:
+        if done or t5 is not None:  # t500 is fixed once reached, whether or not the run has reached 17 s
             res.check(f"{label}: abs(t500 minus Table 1's {m.t500_s:g} s) (s)", abs(t5 - m.t500_s) if t5 is not None else math.inf,
                       T500_READING)
-            if mix in PAPER_17S:
-                res.check(f"{label}: abs(spread at 17 s minus the paper's {1000 * PAPER_17S[mix]:.0f} mm) (m)",
-                          abs(at17 - PAPER_17S[mix]), EN_DIAMETERS)
+        if done and mix in PAPER_17S:
+            res.check(f"{label}: abs(spread at 17 s minus the paper's {1000 * PAPER_17S[mix]:.0f} mm) (m)",
+                      abs(at17 - PAPER_17S[mix]), EN_DIAMETERS)
         if final is not None:
             res.check(f"{label}: abs(final spread minus Table 1's {m.spread_mm:g} mm) (m)", abs(final - m.spread), EN_DIAMETERS)
     for speed in slumpcase.SPEEDS:  # the same tau0, 5.6 times the plastic viscosity: Mix 4 must spread later than Mix 1
