@@ -36,6 +36,31 @@ simulated second of each run, is next to the paper's: 40 h for 2.2 s of Mix 1
 (65,455 s per simulated s) and 65 h for 3 s with fibres (78,000 s), on a
 2 GHz PC of 2014 (section 9.2); ours are on this machine with the runs
 sharing it through the sweep (benchmarks/README.md has the timed runs).
+
+**Why Mix 1's t500 is not the paper's.** At the paper's resolution and lift
+speed the run reaches 500 mm at 0.63 s against the paper's 2.2 s. What sets
+the early flow is not the rheology: the concrete's weight, rho g H = 7.2 kPa
+for the cone's 0.3 m, is 36 times the yield stress, and the viscous time
+eta / (rho g H) is 1.4 ms, so the collapse is gravity against inertia, whose
+time is the free fall of the cone's height, sqrt(2 H / g) = 0.25 s; our t500
+is 2.6 such times, the paper's 9. What can hold the concrete back that long
+is the cone, and how it holds the concrete is the wall condition and the
+friction, the one constant the paper fitted ("the only free variable that we
+altered ... to get this exact fit" of t500, section 9.1). The runs show how
+much it matters. With the earlier wall of this solver, which pulled the
+concrete after the receding cone (the bilateral contact, and friction across
+pairs it had released), the cone carried 12 % of the concrete up to 0.58 m
+and t500 was 1.40 to 1.46 s (the fifth headline attempt and the record, 2026-12-15 and 17,
+benchmarks/README.md); with the wall that pushes but does not pull
+(solver/projection.py) and a released pair exerting no friction, the cone
+carries none and t500 is 0.63 s. The paper's cone is a Dirichlet wall with
+friction per particle in N s/m (Fig. 3), whose reading as a traction is ours
+(reports/verification/wall_friction.md); its t500 is a property of that
+implementation, which the paper does not give in enough detail to repeat.
+`case_sensitivity.py` measures t500 against the friction and the wall
+condition at the paper's resolution. After 500 mm the flow is a plug sliding
+on the friction plate (`case_final_spread.py`: 649 mm at 17 s for a plug on
+the paper's friction, against the paper's "just over 600 mm").
 """
 import math
 
