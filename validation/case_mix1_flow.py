@@ -39,6 +39,23 @@ these same runs.
 No constant is tuned to these numbers: the friction coefficient is the
 paper's (walls.friction_coefficient, reports/validation/ and
 `reports/verification/wall_friction.md` for how 0.55 N s/m maps to it).
+
+**The layer against the spacing.** The cone's 5.5 litres spread to 600 mm
+make a layer 19 mm thick on average, three of the paper's 6.15 mm spacings;
+the table below the spread gives its largest height and its height towards
+the front. The thin outer part is where the discretisation shows. In the
+paper-resolution run at 0.15 m/s at 7.0 s the layer was 4.1 to 4.6 spacings
+thick from the axis to half the front radius, 2.1 at 0.9 of it. Of the 5,590
+particles on the plate (z < r0) more than three spacings inside the front,
+423 were free-surface particles (p = 0), at 0.258 m from the axis on average,
+half of them with no concrete above them within 1.6 spacings. Such a particle
+flips from step to step between the surface, where it falls under gravity
+with p = 0, and the interior, where the pressure (about 1.1 kPa) pushes it
+back: vertical speeds of up to 44 mm/s alternating in sign, where the front
+moved at 4.9 mm/s. It moves no concrete outwards, but vertical motion is
+half of the kinetic energy of that flow (the bottom layer's alone a fifth),
+whose motion should be nearly horizontal, and it is the largest speed in the
+run's log.
 """
 
 from . import slumpcase

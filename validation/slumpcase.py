@@ -149,6 +149,28 @@ def spread_table(summaries, times=(0.2, 1.0, 2.2, 3.0, 5.0, 10.0, 17.0)):
     return "\n".join(lines)
 
 
+def layer_table(summaries):
+    """The layer against the spacing at each run's last frame: how many particles thick it is, and how still its
+    bottom layer sits on the plate against the speed of the front."""
+    lines = ["| run | t (s) | spacing r0 (mm) | largest thickness (r0) | at half the front radius (r0) | at 0.9 of it (r0) | "
+             "front speed (mm/s) | bottom layer (z < r0): vertical speed, 99th percentile and largest (mm/s) |",
+             "|---|---|---|---|---|---|---|---|"]
+    for label, s in summaries.items():
+        r, h = (np.asarray(s["height_profile"][k]) for k in ("r_m", "h_m"))
+        if not len(r):
+            continue
+        r0, front = s["spacing_m"], s["final_front_radius_m"]
+        at = [h.max() / r0] + [np.interp(f * front, r, h) / r0 for f in (0.5, 0.9)]
+        t, radius = np.asarray(s["spread"]["t"]), np.asarray(s["spread"]["front_radius_m"])
+        late = t >= t[-1] - 0.5  # the mean front radius over the last half second
+        speed = (radius[late][-1] - radius[late][0]) / (t[late][-1] - t[late][0]) if late.sum() > 1 else math.nan
+        _, x, a = frame_near(s, s["time_s"])
+        vz = np.abs(a["velocity"][(a["kind"] == FLUID) & (x[:, 2] < r0), 2])
+        lines.append(f"| {label} | {s['time_s']:.2f} | {1000 * r0:.2f} | " + " | ".join(f"{v:.1f}" for v in at) +
+                     f" | {1000 * speed:.1f} | {1000 * np.percentile(vz, 99):.1f}, {1000 * vz.max():.1f} |")
+    return "\n".join(lines)
+
+
 def snapshots(res, name, summaries, times, extent=0.45):
     """One figure: a row per run and figure time, top and side views (the paper's Figs. 6-8, 11-16)."""
     import matplotlib.pyplot as plt
@@ -261,6 +283,10 @@ def figure_case(name, scene, times, level, paper=None, fibre_set=False):
     if fibre_set:
         fibre_checks(res, summaries)
     res.markdown("## Spread against time\n\n" + spread_table(summaries))
+    res.markdown("## The layer against the spacing\n\nAt each run's last frame: the height of the concrete (solver.slump's "
+                 "height profile, the tops of its columns) in spacings, its largest and at two fractions of the mean front "
+                 "radius; the front's speed over the last half second; and the vertical speed of the particles on the plate, "
+                 "which a layer at rest on it would not have.\n\n" + layer_table(summaries))
     snapshots(res, f"{name}_views.png", summaries, times)
     spread_plot(res, f"{name}_spread.png", summaries, paper=paper)
     return res
