@@ -244,6 +244,13 @@ def _without_added_defaults(now, then):
     return out
 
 
+def same_inputs(now, then):
+    """Whether the resolved scene ``now`` asks for what ``then`` (a stored scene, as JSON) did: the same, but for
+    keys added by newer code that ``then`` lacks and that hold their default (validation/sweep.py reuses such a run)."""
+    now = _jsonable(now)
+    return _without_added_defaults(now, then) == then
+
+
 def _jsonable(obj):
     if isinstance(obj, dict):
         return {k: _jsonable(v) for k, v in obj.items()}

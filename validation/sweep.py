@@ -24,7 +24,10 @@ blew up is kept with its diagnosis (``status = "blew-up"`` in summary.json) and
 not retried: with the same inputs it would blow up again; the case reports it.
 The solver's source is not part of the key, only its model revision: after a
 change that does not move it (a speed-up), the runs stand; ``--fresh`` runs
-everything again.
+everything again. A key added to the scenes with the old behaviour as its
+default changes the hash of every run but not what any computes: a stored run
+whose scene differs only by such keys is found and reused (:meth:`Run.folder`),
+so a new opt-in effect or knob does not discard the matrix's hours.
 
 Pages while the runs go on: ``python -m validation --stored`` (``STORED_ONLY``)
 runs nothing and draws the pages from what is stored. A case that can show a
@@ -44,7 +47,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from solver import scene as scenes
-from solver.run import CHECKPOINT, MODEL_REVISION, SUMMARY, RunFailed, Runner
+from solver.run import CHECKPOINT, MODEL_REVISION, SUMMARY, RunFailed, Runner, same_inputs
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = ROOT / "validation" / "scenes"
@@ -81,8 +84,27 @@ class Run:
 
     def folder(self, level, store=None):
         """The run's folder: ``<store>/<level>/<scene>-<key>`` (store: STORE unless given); the label is not in it,
-        so runs of one resolved scene under two labels are one run."""
-        return Path(store or STORE) / level / f"{Path(self.scene).stem}-{self.key()}"
+        so runs of one resolved scene under two labels are one run.
+
+        Where that folder does not exist, a stored run of the same scene file and model revision whose scene
+        differs from this one only by keys added since, at their defaults (solver.run.same_inputs, what a resume
+        accepts), is this run: a new key that keeps the old behaviour by default leaves the stored runs in use.
+        """
+        base = Path(store or STORE) / level
+        exact = base / f"{Path(self.scene).stem}-{self.key()}"
+        if exact.exists():
+            return exact
+        scene = None
+        for other in sorted(base.glob(f"{Path(self.scene).stem}-*")):
+            try:
+                stored = json.loads((other / SUMMARY).read_text())
+            except (OSError, ValueError):
+                continue  # not started, or its summary being replaced: not a run to take over
+            if stored.get("model_revision") == MODEL_REVISION:
+                scene = scene or self.resolved()
+                if same_inputs(scene, stored["scene"]):
+                    return other
+        return exact
 
 
 def status(folder):

@@ -54,6 +54,26 @@ def test_results_runs_once_then_reuses(tmp_path):
     assert sweep.status(summary.parent) == "finished"
 
 
+def test_a_key_added_with_the_old_behaviour_keeps_the_stored_run(tmp_path, monkeypatch):
+    """A key that newer code adds, whose default is the old behaviour, changes the hash of every resolved scene but
+    not what a run computes. Verdict: the stored run is found under its old key and reused, not run again; the same
+    key set to another value is a new run."""
+    from pathlib import Path
+
+    from solver import scene as scenes
+
+    first = sweep.results([tiny()], "quick", store=tmp_path)["column"]
+    stamp = (Path(first["folder"]) / SUMMARY).stat().st_mtime_ns
+    before = tiny().key()
+    monkeypatch.setattr(scenes, "CORE_KEYS", scenes.CORE_KEYS + (scenes.Key("scene", "added", scenes.text, "", "-", "a key of newer code"),))
+
+    again = sweep.results([tiny()], "quick", store=tmp_path)["column"]
+
+    assert tiny().key() != before
+    assert again["folder"] == first["folder"] and (Path(first["folder"]) / SUMMARY).stat().st_mtime_ns == stamp
+    assert tiny("set", 'scene.added="on"').folder("quick", tmp_path) != Path(first["folder"])
+
+
 def test_an_interrupted_run_resumes_from_its_checkpoint(tmp_path, monkeypatch):
     """A run killed after its first frame (Ctrl-C in the 12th step) is resumed from that frame, not restarted.
 
