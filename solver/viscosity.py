@@ -377,7 +377,13 @@ class Viscosity(Effect):
         never started (L2 error 100 % against 13 %): from rest, where
         mu = eta + m tau0 everywhere and the shear rate can grow only by
         about tau / tau0 per iterate, the combination of iterates held it
-        near the rigid start. It is off by default and in the scenes. A slump next to no-slip walls, or friction walls whose slip
+        near the rigid start. Since the stall rule it starts the flow (the
+        same channel: 397 iterates against plain Picard's 416, L2 error
+        12.4 % against 12.8 %, 3.7 % off the reference solve's where Picard
+        is 0.2 %), and in the creeping Mix 1 flow at 7.0 s it took 15
+        iterates a step against 30 and came closer to a reference step
+        (benchmarks/README.md). It is off by default and in the scenes, whose
+        runs it would change. A slump next to no-slip walls, or friction walls whose slip
         length is below a spacing, flips particles between yielded and
         unyielded from one iterate to the next: undamped, 7 of 12 logged steps of
         a 1,000-particle Mix 1 run (0.25 s) stopped at 30 iterates without
