@@ -10,7 +10,7 @@ discretisation's, and a knob's curve shows what turning it adds or saves.
 
 **Runs.** Mix 1 (`validation/scenes/mix1.toml`), homogeneous, as in
 `case_resolution.py`, whose runs make the resolution curve. Full level: lift
-0.15 m/s to 17 s, the solver knobs at 5,895 particles (the coarsest count of
+0.15 m/s to 3 s (`slumpcase.STUDY_END`), the solver knobs at 5,895 particles (the coarsest count of
 the resolution study), the finest value at 47,162. Quick level: the quick
 set-up of the figure cases (1,000 particles, 1 m/s, 0.25 s:
 validation/slumpcase.py), the finest at 2,000 particles.
@@ -83,7 +83,7 @@ def RUNS(level):
 
 
 def _observables(level):
-    end = slumpcase.QUICK_END if level == "quick" else 17.0
+    end = slumpcase.study_end(level)
     out = {f"spread at {end:g} s (m)": lambda s: sweep.spread_at(s, end)}
     if level == "full":
         out["t500 (s)"] = lambda s: s["t500_s"] if s.get("t500_s") is not None else math.nan

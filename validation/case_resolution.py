@@ -6,13 +6,15 @@ convergence study. Here Mix 1 is run at 5,895, 11,790, 23,581 and 47,162
 particles (each count twice the last: the spacing shrinks by 2^(1/3) = 1.26),
 and the results are extrapolated to zero spacing.
 
-**Runs.** `validation/scenes/mix1.toml`, lift 0.15 m/s, to 17 s, homogeneous
+**Runs.** `validation/scenes/mix1.toml`, lift 0.15 m/s, to 3 s
+(`slumpcase.STUDY_END`, where it says why not 17 s; at 47,162 particles a
+second of creeping flow would cost an hour), homogeneous
 (`effects = ["gravity", "viscosity"]`): Table 2's aggregates need 20,508
 particles to be resolved, so the two coarser counts could not carry them, and
 a study whose finer runs alone had aggregates would mix two models. Quick
 level: 500, 1,000 and 2,000 particles, the quick set-up of the figure cases
 (validation/slumpcase.py: 1 m/s, 0.25 s), where the observable is the spread
-at 0.25 s.
+at 0.25 s. The observables: t500 and the spread at the runs' end.
 
 **Extrapolation** (Roache's grid convergence index, the usual procedure for
 three or more solutions at a constant refinement ratio r = 1.26). With f1, f2,
@@ -44,8 +46,8 @@ def RUNS(level):
     if level == "quick":
         base = slumpcase.runs("mix1.toml", level)[1]  # the 1 m/s quick run, whose count is 1,000
         return [sweep.Run(f"mix1-lift1-n{n}", base.scene, base.overrides + (f"resolution.particles={n}",)) for n in QUICK]
-    return [sweep.Run(f"mix1-lift0.15-n{n}", "mix1.toml", ('effects=["gravity", "viscosity"]', "cone.lift_speed=0.15",
-                                                           f"resolution.particles={n}")) for n in FULL]
+    return [slumpcase.study(sweep.Run(f"mix1-lift0.15-n{n}", "mix1.toml", ('effects=["gravity", "viscosity"]', "cone.lift_speed=0.15",
+                                                                           f"resolution.particles={n}")), level) for n in FULL]
 
 
 def extrapolate(f1, f2, f3):
@@ -71,7 +73,7 @@ def run(level):
 
     res = Result("resolution", level)
     summaries = sweep.results(RUNS(level), level)
-    t_obs = 0.25 if level == "quick" else 17.0
+    t_obs = slumpcase.study_end(level)
     observables = {f"spread at {t_obs:g} s (m)": lambda s: sweep.spread_at(s, t_obs)}
     if level == "full":
         observables["t500 (s)"] = lambda s: s["t500_s"] if s.get("t500_s") is not None else math.nan

@@ -15,7 +15,9 @@ cone carries up with it.
 0.1, 1 (the figure cases' run, shared) and 10 on both walls, and with both
 walls no-slip and both free-slip (on a 1.5 m plate: without friction the
 concrete runs further than the 1 m plate). Full level: the paper's
-resolution, the slow lift (0.15 m/s), to 17 s. Quick level (make test): the
+resolution, the slow lift (0.15 m/s), to 3 s (`slumpcase.STUDY_END`: why not
+17 s is said there; the run with the paper's friction is the figure case's,
+to 17 s, read at 3 s). Quick level (make test): the
 paper's friction and free-slip only, 1,000 particles, the fast lift (1 m/s),
 0.25 s, where the cone's pull shows within the time a test can run
 (validation/slumpcase.py for the rest of the quick set-up; the free-slip run
@@ -65,7 +67,7 @@ plate by 1 s. At this mapping the paper's coefficient sits at the
 knee between the two regimes: ten times it changes almost nothing (the wall is
 then no-slip for the yielded concrete), a tenth of it lets nearly all the
 concrete leave the cone. This page's full level measures the same at the
-paper's resolution and lift speed, to 17 s.
+paper's resolution and lift speed, to 3 s.
 
 Those runs had the bilateral wall contact, whose receding walls pull
 (solver/projection.py): most of the concrete they carried was held by suction,
@@ -80,8 +82,8 @@ highest concrete 0.049 m above the plate against 0.187 m, and free-slip
 walls give 503 mm; the 5,000-particle run reaches 496 mm at 1 s, with t500
 0.88 s, in 479 steps against 558.
 
-**Measurements.** From the summary: t500 and the spread at the end. From the
-last frame: the fraction of the concrete above the cone's initial top (z > H =
+**Measurements.** From the summary: t500 and the spread at the study's end
+(3 s; the quick runs' 0.25 s). From the frame then: the fraction of the concrete above the cone's initial top (z > H =
 0.3 m, where no concrete was at the start) and the highest concrete particle.
 
 **Checks.** With both walls free-slip nothing but the pressure acts on the
@@ -118,15 +120,15 @@ def RUNS(level):
         "walls.base=free-slip", "walls.cone=free-slip", f"plate.size={FREE_SLIP_PLATE[level]:g}"))
     if level == "quick":  # the check, and its reference; the other variants cost a make test too much
         return [base, free]
-    runs = [base, free, sweep.Run(f"{base.label}-no-slip", base.scene, base.overrides + ("walls.base=no-slip", "walls.cone=no-slip"))]
+    runs = [free, sweep.Run(f"{base.label}-no-slip", base.scene, base.overrides + ("walls.base=no-slip", "walls.cone=no-slip"))]
     for f in FACTORS:
         runs.append(sweep.Run(f"{base.label}-friction{f:g}x", base.scene, base.overrides + (f"walls.friction_coefficient={f * paper:.6g}",)))
-    return runs
+    return [base] + [slumpcase.study(r, level) for r in runs]
 
 
-def lifted(summary):
-    """Fraction of the concrete above the cone's initial top, and the highest concrete particle (m), at the last frame."""
-    _, x, a = slumpcase.frame_near(summary, summary["time_s"])
+def lifted(summary, t):
+    """Fraction of the concrete above the cone's initial top, and the highest concrete particle (m), at the frame nearest t (s)."""
+    _, x, a = slumpcase.frame_near(summary, t)
     z = x[a["kind"] == FLUID, 2]
     return float(np.mean(z > HEIGHT)), float(z.max())
 
@@ -136,15 +138,16 @@ def run(level):
 
     res = Result("sensitivity", level)
     summaries = sweep.results(RUNS(level), level)
-    lines = ["| run | walls | c_f (Pa s/m) | t500 (s) | spread at the end (mm) | concrete above 0.3 m | highest concrete (m) |",
+    end = min([slumpcase.study_end(level)] + [s["time_s"] for s in summaries.values()])
+    lines = [f"| run | walls | c_f (Pa s/m) | t500 (s) | spread at {end:g} s (mm) | concrete above 0.3 m | highest concrete (m) |",
              "|---|---|---|---|---|---|---|"]
     for label, s in summaries.items():
-        frac, top = lifted(s)
+        frac, top = lifted(s, end)
         w = s["scene"]["wall"]
         t5 = s.get("t500_s")
         lines.append(f"| {label} | base {w[0]['condition']}, cone {w[1]['condition']} | {w[0]['friction_coefficient']:.4g} | "
-                     f"{'—' if t5 is None else f'{t5:.2f}'} | {1000 * s['final_spread_m']:.0f} | {frac:.3f} | {top:.3f} |")
-        res.check(f"{label}: fraction of the concrete above the cone's initial top at t = {s['time_s']:g} s", frac)
+                     f"{'—' if t5 is None else f'{t5:.2f}'} | {1000 * sweep.spread_at(s, end):.0f} | {frac:.3f} | {top:.3f} |")
+        res.check(f"{label}: fraction of the concrete above the cone's initial top at t = {end:g} s", frac)
         if t5 is not None:
             res.check(f"{label}: t500 (s)", t5)
         if w[1]["condition"] == "free-slip":

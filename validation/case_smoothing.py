@@ -24,8 +24,9 @@ front to be smoother, the more so the coarser the run.
 
 **Runs.** Mix 1 (`validation/scenes/mix1.toml`) with and without
 `"smoothing"` at strength 1 (Eq. (21) as written). Full level: the paper's
-resolution (23,581 particles), lift 0.15 m/s, to 17 s; the run without is the
-figure case's (`case_mix1_flow.py`), shared. Quick level (make test): 1,000
+resolution (23,581 particles), lift 0.15 m/s, both to 3 s
+(`slumpcase.STUDY_END`, where it says why not 17 s), so that their costs per
+step are of the same flow. Quick level (make test): 1,000
 particles, lift 1 m/s, 0.25 s (validation/slumpcase.py).
 
 **Measurements.** From the summaries (solver.slump): the spread and the front
@@ -78,7 +79,7 @@ def RUNS(level):
     base = _base(level)
     effects = scenes.load(sweep.SCENES / base.scene, list(base.overrides))["effects"]
     smoothed = "effects=[" + ", ".join(f'"{e}"' for e in [*effects, "smoothing"]) + "]"
-    return [base, sweep.Run(f"{base.label}-smoothed", base.scene, base.overrides + (smoothed,))]
+    return [slumpcase.study(r, level) for r in (base, sweep.Run(f"{base.label}-smoothed", base.scene, base.overrides + (smoothed,)))]
 
 
 def _row(label, s, rho):

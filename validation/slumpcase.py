@@ -36,6 +36,25 @@ STEADY_DECREASE = 1e-3  # m: the front "never recedes", read to a tenth of EN 12
 CONE_BASE_DIAMETER = 0.2
 
 
+# s: run.end_time of the full-level studies (sensitivity, smoothing, resolution, accuracy cost); the figure runs go
+# to the paper's 17 s. At the paper's resolution the Mix 1 run reached 3 s in 47 minutes of wall time and 7 s in 3
+# hours, every later second of creeping flow costing 20-25 minutes (runs/sweep/full, 2026-12-17): fifteen study runs
+# to 17 s would take this machine days. By 3 s t500 is long past (0.63 s) and the spread has done nine tenths of its
+# growth to 7 s (554 mm against 594 mm; 200 mm at the start), so the studies compare the flow where their
+# differences arise, and say so.
+STUDY_END = 3.0
+
+
+def study_end(level):
+    """The time (s) at which a study case compares its runs: STUDY_END (full) or the quick runs' end."""
+    return QUICK_END if level == "quick" else STUDY_END
+
+
+def study(run, level):
+    """``run`` ended at the level's study end (full: STUDY_END; a quick run ends there already)."""
+    return run if level == "quick" else sweep.Run(run.label, run.scene, run.overrides + (f"run.end_time={STUDY_END:g}",))
+
+
 # The coarse Mix 1 run of make test (validation/test_coarse_slump.py): 5,000 particles for 1 s, homogeneous (the
 # aggregates need 20,508 particles) and in the ring fill its numbers were measured on. It runs in the quick matrix.
 COARSE_MIX1 = sweep.Run("mix1-coarse", "mix1.toml", (
