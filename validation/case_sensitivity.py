@@ -137,20 +137,25 @@ def run(level):
     from verification.framework import Result
 
     res = Result("sensitivity", level)
-    summaries = sweep.results(RUNS(level), level)
-    end = min([slumpcase.study_end(level)] + [s["time_s"] for s in summaries.values()])
-    lines = [f"| run | walls | c_f (Pa s/m) | t500 (s) | spread at {end:g} s (mm) | concrete above 0.3 m | highest concrete (m) |",
-             "|---|---|---|---|---|---|---|"]
+    wanted = RUNS(level)
+    summaries = sweep.results(wanted, level, partial=True)
+    slumpcase.lacking(res, wanted, summaries)
+    end = slumpcase.study_end(level)
+    lines = [f"| run | walls | c_f (Pa s/m) | simulated to (s) | t500 (s) | spread at {end:g} s (mm) | concrete above 0.3 m | highest concrete (m) |",
+             "|---|---|---|---|---|---|---|---|"]
     for label, s in summaries.items():
-        frac, top = lifted(s, end)
         w = s["scene"]["wall"]
         t5 = s.get("t500_s")
+        cells = "— | — | —"
+        if s["time_s"] >= end - 1e-9:  # short of it: stopped early, or unfinished (--stored); its t500 holds once reached
+            frac, top = lifted(s, end)
+            cells = f"{1000 * sweep.spread_at(s, end):.0f} | {frac:.3f} | {top:.3f}"
+            res.check(f"{label}: fraction of the concrete above the cone's initial top at t = {end:g} s", frac)
+            if w[1]["condition"] == "free-slip":
+                res.check(f"{label}: highest concrete particle above the cone's initial top (spacings)", (top - HEIGHT) / s["spacing_m"], 1.0)
         lines.append(f"| {label} | base {w[0]['condition']}, cone {w[1]['condition']} | {w[0]['friction_coefficient']:.4g} | "
-                     f"{'—' if t5 is None else f'{t5:.2f}'} | {1000 * sweep.spread_at(s, end):.0f} | {frac:.3f} | {top:.3f} |")
-        res.check(f"{label}: fraction of the concrete above the cone's initial top at t = {end:g} s", frac)
+                     f"{s['time_s']:.2f} | {'—' if t5 is None else f'{t5:.2f}'} | {cells} |")
         if t5 is not None:
             res.check(f"{label}: t500 (s)", t5)
-        if w[1]["condition"] == "free-slip":
-            res.check(f"{label}: highest concrete particle above the cone's initial top (spacings)", (top - HEIGHT) / s["spacing_m"], 1.0)
     res.markdown("## Runs\n\n" + "\n".join(lines))
     return res

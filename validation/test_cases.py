@@ -21,11 +21,11 @@ def test_case(name, quick_matrix):  # the runs of the cases that have them (vali
 
 
 def test_stored_pages_show_what_is_stored_and_say_what_they_lack(quick_matrix, tmp_path, monkeypatch):
-    """``python -m validation --stored`` with one of Mix 1's two quick runs stored, and nothing run.
+    """``python -m validation --stored`` with one of Mix 1's two quick runs stored (the fast lift), and nothing run.
 
     Verdict: the Mix 1 figure page is drawn from that run, lists the other as not run and makes no lift-speed
-    comparison; its page and the index say they are partial; the sensitivity case, which needs all its runs
-    finished, is skipped (no page).
+    comparison; its page and the index say they are partial; the smoothing case, which needs all its runs
+    finished and has only the fast lift's, is skipped (no page).
     """
     from validation import case_mix1_flow, slumpcase, sweep
     from verification.framework import main
@@ -33,18 +33,18 @@ def test_stored_pages_show_what_is_stored_and_say_what_they_lack(quick_matrix, t
     slow, fast = slumpcase.runs(case_mix1_flow.SCENE, "quick")
     store = tmp_path / "store"
     (store / "quick").mkdir(parents=True)
-    (store / "quick" / slow.folder("quick").name).symlink_to(slow.folder("quick"))
+    (store / "quick" / fast.folder("quick").name).symlink_to(fast.folder("quick"))
     monkeypatch.setattr(sweep, "STORE", store)
     monkeypatch.setattr(sweep, "STORED_ONLY", False)  # main sets it; restored after the test
     pages = tmp_path / "pages"
 
-    code = main(["--stored", "--quick", "--case", "mix1_flow", "--case", "sensitivity", "--out", str(pages)], layer="validation")
+    code = main(["--stored", "--quick", "--case", "mix1_flow", "--case", "smoothing", "--out", str(pages)], layer="validation")
     plt.close("all")
 
     assert code == 0
     page = (pages / "mix1_flow.md").read_text()
-    assert "## Verdict: PASS so far: a partial page" in page and f"- {fast.label}: not run" in page
-    assert f"| {slow.label}: largest difference of the two perpendicular diameters (m) |" in page
+    assert "## Verdict: PASS so far: a partial page" in page and f"- {slow.label}: not run" in page
+    assert f"| {fast.label}: largest difference of the two perpendicular diameters (m) |" in page
     assert "lift 1 m/s minus" not in page
-    assert not (pages / "sensitivity.md").exists()
+    assert not (pages / "smoothing.md").exists()
     assert "Partial pages, drawn from runs not all finished" in (pages / "index.md").read_text()
