@@ -57,8 +57,15 @@ carries none and t500 is 0.63 s. The paper's cone is a Dirichlet wall with
 friction per particle in N s/m (Fig. 3), whose reading as a traction is ours
 (reports/verification/wall_friction.md); its t500 is a property of that
 implementation, which the paper does not give in enough detail to repeat.
-`case_sensitivity.py` measures t500 against the friction and the wall
-condition at the paper's resolution. After 500 mm the flow is a plug sliding
+Between the two limits of the friction the t500 of the paper lies: with
+both walls no-slip (the limit of infinite friction) the run at the paper's
+resolution stopped at 484 mm by 0.8 s and never reached 500 mm (Roussel &
+Coussot's pancake on a no-slip plate: 461 mm), and with the paper's friction
+read as a traction it reached 500 mm at 0.63 s. If t500 grows steadily with
+the friction, some friction between the two gives 2.2 s, which is what the
+paper's fit found for its own law; whether that is 0.55 N s/m per particle
+under another reading of "per particle" the runs cannot tell. `case_sensitivity.py` measures
+t500 against the friction and the wall condition at the paper's resolution. After 500 mm the flow is a plug sliding
 on the friction plate (`case_final_spread.py`: 649 mm at 17 s for a plug on
 the paper's friction, against the paper's "just over 600 mm").
 """

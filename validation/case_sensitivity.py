@@ -89,14 +89,20 @@ walls give 503 mm; the 5,000-particle run reaches 496 mm at 1 s, with t500
 **Checks.** With both walls free-slip nothing but the pressure acts on the
 concrete from the cone, and a cone lifted from a conical wall that widens
 downwards moves away from the concrete: no concrete may rise above its
-initial top by more than a spacing (the fill's own noise). The rest is
-reported: which way, and how far, the wall moves the results.
+initial top by more than a spacing (the fill's own noise). With both walls
+no-slip nothing slides, and the yield stress alone must stop the spread
+where Roussel & Coussot's pancake on a no-slip plate ends (461 mm for Mix 1,
+`case_final_spread.py`): its spread at 3 s against that, within EN
+12350-8's 50 mm (the closed form is thin-layer and neglects inertia and the
+front's rim). The rest is reported: which way, and how far, the wall moves
+the results.
 """
 import numpy as np
 
 from solver.particles import FLUID
 
 from . import slumpcase, sweep
+from .case_final_spread import cone_volume, yield_radius
 
 FACTORS = (0.1, 10.0)  # times the paper's coefficient (1 is the figure case's run)
 CONDITIONS = ("no-slip", "free-slip")
@@ -153,6 +159,11 @@ def run(level):
             res.check(f"{label}: fraction of the concrete above the cone's initial top at t = {end:g} s", frac)
             if w[1]["condition"] == "free-slip":
                 res.check(f"{label}: highest concrete particle above the cone's initial top (spacings)", (top - HEIGHT) / s["spacing_m"], 1.0)
+            if w[0]["condition"] == w[1]["condition"] == "no-slip":
+                m = s["scene"]["material"]
+                held = 2.0 * yield_radius(m["yield_stress"], m["density"], cone_volume(s["scene"]))
+                res.check(f"{label}: abs(spread at {end:g} s minus the yield pancake's on a no-slip plate, {1000 * held:.0f} mm) (m)",
+                          abs(sweep.spread_at(s, end) - held), slumpcase.EN_DIAMETERS)
         lines.append(f"| {label} | base {w[0]['condition']}, cone {w[1]['condition']} | {w[0]['friction_coefficient']:.4g} | "
                      f"{s['time_s']:.2f} | {'—' if t5 is None else f'{t5:.2f}'} | {cells} |")
         if t5 is not None:
