@@ -31,11 +31,11 @@ so a new opt-in effect or knob does not discard the matrix's hours.
 
 Pages while the runs go on: ``python -m validation --stored`` (``STORED_ONLY``)
 runs nothing and draws the pages from what is stored. A case that can show a
-subset of its runs, some of them unfinished (a figure case, the results
-table), asks for them with ``results(..., partial=True)`` and gets every run
-that has a summary, an unfinished one (``status = "running"``) to its last
-checkpoint; any other case needs all its runs finished, and :class:`NotStored`
-skips it.
+subset of its runs, some of them unfinished (the figure cases, the results
+table, the sensitivity study), asks for them with ``results(..., partial=True)``
+and gets every run that has a summary, an unfinished one (``status =
+"running"``) to its last checkpoint; any other case needs all its runs
+finished, and :class:`NotStored` skips it.
 """
 import hashlib
 import json
