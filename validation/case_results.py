@@ -50,8 +50,9 @@ altered ... to get this exact fit" of t500, section 9.1). The runs show how
 much it matters. With the earlier wall of this solver, which pulled the
 concrete after the receding cone (the bilateral contact, and friction across
 pairs it had released), the cone carried 12 % of the concrete up to 0.58 m
-and t500 was 1.40 to 1.46 s (the fifth headline attempt and the record, 2026-12-15 and 17,
-benchmarks/README.md); with the wall that pushes but does not pull
+and t500 was 1.40 to 1.46 s (the fifth headline attempt and the record,
+2026-12-15 and 17, benchmarks/README.md); with the wall that pushes but does
+not pull
 (solver/projection.py) and a released pair exerting no friction, the cone
 carries none and t500 is 0.63 s. The paper's cone is a Dirichlet wall with
 friction per particle in N s/m (Fig. 3), whose reading as a traction is ours
@@ -64,8 +65,9 @@ Coussot's pancake on a no-slip plate: 461 mm), and with the paper's friction
 read as a traction it reached 500 mm at 0.63 s. If t500 grows steadily with
 the friction, some friction between the two gives 2.2 s, which is what the
 paper's fit found for its own law; whether that is 0.55 N s/m per particle
-under another reading of "per particle" the runs cannot tell. `case_sensitivity.py` measures
-t500 against the friction and the wall condition at the paper's resolution. After 500 mm the flow is a plug sliding
+under another reading of "per particle" the runs cannot tell.
+`case_sensitivity.py` measures t500 against the friction and the wall
+condition at the paper's resolution. After 500 mm the flow is a plug sliding
 on the friction plate (`case_final_spread.py`: 649 mm at 17 s for a plug on
 the paper's friction, against the paper's "just over 600 mm").
 """
@@ -103,9 +105,7 @@ def run(level):
 
     res = Result("results", level)
     table1 = mixes.load()
-    wanted = RUNS(level)
-    summaries = sweep.results(wanted, level, partial=True)
-    slumpcase.lacking(res, wanted, summaries)
+    summaries = slumpcase.stored_results(res, RUNS(level), level)
     lines = ["| run | particles | velocity smoothing, Eq. (21) | simulated to (s) | t500 (s) | Table 1 t500 (s) | paper's simulated t500 (s) | spread at 17 s (mm) | "
              "paper at 17 s (mm) | final spread (mm) | Table 1 spread (mm) | stopped at (s) | wall time per simulated s | the paper's |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]

@@ -143,9 +143,7 @@ def run(level):
     from verification.framework import Result
 
     res = Result("sensitivity", level)
-    wanted = RUNS(level)
-    summaries = sweep.results(wanted, level, partial=True)
-    slumpcase.lacking(res, wanted, summaries)
+    summaries = slumpcase.stored_results(res, RUNS(level), level)
     end = slumpcase.study_end(level)
     lines = [f"| run | walls | c_f (Pa s/m) | simulated to (s) | t500 (s) | spread at {end:g} s (mm) | concrete above 0.3 m | highest concrete (m) |",
              "|---|---|---|---|---|---|---|---|"]

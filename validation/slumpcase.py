@@ -38,7 +38,7 @@ CONE_BASE_DIAMETER = 0.2
 
 # s: run.end_time of the full-level studies (sensitivity, smoothing, resolution, accuracy cost); the figure runs go
 # to the paper's 17 s. At the paper's resolution the Mix 1 run reached 3 s in 47 minutes of wall time and 7 s in 3
-# hours, every later second of creeping flow costing 20-25 minutes (runs/sweep/full, 2026-12-17): fifteen study runs
+# hours, every later second of creeping flow costing 20-25 minutes (runs/sweep/full, 2026-12-17): eighteen study runs
 # to 17 s would take this machine days. By 3 s t500 is long past (0.63 s) and the spread has done nine tenths of its
 # growth to 7 s (554 mm against 594 mm; 200 mm at the start), so the studies compare the flow where their
 # differences arise, and say so.
@@ -94,8 +94,10 @@ def moments(summary, times):
     return out
 
 
-def lacking(res, wanted, summaries):
-    """Record on the page (Result.lacks) each wanted run that is not there or not finished (``--stored``)."""
+def stored_results(res, wanted, level):
+    """The summaries of the runs ``wanted`` that are there (sweep.results with partial=True: under ``--stored``, an
+    unfinished one to its last checkpoint), each one not there or not finished recorded on the page (Result.lacks)."""
+    summaries = sweep.results(wanted, level, partial=True)
     for r in wanted:
         s = summaries.get(r.label)
         if s is None:
@@ -103,6 +105,7 @@ def lacking(res, wanted, summaries):
         elif s["status"] == sweep.UNFINISHED:
             res.lacks(f"{r.label}: unfinished, stored to t = {s['time_s']:.2f} s of {s['scene']['run']['end_time']:g} s "
                       f"(step {s['steps']}, {s['wall_time_s'] / 3600:.1f} h of wall time)")
+    return summaries
 
 
 def _largest_decrease(x):
@@ -295,9 +298,7 @@ def figure_case(name, scene, times, level, paper=None, fibre_set=False):
     from verification.framework import Result
 
     res = Result(name, level)
-    wanted = runs(scene, level)
-    summaries = sweep.results(wanted, level, partial=True)
-    lacking(res, wanted, summaries)
+    summaries = stored_results(res, runs(scene, level), level)
     checks(res, summaries)
     if fibre_set:
         fibre_checks(res, summaries)
