@@ -104,7 +104,7 @@ def run(level):
         points = [(_value(v), summaries[knob_runs[(name, v)].label]) for v in values[level]] + [(f"{_value(default)} (default)", base)]
         curves[name] = sorted(points, key=lambda p: p[1]["wall_time_s"])
     for s in summaries.values():
-        res.check(f"{s['folder'].rsplit('/', 1)[-1]}: the run finished (no blow-up)", 0.0 if s["status"] == "finished" else 1.0, 0.0)
+        slumpcase.check_finished(res, s["folder"].rsplit("/", 1)[-1], s)
     first = next(iter(observables))
     reference = summaries[knob_runs[REFERENCE].label]
     res.check(f"{first}: default minus Picard tolerance {REFERENCE[1]:g}, abs (m)",

@@ -80,7 +80,7 @@ def run(level):
     lines = ["| run | particles | spacing (mm) | " + " | ".join(observables) + " | wall time (s) |",
              "|---|---|---|" + "---|" * (len(observables) + 1)]
     for label, s in summaries.items():
-        res.check(f"{label}: the run finished (no blow-up)", 0.0 if s["status"] == "finished" else 1.0, 0.0)
+        slumpcase.check_finished(res, label, s)
         lines.append(f"| {label} | {s['particles']['fluid']} | {1000 * s['spacing_m']:.2f} | " +
                      " | ".join(f"{f(s):.4g}" for f in observables.values()) + f" | {s['wall_time_s']:.0f} |")
     lines += ["", "| observable | R | behaviour | observed order | extrapolated | GCI |", "|---|---|---|---|---|---|"]

@@ -150,6 +150,7 @@ def run(level):
     for label, s in summaries.items():
         w = s["scene"]["wall"]
         t5 = s.get("t500_s")
+        slumpcase.check_finished(res, label, s)  # one that blew up before the study's end shows no values there
         cells = "— | — | —"
         if s["time_s"] >= end - 1e-9:  # short of it: stopped early, or unfinished (--stored); its t500 holds once reached
             frac, top = lifted(s, end)

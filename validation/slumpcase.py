@@ -108,6 +108,12 @@ def stored_results(res, wanted, level):
     return summaries
 
 
+def check_finished(res, label, s):
+    """The run finished (no blow-up); not checked of one still going (``--stored``), which Result.lacks lists."""
+    if s["status"] != sweep.UNFINISHED:
+        res.check(f"{label}: the run finished (no blow-up)", 0.0 if s["status"] == "finished" else 1.0, 0.0)
+
+
 def _largest_decrease(x):
     """The largest fall of the series x below its running maximum (0 for an empty one)."""
     return float(np.max(np.maximum.accumulate(x) - x)) if len(x) else 0.0
@@ -126,8 +132,7 @@ def run_checks(res, summaries, monotone=True):
     effect on the front is what a page measures: the velocity smoothing).
     """
     for label, s in summaries.items():
-        if s["status"] != sweep.UNFINISHED:  # one still going (--stored) is listed by lacks()
-            res.check(f"{label}: the run finished (no blow-up)", 0.0 if s["status"] == "finished" else 1.0, 0.0)
+        check_finished(res, label, s)
         d = np.asarray(s["spread"]["diameter_m"])
         inside = np.nonzero(d <= CONE_BASE_DIAMETER)[0]
         free = inside[-1] + 1 if len(inside) else 0  # the first sample beyond the cone's base
