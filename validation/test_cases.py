@@ -48,3 +48,21 @@ def test_stored_pages_show_what_is_stored_and_say_what_they_lack(quick_matrix, t
     assert "lift 1 m/s minus" not in page
     assert not (pages / "smoothing.md").exists()
     assert "Partial pages, drawn from runs not all finished" in (pages / "index.md").read_text()
+
+
+def test_an_index_written_for_some_cases_keeps_the_partial_pages_of_the_others(tmp_path):
+    """``--stored --case X`` rewrites the index for X only: the other cases' rows stay, and so must the list of
+    partial pages. Verdict: after a partial page a, then a full page b alone, the index still names a as partial."""
+    from verification.framework import Result, write_index
+
+    prov = {"git commit": "test", "numpy": "-", "numba": "-", "date": "-"}
+    a, b = Result("a", "full"), Result("b", "full")
+    a.check("x", 1.0, 2.0)
+    a.lacks("run a2: not run")
+    b.check("y", 1.0, 2.0)
+    write_index([a], tmp_path, prov, "validation")
+    write_index([b], tmp_path, prov, "validation")
+
+    index = (tmp_path / "index.md").read_text()
+    assert "Overall: **PASS so far**" in index and "(each page lists what it lacks): [a](a.md)." in index
+    assert "| [a](a.md) | x |" in index and "| [b](b.md) | y |" in index

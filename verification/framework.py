@@ -23,6 +23,7 @@ import math
 import os
 import pkgutil
 import platform
+import re
 import subprocess
 import sys
 import tempfile
@@ -204,11 +205,24 @@ def _kept_rows(index, run_now):
     return rows
 
 
+PARTIAL_LINE = "Partial pages, drawn from runs not all finished (each page lists what it lacks): "
+
+
+def _kept_partial(index, run_now):
+    """The partial pages an existing index names, of cases not run now."""
+    if not index.exists():
+        return []
+    for line in index.read_text(encoding="utf-8").splitlines():
+        if line.startswith(PARTIAL_LINE):
+            return [c for c in re.findall(r"\[([^\]]+)\]\(", line) if c not in run_now]
+    return []
+
+
 def write_index(results, out=REPORTS, prov=None, layer="verification"):
     prov = prov or provenance()
     kept = _kept_rows(Path(out) / "index.md", {r.case for r in results})
     ok = all(r.passed for r in results) and not any("| FAIL" in row for row in kept)
-    partial = [r.case for r in results if r.partial]
+    partial = [r.case for r in results if r.partial] + _kept_partial(Path(out) / "index.md", {r.case for r in results})
     lines = [
         f"# {layer.capitalize()}",
         "",
@@ -217,8 +231,7 @@ def write_index(results, out=REPORTS, prov=None, layer="verification"):
         "",
     ]
     if partial:
-        lines += ["Partial pages, drawn from runs not all finished (each page lists what it lacks): "
-                  + ", ".join(f"[{c}]({c}.md)" for c in partial) + ".", ""]
+        lines += [PARTIAL_LINE + ", ".join(f"[{c}]({c}.md)" for c in partial) + ".", ""]
     lines += [
         "| case | quantity | value | tolerance | verdict | wall time |",
         "|---|---|---|---|---|---|",
