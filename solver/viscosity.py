@@ -382,8 +382,9 @@ class Viscosity(Effect):
         12.4 % against 12.8 %, 3.7 % off the reference solve's where Picard
         is 0.2 %), and in the creeping Mix 1 flow at 7.0 s it took 15
         iterates a step against 30 and came closer to a reference step
-        (benchmarks/README.md). It is off by default and in the scenes, whose
-        runs it would change. A slump next to no-slip walls, or friction walls whose slip
+        (benchmarks/README.md). It is off by default, so the verification
+        references keep plain Picard; the mix scenes declare it since
+        2026-12-18 (validation/scenes/mix1.toml). A slump next to no-slip walls, or friction walls whose slip
         length is below a spacing, flips particles between yielded and
         unyielded from one iterate to the next: undamped, 7 of 12 logged steps of
         a 1,000-particle Mix 1 run (0.25 s) stopped at 30 iterates without

@@ -246,8 +246,8 @@ def test_anderson_solves_a_linear_fixed_point_in_as_many_steps_as_gmres():
 
 def test_anderson_picard_is_closer_to_the_converged_yielded_bingham_wave_in_fewer_iterates(tmp_path):
     # a yielded shear wave of Mix 1's rheology, three implicit steps of 50 ms (viscous coupling
-    # dt eta / (rho r0^2) = 2 with eta alone, far more where the concrete is unyielded). Started
-    # from rest instead, Anderson holds the flow near rest (verification/case_accuracy_cost.py)
+    # dt eta / (rho r0^2) = 2 with eta alone, far more where the concrete is unyielded). From rest
+    # it is compared in verification/case_accuracy_cost.py
     path = tmp_path / "wave.toml"
     path.write_text(WAVE)
     base = ["viscosity.model=bingham", "viscosity.solver=implicit", "material.yield_stress=200",
