@@ -48,14 +48,32 @@ paper-resolution run at 0.15 m/s at 7.0 s the layer was 4.1 to 4.6 spacings
 thick from the axis to half the front radius, 2.1 at 0.9 of it. Of the 5,590
 particles on the plate (z < r0) more than three spacings inside the front,
 423 were free-surface particles (p = 0), at 0.258 m from the axis on average,
-half of them with no concrete above them within 1.6 spacings. Such a particle
-flips from step to step between the surface, where it falls under gravity
-with p = 0, and the interior, where the pressure (about 1.1 kPa) pushes it
-back: vertical speeds of up to 44 mm/s alternating in sign, where the front
-moved at 4.9 mm/s. It moves no concrete outwards, but vertical motion is
-half of the kinetic energy of that flow (the bottom layer's alone a fifth),
-whose motion should be nearly horizontal, and it is the largest speed in the
-run's log.
+half of them with no concrete above them within 1.6 spacings. The bottom
+layers chatter: vertical speeds of up to 44 mm/s alternating in sign from
+step to step, where the front moved at 4.9 mm/s. It moves no concrete
+outwards, but vertical motion is half of the kinetic energy of that flow (the
+bottom layer's alone a fifth), whose motion should be nearly horizontal, and
+it is the largest speed in the run's log.
+
+What drives it (2026-12-18). Not mainly the free-surface particles: from the
+checkpoint at 10.1 s, of the 81 to 120 particles within 1.5 spacings of the
+plate moving vertically faster than 10 mm/s in four steps, 17 to 20 had
+p = 0. It goes with the density relaxation of the pressure equation
+(solver/projection.py, "Density invariance"). In the 5,000-particle run
+(`slumpcase.COARSE_MIX1`) at 1.4 s, 320 to 552 particles near the plate
+moved faster than 5 mm/s vertically; without the relaxation 1 to 5, the
+spread at 1.5 s 490 mm against 495 mm, with the layer packed closer to the
+plate (1,294 particles below 0.75 spacings against 1,086). How it drives it
+is not settled. In the creeping flow the force criterion sets both the step
+and the relaxation time (0.25 sqrt(h / g)), so each step asks the pressure
+to undo the whole kernel-sum error; but relaxing over at least 4 steps did
+not calm it (613 to 704 particles), over 10 steps halved it, and a weaker
+relaxation (gamma = 0.3) made it worse (648 to 807). Stopping free-surface
+particles that move into a wall within a spacing of it also halved it, but
+moved the spread at 1.5 s to 514 mm. None of these is in the model: each
+changes it, and the run without the chatter (no relaxation) spread 5 mm
+less at the coarse resolution, little beside what the choice among them
+moves.
 """
 
 from . import slumpcase
