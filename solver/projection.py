@@ -155,7 +155,10 @@ Where a particle's support holds free-surface particles its kernel sum is short
 for geometric reasons, not expansion; those rows correct compression only.
 Measured on the column collapse with Mix 1's viscosity (r0 = 1 cm, t = 0.25 s,
 after the front has hit the far wall): the mean interior kernel-sum error is
-2.3 % with gamma = 0.3 and 0.9 % with 1 (the default).
+2.3 % with gamma = 0.3 and 0.9 % with 1 (the default). Its cost: in the thin
+layer of the slump's creeping flow the bottom layers oscillate vertically
+from step to step (tens of mm/s against a front at a few), and without the
+relaxation they do not (reports/validation/mix1_flow.md, "What drives it").
 
 Corrector (Eq. (11)): v = v* - dt / rho grad P, with the corrected gradient of
 Eq. (19) over fluid neighbours and the ghost pressures of the walls.
