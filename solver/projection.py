@@ -159,6 +159,10 @@ after the front has hit the far wall): the mean interior kernel-sum error is
 layer of the slump's creeping flow the bottom layers oscillate vertically
 from step to step (tens of mm/s against a front at a few), and without the
 relaxation they do not (reports/validation/mix1_flow.md, "What drives it").
+And the compression-only rows leave a thin layer free to dilate: in the
+viscous gravity current, layers 2.6 and 3.8 spacings deep stood 1.53 and
+1.14 times taller than their volume and ran 4.7 and 3.5 % ahead of
+lubrication theory (reports/verification/gravity_current.md).
 
 Corrector (Eq. (11)): v = v* - dt / rho grad P, with the corrected gradient of
 Eq. (19) over fluid neighbours and the ghost pressures of the walls.
