@@ -44,7 +44,7 @@ paper's (walls.friction_coefficient, reports/validation/ and
 make a layer 19 mm thick on average, three of the paper's 6.15 mm spacings;
 the table below the spread gives its largest height and its height towards
 the front. The thin outer part is where the discretisation shows. In the
-paper-resolution run at 0.15 m/s at 7.0 s the layer was 4.1 to 4.6 spacings
+paper-resolution run at 0.15 m/s (plain Picard, 2026-12-17) at 7.0 s the layer was 4.1 to 4.6 spacings
 thick from the axis to half the front radius, 2.1 at 0.9 of it. Of the 5,590
 particles on the plate (z < r0) more than three spacings inside the front,
 423 were free-surface particles (p = 0), at 0.258 m from the axis on average,

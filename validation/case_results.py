@@ -38,12 +38,15 @@ simulated second of each run, is next to the paper's: 40 h for 2.2 s of Mix 1
 sharing it through the sweep (benchmarks/README.md has the timed runs).
 
 **Why Mix 1's t500 is not the paper's.** At the paper's resolution and lift
-speed the run reaches 500 mm at 0.63 s against the paper's 2.2 s. What sets
+speed the run reaches 500 mm at 0.66 s against the paper's 2.2 s (0.63 s
+with the plain Picard iteration the mix scenes used until 2026-12-18: the
+spread passes 500 mm at about 44 mm/s, so the 1.1 mm between the two runs
+there moves t500 by 0.027 s; benchmarks/README.md). What sets
 the early flow is not the rheology: the concrete's weight, rho g H = 7.2 kPa
 for the cone's 0.3 m, is 36 times the yield stress, and the viscous time
 eta / (rho g H) is 1.4 ms, so the collapse is gravity against inertia, whose
 time is the free fall of the cone's height, sqrt(2 H / g) = 0.25 s; our t500
-is 2.6 such times, the paper's 9. What can hold the concrete back that long
+is 2.7 such times, the paper's 9. What can hold the concrete back that long
 is the cone, and how it holds the concrete is the wall condition and the
 friction, the one constant the paper fitted ("the only free variable that we
 altered ... to get this exact fit" of t500, section 9.1). The runs show how
@@ -54,7 +57,7 @@ and t500 was 1.40 to 1.46 s (the fifth headline attempt and the record,
 2026-12-15 and 17, benchmarks/README.md); with the wall that pushes but does
 not pull
 (solver/projection.py) and a released pair exerting no friction, the cone
-carries none and t500 is 0.63 s. The paper's cone is a Dirichlet wall with
+carries none and t500 is 0.66 s. The paper's cone is a Dirichlet wall with
 friction per particle in N s/m (Fig. 3), whose reading as a traction is ours
 (reports/verification/wall_friction.md); its t500 is a property of that
 implementation, which the paper does not give in enough detail to repeat.
@@ -62,7 +65,7 @@ Between the two limits of the friction the t500 of the paper lies: with
 both walls no-slip (the limit of infinite friction) the run at the paper's
 resolution stopped at 484 mm by 0.8 s and never reached 500 mm (Roussel &
 Coussot's pancake on a no-slip plate: 461 mm), and with the paper's friction
-read as a traction it reached 500 mm at 0.63 s. If t500 grows steadily with
+read as a traction it reached 500 mm at 0.66 s. If t500 grows steadily with
 the friction, some friction between the two gives 2.2 s, which is what the
 paper's fit found for its own law; whether that is 0.55 N s/m per particle
 under another reading of "per particle" the runs cannot tell.
