@@ -41,9 +41,10 @@ t = 0.5, 1, 2, 3, 4 and 5 s. Full level: 2,000, 5,000 and 15,000 particles
 (r0 = 13.6, 10.3 and 7.2 mm; the paper's 6.15 mm is 23,581 in the cone);
 quick level (the pytest test): 2,000.
 
-**Comparison.** The front r_N is the mean over 72 sectors of 5 degrees of
-the outermost particle's radius, plus half a spacing (a particle stands for
-the cube of fluid about it). Its relative difference from the similarity law
+**Comparison.** The front r_N is the slump pages' (solver/slump.py): the
+mean over 72 sectors of 5 degrees of the outermost particle's radius, plus
+half a spacing (a particle stands for the cube of fluid about it); the
+profile the mean column top per radial bin. Its relative difference from the similarity law
 at each time; eta from a least-squares line through r_N^8 over 2 to 5 s; the
 height at the axis (the highest particle within 2 spacings of the axis, plus
 half a spacing) against h_0; and the layer's depth in spacings, h_0 / r0.
@@ -81,9 +82,13 @@ model closes such a layer: where a pressure row's support holds a free-surface
 particle, and in a layer three spacings deep every row's does, the density relaxation
 corrects compression only (solver/projection.py, "Density invariance"), so
 an expanded thin layer stays expanded, and a thicker layer carries more
-flux (h^3). The profile shows what a particle layer cannot do: it does not
-taper below about two spacings, and ends in a step of 10 to 20 mm where the
-similarity profile goes to zero.
+flux (h^3). The profile (the mean column top per radial bin, as the slump
+pages draw it) shows the same layer from above: inside the front it lies
+below the similarity profile, by about a quarter at mid-radius at 14,784
+particles, while the highest particles stand above it, so the top layer is
+full of holes, which lower the columns' mean. And it shows what a particle
+layer cannot do: it does not taper below about two spacings, and ends in a
+step of 10 to 17 mm where the similarity profile goes to zero.
 
 What it means for the slump: Mix 1 at the paper's spacing ends in a layer
 about three spacings deep at about the same radius (300 mm). A Newtonian
@@ -96,7 +101,7 @@ import time
 
 import numpy as np
 
-from solver import scene
+from solver import scene, slump
 from solver.particles import FLUID
 from solver.simulation import Simulation
 from verification.framework import Result
@@ -108,7 +113,6 @@ PLATE = 0.4  # m: half the plate's side (the similarity front reaches 0.293 m at
 TIMES = [0.5, 1.0, 2.0, 3.0, 4.0, 5.0]  # s
 FIT_FROM = 2.0  # s: the slope of r_N^8 is fitted from here to the end
 ETA_N = (1024.0 / (81.0 * math.pi**3)) ** 0.125
-SECTORS = 72
 LEVEL_N = {"quick": [2000], "full": [2000, 5000, 15000]}
 
 
@@ -139,25 +143,23 @@ def build(n):
 
 
 def measure(sim):
-    """Front radius (m), the height at the axis (m), the surface height per radial bin of two spacings (r, h) and
-    the layer's dilation inside half the front radius (its height over the fluid volume per unit plate area there)."""
+    """Front radius (m), the height at the axis (m), the surface height profile (bin centres, heights; m) and the
+    layer's dilation inside half the front radius (its height over the fluid volume per unit plate area there).
+
+    The front and the profile are the slump pages' own (solver.slump): the mean over 5-degree sectors of the
+    outermost particle's radius plus r0 / 2, and the mean column top per radial bin.
+    """
     st, dx = sim.state, sim.dx
     fluid = st.kind == FLUID
     x = st.x[fluid]
     r = np.hypot(x[:, 0], x[:, 1])
-    sector = (((np.arctan2(x[:, 1], x[:, 0]) + math.pi) / (2 * math.pi)) * SECTORS).astype(int) % SECTORS
-    outer = np.full(SECTORS, np.nan)
-    np.fmax.at(outer, sector, r)
-    front = float(np.nanmean(outer)) + 0.5 * dx
+    front = slump.measure_spread(x, dx).front_radius
     axis = float(x[r < 2 * dx, 2].max()) + 0.5 * dx
-    bins = (r / (2 * dx)).astype(int)  # one spacing wide, a ring can miss the top layer's particles
-    top = np.full(bins.max() + 1, np.nan)
-    np.fmax.at(top, bins, x[:, 2])
-    centres = (np.arange(top.size) + 0.5) * 2 * dx
+    centres, heights = slump.height_profile(x, dx)
     inner = r < 0.5 * front
     per_area = st.vol[fluid][inner].sum() / (math.pi * (0.5 * front) ** 2)
     dilation = (np.percentile(x[inner, 2], 95) + 0.5 * dx) / per_area
-    return front, axis, centres, top + 0.5 * dx, dilation
+    return front, axis, centres, heights, dilation
 
 
 def simulate(n):
