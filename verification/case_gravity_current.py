@@ -121,11 +121,14 @@ def front_radius(t, volume):
     return ETA_N * (G * volume**3 * t / (3.0 * NU)) ** 0.125
 
 
+def axis_height(t, volume):
+    """Similarity height at the axis h_0(t) = tau^(-1/4) (V / (16 pi))^(1/4), tau = g t / (12 nu) (m)."""
+    return (G * t / (12.0 * NU)) ** -0.25 * (volume / (16.0 * math.pi)) ** 0.25
+
+
 def profile(r, t, volume):
     """Similarity height h(r, t) (m): h_0 (1 - r^2 / r_N^2)^(1/3), zero beyond the front."""
-    tau = G * t / (12.0 * NU)
-    h0 = tau**-0.25 * (volume / (16.0 * math.pi)) ** 0.25
-    return h0 * np.cbrt(np.clip(1.0 - (r / front_radius(t, volume)) ** 2, 0.0, None))
+    return axis_height(t, volume) * np.cbrt(np.clip(1.0 - (r / front_radius(t, volume)) ** 2, 0.0, None))
 
 
 def build(n):
@@ -196,15 +199,14 @@ def run(level):
         ru = runs[n]
         for s in ru["samples"]:
             ref = front_radius(s["t"], ru["volume"])
-            h0 = float(profile(np.zeros(1), s["t"], ru["volume"])[0])
+            h0 = axis_height(s["t"], ru["volume"])
             lines.append(f"| {ru['n']:,} | {ru['dx'] * 1e3:.1f} | {s['t']:.2f} | {s['front'] * 1e3:.1f} | {ref * 1e3:.1f} | "
                          f"{s['front'] / ref - 1:+.1%} | {s['axis'] * 1e3:.1f} | {h0 * 1e3:.1f} | {h0 / ru['dx']:.2f} |")
     lines += ["", "| particles | eta from the slope of r_N^8, 2-5 s | against eta_N = 0.8941 | virtual origin t_0 (s) | dilation at 1 s | at 5 s | steps | wall time (s) |",
               "|---|---|---|---|---|---|---|---|"]
     for n in ns:
         eta, origin = effective_eta(runs[n])
-        dil = {s["t"]: s["dilation"] for s in runs[n]["samples"]}
-        lines.append(f"| {runs[n]['n']:,} | {eta:.4f} | {eta / ETA_N - 1:+.1%} | {origin:.2f} | {dil[min(dil, key=lambda t: abs(t - 1.0))]:.3f} | "
+        lines.append(f"| {runs[n]['n']:,} | {eta:.4f} | {eta / ETA_N - 1:+.1%} | {origin:.2f} | {runs[n]['samples'][TIMES.index(1.0)]['dilation']:.3f} | "
                      f"{runs[n]['samples'][-1]['dilation']:.3f} | {runs[n]['steps']} | {runs[n]['wall']:.0f} |")
     res.markdown("\n".join(lines))
 
@@ -223,7 +225,7 @@ def run(level):
             res.check(f"{runs[n]['n']:,} particles: front at 5 s / similarity law - 1", s["front"] / front_radius(s["t"], runs[n]["volume"]) - 1)
     res.check(f"{label}: dilation at 5 s (height over volume per area inside half the front radius)", last["dilation"])
     res.check(f"{label}: depth at the axis at 5 s in spacings, h_0 / r0",
-              float(profile(np.zeros(1), last["t"], finest["volume"])[0]) / finest["dx"])
+              axis_height(last["t"], finest["volume"]) / finest["dx"])
     res.figure("gravity_current.png", _figure(ns, runs))
     return res
 
