@@ -24,17 +24,18 @@ front to be smoother, the more so the coarser the run.
 
 **Runs.** Mix 1 (`validation/scenes/mix1.toml`) with and without
 `"smoothing"` at strength 1 (Eq. (21) as written). Full level: the paper's
-resolution (23,581 particles), lift 0.15 m/s, both to 3 s
-(`slumpcase.STUDY_END`, where it says why not 17 s), so that their costs per
-step are of the same flow. Quick level (make test): 1,000
+resolution (23,581 particles), lift 0.15 m/s; the smoothed run to 3 s
+(`slumpcase.STUDY_END`, where it says why not 17 s), the run without it the
+figure case's (to 17 s, shared), read at 3 s. Quick level (make test): 1,000
 particles, lift 1 m/s, 0.25 s (validation/slumpcase.py).
 
 **Measurements.** From the summaries (solver.slump): the spread and the front
 roughness (the standard deviation of the front radius over 72 sectors of 5
-degrees, m) against time, t500, the spread at the end; the steps and the wall
-time per step (both runs ran in the same sweep: at the quick level on a
-machine shared with the rest of make test, so the cost per step is indicative;
-the per-step benchmarks are benchmarks/'s).
+degrees, m) against time, t500, the spread at 3 s. The cost is the smoothed
+run's own: the wall time its step spent in the smoothing effect (the run's time
+split per effect, solver/run.py), per step and as a share of the run. The
+steps and the mean step are shown for a run that ended at the study's end
+(they cover the whole run: the figure run's are of its 17 s).
 
 **Checks.** What holds of every slump run, for both (it finishes, the two
 diameters agree within EN 12350-8's 50 mm), and for the run without smoothing
@@ -53,9 +54,12 @@ wall pairs it releases): smoothed, the spread at 0.25 s is 325 mm against
 slower flow takes larger CFL steps, 116 against 152), nine times the plastic
 viscosity; the front's roughness is about the same over the run (11.1
 against 11.8 mm mean, 0.65 r0) and half at the end (5.7 against 11.2 mm).
-The cost per step, smoothed over not, read 0.53, 0.83 and 1.25 in three
-measurements on this shared machine: at 0.25 s of flow it is noise. That is the coarse end of the prediction; the full
-level measures it where the paper ran.
+The smoothing itself took 0.84 ms a step, 0.2 % of the run's wall time (its
+time split; the whole step's wall time, smoothed over not, had read 0.53, 0.83
+and 1.25 in three runs on this shared machine, noise at 0.25 s of flow): what
+the paper's remark on the computing time comes to here is the steps, and
+there the smoothed run took fewer. That is the coarse end of the prediction;
+the full level measures it where the paper ran.
 """
 import math
 
@@ -68,7 +72,8 @@ SIGMA2 = 0.502  # the corrected kernel's second moment over r0^2 at h = 1.3 r0 (
 
 
 def _base(level):
-    """The run without smoothing: the figure case's slow lift (full) or fast lift (quick)."""
+    """The run without smoothing: the figure case's slow lift (full, to 17 s, read at the study's end) or its fast
+    lift (quick)."""
     slow, fast = slumpcase.runs(SCENE, level)
     return fast if level == "quick" else slow
 
@@ -79,20 +84,36 @@ def RUNS(level):
     base = _base(level)
     effects = scenes.load(sweep.SCENES / base.scene, list(base.overrides))["effects"]
     smoothed = "effects=[" + ", ".join(f'"{e}"' for e in [*effects, "smoothing"]) + "]"
-    return [slumpcase.study(r, level) for r in (base, sweep.Run(f"{base.label}-smoothed", base.scene, base.overrides + (smoothed,)))]
+    return [base, slumpcase.study(sweep.Run(f"{base.label}-smoothed", base.scene, base.overrides + (smoothed,)), level)]
 
 
-def _row(label, s, rho):
-    sp = s["spread"]
-    r0, dt = s["spacing_m"], s["dt_s"]["mean"]
+def _upto(s, end):
+    """The spread samples of summary ``s`` to time ``end`` (s): times and front roughness (m)."""
+    t, rough = (np.asarray(s["spread"][k]) for k in ("t", "front_roughness_m"))
+    keep = t <= end + 1e-9
+    return t[keep], rough[keep]
+
+
+def _row(label, s, end, rho):
+    """One run's line of the table: the flow read at ``end`` (s), the step statistics where the run ended there."""
+    r0 = s["spacing_m"]
     t5 = s.get("t500_s")
-    rough = np.asarray(sp["front_roughness_m"])
+    _, rough = _upto(s, end)
     smoothed = "smoothing" in s["effects"]
-    added = rho * SIGMA2 * r0**2 / (2 * dt) if smoothed else 0.0
-    return (f"| {label} | {'yes' if smoothed else 'no'} | {s['steps']} | {1e3 * dt:.3g} | {added:.3g} | "
-            f"{'—' if t5 is None else f'{t5:.2f}'} | {1000 * s['final_spread_m']:.0f} | "
-            f"{1000 * rough[-1]:.1f} ({rough[-1] / r0:.2f} r0) | {1000 * float(np.mean(rough)):.1f} | "
-            f"{1000 * s['wall_time_s'] / s['steps']:.0f} |")
+    cells = "— | — | —"  # the step statistics cover the whole run: shown only for one that ended at the study's end
+    if abs(s["time_s"] - end) < 1e-9:
+        dt = s["dt_s"]["mean"]
+        added = rho * SIGMA2 * r0**2 / (2 * dt) if smoothed else 0.0
+        cells = f"{s['steps']} | {1e3 * dt:.3g} | {added:.3g}"
+    return (f"| {label} | {'yes' if smoothed else 'no'} | {s['time_s']:.2f} | {cells} | "
+            f"{'—' if t5 is None else f'{t5:.2f}'} | {1000 * sweep.spread_at(s, end):.0f} | "
+            f"{1000 * rough[-1]:.1f} ({rough[-1] / r0:.2f} r0) | {1000 * float(np.mean(rough)):.1f} |")
+
+
+def _cost(s):
+    """Wall seconds per step of the smoothing effect, and its share of the run's wall time, over the run ``s``."""
+    spent = s["time_split_s"]["smoothing"]
+    return spent / s["steps"], spent / s["wall_time_s"]
 
 
 def run(level):
@@ -100,36 +121,41 @@ def run(level):
 
     res = Result("smoothing", level)
     runs = RUNS(level)
-    summaries = sweep.results(runs, level)
+    summaries = slumpcase.stored_results(res, runs, level)
+    end = slumpcase.study_end(level)
+    reached = {label: s for label, s in summaries.items() if s["time_s"] >= end - 1e-9}
     plain_label, smoothed_label = (r.label for r in runs)
-    slumpcase.run_checks(res, {plain_label: summaries[plain_label]})
-    slumpcase.run_checks(res, {smoothed_label: summaries[smoothed_label]}, monotone=False)
-    rho = summaries[runs[0].label]["scene"]["material"]["density"]
+    for label, monotone in ((plain_label, True), (smoothed_label, False)):
+        if label in summaries:
+            slumpcase.run_checks(res, {label: summaries[label]}, monotone=monotone)
+    rho = next(iter(summaries.values()))["scene"]["material"]["density"]
     lines = ["## Runs", "",
-             "| run | smoothing | steps | mean dt (ms) | added viscosity at the mean dt (Pa s) | t500 (s) | spread at the end (mm) | "
-             "front roughness at the end (mm) | mean front roughness (mm) | wall time per step (ms) |",
+             f"| run | smoothing | simulated to (s) | steps | mean dt (ms) | added viscosity at the mean dt (Pa s) | t500 (s) | "
+             f"spread at {end:g} s (mm) | front roughness at {end:g} s (mm) | mean front roughness to {end:g} s (mm) |",
              "|---|---|---|---|---|---|---|---|---|---|"]
-    lines += [_row(label, s, rho) for label, s in summaries.items()]
-    plain, smoothed = (summaries[r.label] for r in runs)
-    end = min(plain["time_s"], smoothed["time_s"])
-    change = sweep.spread_at(smoothed, end) - sweep.spread_at(plain, end)
-    res.check(f"spread at {end:g} s, smoothed minus not (m)", change)
-    rp, rs = (float(np.mean(s["spread"]["front_roughness_m"])) for s in (plain, smoothed))
-    res.check("mean front roughness, smoothed over not", rs / rp if rp > 0 else math.nan)
-    res.check("wall time per step, smoothed over not", (smoothed["wall_time_s"] / smoothed["steps"]) / (plain["wall_time_s"] / plain["steps"]))
-    res.markdown("\n".join(lines) + "\n\n## Spread against time\n\n" + slumpcase.spread_table(summaries))
-    _figure(res, summaries)
+    lines += [_row(label, s, end, rho) for label, s in reached.items()]
+    if plain_label in reached and smoothed_label in reached:
+        plain, smoothed = reached[plain_label], reached[smoothed_label]
+        res.check(f"spread at {end:g} s, smoothed minus not (m)", sweep.spread_at(smoothed, end) - sweep.spread_at(plain, end))
+        rp, rs = (float(np.mean(_upto(s, end)[1])) for s in (plain, smoothed))
+        res.check(f"mean front roughness to {end:g} s, smoothed over not", rs / rp if rp > 0 else math.nan)
+    if smoothed_label in reached:
+        per_step, share = _cost(reached[smoothed_label])
+        res.check("wall time of the smoothing per step (s)", per_step)
+        res.check("share of the run's wall time spent smoothing", share)
+    res.markdown("\n".join(lines) + "\n\n## Spread against time\n\n" + slumpcase.spread_table(summaries, tuple(t for t in (0.2, 0.5, 1.0, 2.2, 3.0) if t <= end)))
+    _figure(res, summaries, end)
     return res
 
 
-def _figure(res, summaries):
+def _figure(res, summaries, end):
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
-    for label, s in summaries.items():
-        sp = s["spread"]
-        ax[0].plot(sp["t"], 1000 * np.asarray(sp["diameter_m"]), label=label)
-        ax[1].plot(sp["t"], 1000 * np.asarray(sp["front_roughness_m"]), label=label)
+    for label, s in summaries.items():  # to the study's end: the figure run goes on to 17 s
+        t, rough = _upto(s, end)
+        ax[0].plot(t, 1000 * np.asarray(s["spread"]["diameter_m"][:len(t)]), label=label)
+        ax[1].plot(t, 1000 * rough, label=label)
     ax[0].axhline(500, color="0.6", lw=0.8, ls=":")
     ax[0].set_ylabel("spread diameter (mm)")
     ax[1].set_ylabel("front roughness: std of the front radius over 72 sectors (mm)")

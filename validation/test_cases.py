@@ -24,8 +24,8 @@ def test_stored_pages_show_what_is_stored_and_say_what_they_lack(quick_matrix, t
     """``python -m validation --stored`` with one of Mix 1's two quick runs stored (the fast lift), and nothing run.
 
     Verdict: the Mix 1 figure page is drawn from that run, lists the other as not run and makes no lift-speed
-    comparison; its page and the index say they are partial; the smoothing case, which needs all its runs
-    finished and has only the fast lift's, is skipped (no page).
+    comparison; its page and the index say they are partial; the resolution case, which needs all its runs
+    finished and has none of them, is skipped (no page).
     """
     from validation import case_mix1_flow, slumpcase, sweep
     from verification.framework import main
@@ -38,7 +38,7 @@ def test_stored_pages_show_what_is_stored_and_say_what_they_lack(quick_matrix, t
     monkeypatch.setattr(sweep, "STORED_ONLY", False)  # main sets it; restored after the test
     pages = tmp_path / "pages"
 
-    code = main(["--stored", "--quick", "--case", "mix1_flow", "--case", "smoothing", "--out", str(pages)], layer="validation")
+    code = main(["--stored", "--quick", "--case", "mix1_flow", "--case", "resolution", "--out", str(pages)], layer="validation")
     plt.close("all")
 
     assert code == 0
@@ -46,7 +46,7 @@ def test_stored_pages_show_what_is_stored_and_say_what_they_lack(quick_matrix, t
     assert "## Verdict: PASS so far: a partial page" in page and f"- {slow.label}: not run" in page
     assert f"| {fast.label}: largest difference of the two perpendicular diameters (m) |" in page
     assert "lift 1 m/s minus" not in page
-    assert not (pages / "smoothing.md").exists()
+    assert not (pages / "resolution.md").exists()
     assert "Partial pages, drawn from runs not all finished" in (pages / "index.md").read_text()
 
 
