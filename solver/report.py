@@ -49,13 +49,14 @@ def write(folder, summary):
         "",
         "![kinetic energy, maximum speed and density error against time](report.png)",
         "",
-        "| t (s) | kinetic energy (J) | max speed (m/s) | density error mean / max | max pressure (Pa) |",
-        "|---|---|---|---|---|",
+        "| t (s) | step | wall time (s) | kinetic energy (J) | max speed (m/s) | density error mean / max | max pressure (Pa) |",
+        "|---|---|---|---|---|---|---|",
     ]
-    for d in diag:
+    for d in diag:  # step and wall time: recorded per frame since 2026-12-18
+        wall = "—" if d.get("wall_time_s") is None else f"{d['wall_time_s']:.1f}"
         lines.append(
-            f"| {d['time_s']:.4g} | {d['kinetic_energy_J']:.4g} | {d['max_speed_m_s']:.4g} | "
-            f"{d['density_error_mean']:.2e} / {d['density_error_max']:.2e} | {d['max_pressure_Pa']:.4g} |"
+            f"| {d['time_s']:.4g} | {d.get('step', '—')} | {wall} | {d['kinetic_energy_J']:.4g} | "
+            f"{d['max_speed_m_s']:.4g} | {d['density_error_mean']:.2e} / {d['density_error_max']:.2e} | {d['max_pressure_Pa']:.4g} |"
         )
     lines += ["", "The data: `particles.vtkhdf` (ParaView, pyvista), `summary.json`, `checkpoint.npz`.", ""]
     io.write_text_atomic(folder / "report.md", "\n".join(lines))

@@ -3,7 +3,7 @@
 Files in the output folder (all written atomically, see :mod:`solver.io`):
   particles.vtkhdf   every frame (all particles in pid order): ParaView reads it;
   checkpoint.npz     the state at the last frame, from which ``--resume`` goes on;
-  summary.json       the resolved scene, counts, step statistics, diagnostics;
+  summary.json       the resolved scene, counts, step statistics, per frame the diagnostics and the cost to it;
   report.md/.png     a readable page of the same, when the run ends or stops.
 
 Time steps are shortened so that every frame falls exactly on a multiple of
@@ -107,7 +107,9 @@ class Runner:
 
     def _write_frame(self):
         sim = self.sim
-        self.diagnostics.append(sim.diagnostics())
+        # The cost to this frame beside its state: a study that compares runs at one time reads it there (a run
+        # may go on past it), and the headline of a longer run is read at the paper's 2.2 s.
+        self.diagnostics.append(sim.diagnostics() | {"step": self.stats["steps"], "wall_time_s": self.stats["wall_time_s"]})
         points, data = _frame(sim)
         self.series.append(sim.t, points, data)
         self.frames += 1

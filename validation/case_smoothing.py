@@ -34,8 +34,9 @@ roughness (the standard deviation of the front radius over 72 sectors of 5
 degrees, m) against time, t500, the spread at 3 s. The cost is the smoothed
 run's own: the wall time its step spent in the smoothing effect (the run's time
 split per effect, solver/run.py), per step and as a share of the run. The
-steps and the mean step are shown for a run that ended at the study's end
-(they cover the whole run: the figure run's are of its 17 s).
+steps and the mean step (3 s over the steps) are those to 3 s, where the
+run recorded them (solver/run.py has written each frame's step since
+2026-12-18; the figure run's first 7 s hold none).
 
 **Checks.** What holds of every slump run, for both (it finishes, the two
 diameters agree within EN 12350-8's 50 mm), and for the run without smoothing
@@ -95,16 +96,18 @@ def _upto(s, end):
 
 
 def _row(label, s, end, rho):
-    """One run's line of the table: the flow read at ``end`` (s), the step statistics where the run ended there."""
+    """One run's line of the table: the flow and the steps to ``end`` (s); the steps where the run recorded them there
+    (its frame at ``end``, or its end)."""
     r0 = s["spacing_m"]
     t5 = s.get("t500_s")
     _, rough = _upto(s, end)
     smoothed = "smoothing" in s["effects"]
-    cells = "— | — | —"  # the step statistics cover the whole run: shown only for one that ended at the study's end
-    if abs(s["time_s"] - end) < 1e-9:
-        dt = s["dt_s"]["mean"]
+    cells = "— | — | —"
+    cost = (s["steps"], s["wall_time_s"]) if abs(s["time_s"] - end) < 1e-9 else sweep.cost_to(s, end)
+    if cost is not None:
+        dt = end / cost[0]
         added = rho * SIGMA2 * r0**2 / (2 * dt) if smoothed else 0.0
-        cells = f"{s['steps']} | {1e3 * dt:.3g} | {added:.3g}"
+        cells = f"{cost[0]} | {1e3 * dt:.3g} | {added:.3g}"
     return (f"| {label} | {'yes' if smoothed else 'no'} | {s['time_s']:.2f} | {cells} | "
             f"{'—' if t5 is None else f'{t5:.2f}'} | {1000 * sweep.spread_at(s, end):.0f} | "
             f"{1000 * rough[-1]:.1f} ({rough[-1] / r0:.2f} r0) | {1000 * float(np.mean(rough)):.1f} |")

@@ -220,3 +220,12 @@ def spread_at(summary, t):
         return math.nan
     k = min(range(len(times)), key=lambda i: abs(times[i] - t))
     return diameters[k]
+
+
+def cost_to(summary, t):
+    """(steps, wall time in s) of the run to its frame at time ``t`` (s), or None where that frame is not stored or
+    holds no cost (frames written before 2026-12-18 record none: solver/run.py)."""
+    for d in summary["diagnostics"]:
+        if abs(d["time_s"] - t) < 1e-9 and "step" in d:
+            return d["step"], d["wall_time_s"]
+    return None

@@ -54,6 +54,16 @@ def test_results_runs_once_then_reuses(tmp_path):
     assert sweep.status(summary.parent) == "finished"
 
 
+def test_each_frame_records_the_cost_to_it(tmp_path):
+    """The steps and wall time to a frame (what a study reads of a run that goes on past its time): none at the start,
+    all the run's steps at its last frame, between them at the middle one; no record between frames."""
+    s = sweep.results([tiny()], "quick", store=tmp_path)["column"]
+    assert sweep.cost_to(s, 0.0) == (0, 0.0)
+    middle, last = sweep.cost_to(s, 0.025), sweep.cost_to(s, 0.05)
+    assert 0 < middle[0] < last[0] == s["steps"] and 0.0 < middle[1] < last[1] <= s["wall_time_s"]
+    assert sweep.cost_to(s, 0.03) is None
+
+
 def test_a_key_added_with_the_old_behaviour_keeps_the_stored_run(tmp_path, monkeypatch):
     """A key that newer code adds, whose default is the old behaviour, changes the hash of every resolved scene but
     not what a run computes. Verdict: the stored run is found under its old key and reused, not run again; the same

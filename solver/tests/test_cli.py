@@ -305,6 +305,9 @@ def test_resume_after_kill_ends_where_an_uninterrupted_run_ends(uninterrupted, t
     assert sb["time_s"] == pytest.approx(sa["time_s"], abs=1e-12)
     assert sb["steps"] == sa["steps"]
     assert len(sb["diagnostics"]) == len(sa["diagnostics"])
+    # each frame's cost: the same steps to it as uninterrupted, and a wall time that never runs back across the kill
+    assert [d["step"] for d in sb["diagnostics"]] == [d["step"] for d in sa["diagnostics"]]
+    assert np.all(np.diff([d["wall_time_s"] for d in sb["diagnostics"]]) >= 0)
 
 
 def test_resume_with_a_later_end_time_extends_a_finished_run_to_where_the_longer_run_ends(uninterrupted, tmp_path, capsys):
