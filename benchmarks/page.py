@@ -30,6 +30,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from solver import io  # noqa: E402
+from solver.run import MODEL_REVISION  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "benchmarks" / "results"
@@ -204,6 +205,14 @@ def headline(runs):
     return rows
 
 
+def _model(extra):
+    """'current', or which earlier model revision a headline run is of."""
+    rev = extra.get("model_revision")
+    if rev == MODEL_REVISION:
+        return "current"
+    return f"earlier: {rev}" if rev else "earlier (before revisions were recorded, 2026-12-17)"
+
+
 PEER_CODES = ("scc-sph", "pysph")
 
 
@@ -285,8 +294,8 @@ def page(runs):
     lines += ["", "## Headline runs (`test_headline.py`)", ""]
     rows = headline(runs)
     if rows:
-        lines += ["| run | simulated (s) | wall time | steps | mean dt (ms) | pressure PCG per step | t500 (s) | spread at the end (mm) | stopped | paper | source |",
-                  "|---|---|---|---|---|---|---|---|---|---|---|"]
+        lines += ["| run | simulated (s) | wall time | steps | mean dt (ms) | pressure PCG per step | t500 (s) | spread at the end (mm) | stopped | paper | model | source |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for key, e, run in rows:
             wall = e["wall_time_s"]
             paper = PAPER_S.get(key)
@@ -296,7 +305,11 @@ def page(runs):
             stopped = "—" if e.get("stopped") is None else (f"yes, at {e['stop_time_s']:.2f} s" if e["stopped"] else "no")
             lines.append(f"| {key} | {e['simulated_s']:.2f} | {wall:,.0f} s ({wall / 3600:.2f} h) | {e['steps']:,} | "
                          f"{1e3 * e['dt_s']['mean']:.2f} | {e['pcg_iterations']['mean']:.0f} | {_f(e.get('t500_s'), '.2f')} | "
-                         f"{_f(1e3 * e['final_spread_m'] if e.get('final_spread_m') is not None else None, '.0f')} | {stopped} | {against} | {_cite(run)} |")
+                         f"{_f(1e3 * e['final_spread_m'] if e.get('final_spread_m') is not None else None, '.0f')} | {stopped} | {against} | "
+                         f"{_model(e)} | {_cite(run)} |")
+        lines += ["", "A run of an earlier model revision (solver/run.py, `MODEL_REVISION`) is not of the physics the solver "
+                  "runs now: its cost and its slump numbers are a record, not the current solver's (`make bench-headline` "
+                  "runs it afresh)."]
     else:
         lines += ["No headline run is saved yet (`make bench-headline`)."]
     lines += ["", "## The peer: a dam break in scc-sph and in PySPH (`test_peer.py`)", ""]

@@ -75,6 +75,7 @@ def test_headline(benchmark, name):
     wall = summary["wall_time_s"]
     benchmark.extra_info.update({
         "overrides": RUNS[name],
+        "model_revision": summary.get("model_revision"),  # the page marks a run of an earlier model
         "particles": summary["particles"],
         "simulated_s": summary["time_s"],
         "wall_time_s": wall,
