@@ -302,6 +302,10 @@ def page(runs):
             against = f"{paper / 3600:.0f} h: {paper / wall:.0f} times faster" if paper else "—"
             if key == "mix1_paper_run":
                 against += f"; target {HEADLINE_TARGET_S / 60:.0f} min: {_times(wall, HEADLINE_TARGET_S)}"
+            if key == "mix1_figure_run":  # the paper's run also went to 17 s; its wall time is given to 2.2 s only
+                to_paper = e.get("cost_to_2.2_s")
+                against = (f"to 2.2 s {to_paper[1]:,.0f} s: 40 h {PAPER_S['mix1_paper_run'] / to_paper[1]:.0f} times faster" if to_paper
+                           else "40 h to 2.2 s; this run's cost to 2.2 s is not recorded (its frames there predate the record)")
             stopped = "—" if e.get("stopped") is None else (f"yes, at {e['stop_time_s']:.2f} s" if e["stopped"] else "no")
             lines.append(f"| {key} | {e['simulated_s']:.2f} | {wall:,.0f} s ({wall / 3600:.2f} h) | {e['steps']:,} | "
                          f"{1e3 * e['dt_s']['mean']:.2f} | {e['pcg_iterations']['mean']:.0f} | {_f(e.get('t500_s'), '.2f')} | "

@@ -15,6 +15,11 @@ runs here, with validation/scenes/mix1.toml as it reads when they run:
                         this one starts from a copy of its folder and resumes it with
                         its own run and output keys (solver.run), so its wall time
                         is the paper run's plus the rest to the stop.
+  test_mix1_figure_run  the validation figure run of Mix 1 (validation/slumpcase.py:
+                        0.15 m/s, to the paper's 17 s), shared with make validate:
+                        read where stored, run or resumed here where not. Its cost
+                        to 2.2 s is recorded where its frames hold it (solver/run.py,
+                        since 2026-12-18).
 
 They take hours, so they are opt-in: ``make bench-headline`` (SCC_HEADLINE=1);
 ``make bench`` skips them. Each run is a normal run in runs/headline/<name>/: an
@@ -44,6 +49,7 @@ RUNS = {
     "mix1_to_stop": ["run.end_time=120", "run.until_stopped=true", "output.every=0.5"],
 }
 EXTENDS = {"mix1_to_stop": "mix1_paper_run"}  # a run that goes on from where another one finished
+FIGURE_RUN = "mix1_figure_run"
 
 pytestmark = pytest.mark.skipif(os.environ.get("SCC_HEADLINE") != "1", reason="hours: run with make bench-headline (SCC_HEADLINE=1)")
 
@@ -68,13 +74,27 @@ def _run(name):
     return json.loads((out / SUMMARY).read_text())
 
 
-@pytest.mark.parametrize("name", sorted(RUNS))
+def _figure_run():
+    """The Mix 1 figure run in the validation store (validation/sweep.py), run or resumed there if not finished."""
+    from validation import slumpcase, sweep
+
+    r = slumpcase.runs("mix1.toml", "full")[0]
+    folder = r.folder("full")
+    sweep.run_one(sweep.SCENES / r.scene, r.overrides, folder)
+    return json.loads((folder / SUMMARY).read_text()) | {"overrides": list(r.overrides)}
+
+
+@pytest.mark.parametrize("name", sorted(RUNS) + [FIGURE_RUN])
 def test_headline(benchmark, name):
+    from validation import sweep
+
     OUT.mkdir(parents=True, exist_ok=True)
-    summary = benchmark.pedantic(_run, args=(name,), rounds=1, iterations=1)
+    summary = benchmark.pedantic(_figure_run if name == FIGURE_RUN else _run, args=() if name == FIGURE_RUN else (name,),
+                                 rounds=1, iterations=1)
     wall = summary["wall_time_s"]
     benchmark.extra_info.update({
-        "overrides": RUNS[name],
+        "overrides": summary.get("overrides", RUNS.get(name)),
+        "cost_to_2.2_s": sweep.cost_to(summary, 2.2),  # (steps, wall s) at the paper's 2.2 s, where the frame holds it
         "model_revision": summary.get("model_revision"),  # the page marks a run of an earlier model
         "particles": summary["particles"],
         "simulated_s": summary["time_s"],
