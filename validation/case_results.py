@@ -68,7 +68,12 @@ Coussot's pancake on a no-slip plate: 461 mm), and with the paper's friction
 read as a traction it reached 500 mm at 0.66 s. If t500 grows steadily with
 the friction, some friction between the two gives 2.2 s, which is what the
 paper's fit found for its own law; whether that is 0.55 N s/m per particle
-under another reading of "per particle" the runs cannot tell.
+under another reading of "per particle" the runs cannot tell. The paper's
+runs also smoothed the velocity, Eq. (21), which ours do not: with it, and
+the paper's friction, resolution and lift speed, t500 is 1.55 s
+(`case_smoothing.py`, 2026-12-18). The smoothing is a numerical viscosity of
+about the plastic viscosity at that run's mean step, and it slows the thin
+layer: it accounts for 0.9 s of the 1.54 s between our t500 and the paper's.
 `case_sensitivity.py` measures t500 against the friction and the wall
 condition at the paper's resolution. After 500 mm the flow is a plug sliding
 on the friction plate (`case_final_spread.py`: 649 mm at 17 s for a plug on

@@ -61,6 +61,29 @@ and 1.25 in three runs on this shared machine, noise at 0.25 s of flow): what
 the paper's remark on the computing time comes to here is the steps, and
 there the smoothed run took fewer. That is the coarse end of the prediction;
 the full level measures it where the paper ran.
+
+**What the full level shows** (2026-12-18: the paper's resolution and lift
+speed, to 3 s; the smoothed run alone on the machine, 983 s of wall time).
+With the smoothing, the spread is slower throughout: 350, 453, 480, 505 and
+526 mm at 0.5, 1, 1.5, 2.2 and 3 s against 433, 509, 522, 539 and 552 mm,
+and t500 is **1.55 s against 0.66 s** (Table 1: 2.2 s). The added viscosity
+is the predicted one: 21 Pa s at the 1.1 ms steps of the lift (predicted
+19.5 Pa s at 1.2 ms), 8.0 Pa s at the run's mean step (2.91 ms), about the
+plastic viscosity. It matters where the concrete is a thin layer: there the
+viscous stress, eta U / h, is of the order of the yield stress, while the
+collapse of the full-height column is gravity against inertia (viscous time
+1.4 ms; validation/case_results.py). The smoothing does what the paper used
+it for: in the fast spread under the lifting cone the front's roughness
+peaks at 5.5 mm (0.9 r0) at 0.42 s without it, and stays below 1.3 mm to
+0.5 s with it; after 1.5 s both fronts are equally rough (3.0 and 3.1 mm,
+half a spacing), and over the 3 s the smoothed front's mean roughness is
+0.82 of the other's. Its front never receded. It took 1,032 steps to 3 s
+against the figure run's 1,126 (that run's log: its frames before 7 s hold
+no step count), and its own cost is 4.7 ms a step, 0.5 % of the run's wall
+time: what the paper found it added to its computing time, this kernel,
+which reuses the step's neighbours and corrected kernel, hardly adds.
+This run is the paper's configuration, its friction and its smoothing: it
+closes 0.9 s of the 1.54 s between the figure run's t500 and the paper's.
 """
 import math
 
