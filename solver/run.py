@@ -253,6 +253,12 @@ def same_inputs(now, then):
     return _without_added_defaults(now, then) == then
 
 
+def same_physics(now, then):
+    """Whether the resolved scene ``now`` computes what the stored scene ``then`` did, but for when it stops and what
+    it writes (the ``EXTENDABLE`` keys): a run of ``then`` may be resumed as a run of ``now``."""
+    return same_inputs(_physics(now), _physics(then))
+
+
 def _jsonable(obj):
     if isinstance(obj, dict):
         return {k: _jsonable(v) for k, v in obj.items()}

@@ -27,12 +27,16 @@ change that does not move it (a speed-up), the runs stand; ``--fresh`` runs
 everything again. A key added to the scenes with the old behaviour as its
 default changes the hash of every run but not what any computes: a stored run
 whose scene differs only by such keys is found and reused (:meth:`Run.folder`),
-so a new opt-in effect or knob does not discard the matrix's hours.
+so a new opt-in effect or knob does not discard the matrix's hours. A new run
+that only goes further than a finished one (the same physics and model; a
+later ``run.end_time``, other ``output`` keys) starts from a copy of it and
+resumes (:func:`run_one`): a study run to 3 s extended to 17 s costs the 14 s
+it adds, and the shorter run stays as it was.
 
 Pages while the runs go on: ``python -m validation --stored`` (``STORED_ONLY``)
 runs nothing and draws the pages from what is stored. A case that can show a
 subset of its runs, some of them unfinished (the figure cases, the results
-table, the sensitivity study), asks for them with ``results(..., partial=True)``
+table, the sensitivity and smoothing studies), asks for them with ``results(..., partial=True)``
 and gets every run that has a summary, an unfinished one (``status =
 "running"``) to its last checkpoint; any other case needs all its runs
 finished, and :class:`NotStored` skips it.
@@ -47,7 +51,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from solver import scene as scenes
-from solver.run import CHECKPOINT, MODEL_REVISION, SUMMARY, RunFailed, Runner, same_inputs
+from solver.run import CHECKPOINT, MODEL_REVISION, SUMMARY, RunFailed, Runner, same_inputs, same_physics
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = ROOT / "validation" / "scenes"
@@ -119,7 +123,8 @@ def status(folder):
 
 
 def run_one(scene_file, overrides, folder, threads=None):
-    """Run (or resume) one run in ``folder``; returns its status. What a Dask worker executes."""
+    """Run (or resume) one run in ``folder``; returns its status. What a Dask worker executes. A new run goes on
+    from the longest shorter finished run of the same physics in the store, where there is one (:func:`_earlier`)."""
     if threads:
         import numba
 
@@ -128,14 +133,49 @@ def run_one(scene_file, overrides, folder, threads=None):
     state = status(folder)
     if state in DONE:
         return state
-    folder.mkdir(parents=True, exist_ok=True)
     sc = scenes.load(scene_file, list(overrides))
+    earlier = _earlier(folder, sc) if state == "new" else None
+    if earlier is not None:
+        _copy_to_resume(earlier, folder)
+        state = "resumable"
+    folder.mkdir(parents=True, exist_ok=True)
     with open(folder / LOG, "a") as log:
+        if earlier is not None:
+            print(f"extends {earlier.name} (finished at t = {json.loads((earlier / SUMMARY).read_text())['time_s']:g} s)", file=log)
         try:
             Runner(sc, folder, resume=state == "resumable", stream=log).run()
         except RunFailed as err:
             print(f"failed: {err}", file=log)
     return status(folder)
+
+
+def _earlier(folder, scene):
+    """The stored run that a new run in ``folder`` of the resolved ``scene`` goes on from, or None: a finished one in
+    the same store, of the same scene file, model revision and physics (solver.run.same_physics: all but when it
+    stops and what it writes), that ended before this one's end; of several, the longest. A study run to 3 s
+    extended to 17 s thus costs the 14 s it adds."""
+    end, best = scene["run"]["end_time"], None
+    for other in sorted(folder.parent.glob(f"{folder.name.rsplit('-', 1)[0]}-*")):
+        try:
+            stored = json.loads((other / SUMMARY).read_text())
+        except (OSError, ValueError):
+            continue
+        if stored["status"] == "finished" and stored.get("model_revision") == MODEL_REVISION and stored["time_s"] < end \
+                and (other / CHECKPOINT).exists() and same_physics(scene, stored["scene"]) \
+                and (best is None or stored["time_s"] > best[1]):
+            best = other, stored["time_s"]
+    return None if best is None else best[0]
+
+
+def _copy_to_resume(earlier, folder):
+    """The run in ``earlier`` copied into ``folder``, to go on from its last frame: its frames and log, its checkpoint
+    last (the folder reads as resumable only once that is whole), not its summary (which says finished)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    for f in sorted(earlier.iterdir(), key=lambda f: f.name == CHECKPOINT):
+        if f.is_file() and f.name != SUMMARY:
+            part = folder / f"{f.name}.part"
+            shutil.copy2(f, part)
+            os.replace(part, folder / f.name)
 
 
 def unique(runs, level, store=None):

@@ -4,6 +4,7 @@ Setup: the shipped column collapse (validation/scenes/column_collapse.toml) at a
 spacing of 0.025 m (a few hundred particles), to 0.05 s, in a temporary store.
 """
 import json
+from pathlib import Path
 
 import pytest
 
@@ -68,7 +69,6 @@ def test_a_key_added_with_the_old_behaviour_keeps_the_stored_run(tmp_path, monke
     """A key that newer code adds, whose default is the old behaviour, changes the hash of every resolved scene but
     not what a run computes. Verdict: the stored run is found under its old key and reused, not run again; the same
     key set to another value is a new run."""
-    from pathlib import Path
 
     from solver import scene as scenes
 
@@ -82,6 +82,27 @@ def test_a_key_added_with_the_old_behaviour_keeps_the_stored_run(tmp_path, monke
     assert tiny().key() != before
     assert again["folder"] == first["folder"] and (Path(first["folder"]) / SUMMARY).stat().st_mtime_ns == stamp
     assert tiny("set", 'scene.added="on"').folder("quick", tmp_path) != Path(first["folder"])
+
+
+def test_a_longer_run_of_the_same_physics_goes_on_from_the_shorter_one(tmp_path):
+    """A run to 0.075 s of the tiny column, with the one to 0.05 s finished in the store: it starts from that run's
+    last frame. Verdict: its first three frames are the shorter run's (the same steps to each), it ends at 0.075 s
+    with the steps of an uninterrupted 0.075-s run, and the shorter run is untouched; another physics (a viscosity)
+    does not go on from it."""
+    short = sweep.results([tiny("short")], "quick", store=tmp_path)["short"]
+    stamp = (Path(short["folder"]) / SUMMARY).stat().st_mtime_ns
+    longer = tiny("longer", "run.end_time=0.075")
+    assert sweep._earlier(longer.folder("quick", tmp_path), longer.resolved()) == Path(short["folder"])
+    assert sweep._earlier(tiny("other", "run.end_time=0.075", "material.plastic_viscosity=50").folder("quick", tmp_path),
+                          tiny("other", "run.end_time=0.075", "material.plastic_viscosity=50").resolved()) is None
+
+    extended = sweep.results([longer], "quick", store=tmp_path)["longer"]
+    whole = sweep.results([longer], "quick", store=tmp_path / "whole")["longer"]
+
+    assert [d["step"] for d in extended["diagnostics"][:3]] == [d["step"] for d in short["diagnostics"]]
+    assert extended["time_s"] == pytest.approx(0.075) and extended["steps"] == whole["steps"]
+    assert "extends" in (Path(extended["folder"]) / sweep.LOG).read_text()
+    assert (Path(short["folder"]) / SUMMARY).stat().st_mtime_ns == stamp
 
 
 def test_an_interrupted_run_resumes_from_its_checkpoint(tmp_path, monkeypatch):
