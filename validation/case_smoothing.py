@@ -24,14 +24,17 @@ front to be smoother, the more so the coarser the run.
 
 **Runs.** Mix 1 (`validation/scenes/mix1.toml`) with and without
 `"smoothing"` at strength 1 (Eq. (21) as written). Full level: the paper's
-resolution (23,581 particles), lift 0.15 m/s; the smoothed run to 3 s
-(`slumpcase.STUDY_END`, where it says why not 17 s), the run without it the
-figure case's (to 17 s, shared), read at 3 s. Quick level (make test): 1,000
+resolution (23,581 particles), lift 0.15 m/s, to the paper's 17 s; the run
+without smoothing is the figure case's (shared). The two are compared at 3 s
+(`slumpcase.STUDY_END`, as the other studies) and, once both are there, at
+17 s. This study is the paper's configuration, its friction and its
+smoothing, so unlike the others it goes on to 17 s (the smoothed run to 3 s
+was extended: validation/sweep.py). Quick level (make test): 1,000
 particles, lift 1 m/s, 0.25 s (validation/slumpcase.py).
 
 **Measurements.** From the summaries (solver.slump): the spread and the front
 roughness (the standard deviation of the front radius over 72 sectors of 5
-degrees, m) against time, t500, the spread at 3 s. The cost is the smoothed
+degrees, m) against time, t500, the spread at 3 and 17 s. The cost is the smoothed
 run's own: the wall time its step spent in the smoothing effect (the run's time
 split per effect, solver/run.py), per step and as a share of the run. The
 steps and the mean step (3 s over the steps) are those to 3 s, where the
@@ -108,7 +111,7 @@ def RUNS(level):
     base = _base(level)
     effects = scenes.load(sweep.SCENES / base.scene, list(base.overrides))["effects"]
     smoothed = "effects=[" + ", ".join(f'"{e}"' for e in [*effects, "smoothing"]) + "]"
-    return [base, slumpcase.study(sweep.Run(f"{base.label}-smoothed", base.scene, base.overrides + (smoothed,)), level)]
+    return [base, sweep.Run(f"{base.label}-smoothed", base.scene, base.overrides + (smoothed,))]
 
 
 def _upto(s, end):
@@ -165,23 +168,28 @@ def run(level):
         res.check(f"spread at {end:g} s, smoothed minus not (m)", sweep.spread_at(smoothed, end) - sweep.spread_at(plain, end))
         rp, rs = (float(np.mean(_upto(s, end)[1])) for s in (plain, smoothed))
         res.check(f"mean front roughness to {end:g} s, smoothed over not", rs / rp if rp > 0 else math.nan)
+    final = runs[0].resolved()["run"]["end_time"]  # the figure run's end: 17 s (full), the quick runs' end
+    done = [s for s in summaries.values() if s["status"] == "finished"]
+    if final > end and len(done) == 2:
+        res.check(f"spread at {final:g} s, smoothed minus not (m)", sweep.spread_at(summaries[smoothed_label], final) - sweep.spread_at(summaries[plain_label], final))
     if smoothed_label in reached:
         per_step, share = _cost(reached[smoothed_label])
         res.check("wall time of the smoothing per step (s)", per_step)
         res.check("share of the run's wall time spent smoothing", share)
-    res.markdown("\n".join(lines) + "\n\n## Spread against time\n\n" + slumpcase.spread_table(summaries, tuple(t for t in (0.2, 0.5, 1.0, 2.2, 3.0) if t <= end)))
-    _figure(res, summaries, end)
+    times = tuple(t for t in (0.2, 0.5, 1.0, 2.2, 3.0, 5.0, 10.0, 17.0) if t <= final)
+    res.markdown("\n".join(lines) + "\n\n## Spread against time\n\n" + slumpcase.spread_table(summaries, times))
+    _figure(res, summaries)
     return res
 
 
-def _figure(res, summaries, end):
+def _figure(res, summaries):
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
-    for label, s in summaries.items():  # to the study's end: the figure run goes on to 17 s
-        t, rough = _upto(s, end)
-        ax[0].plot(t, 1000 * np.asarray(s["spread"]["diameter_m"][:len(t)]), label=label)
-        ax[1].plot(t, 1000 * rough, label=label)
+    for label, s in summaries.items():
+        sp = s["spread"]
+        ax[0].plot(sp["t"], 1000 * np.asarray(sp["diameter_m"]), label=label)
+        ax[1].plot(sp["t"], 1000 * np.asarray(sp["front_roughness_m"]), label=label)
     ax[0].axhline(500, color="0.6", lw=0.8, ls=":")
     ax[0].set_ylabel("spread diameter (mm)")
     ax[1].set_ylabel("front roughness: std of the front radius over 72 sectors (mm)")
