@@ -72,10 +72,15 @@ With the smoothing, the spread is slower throughout: 350, 453, 480, 505 and
 and t500 is **1.55 s against 0.66 s** (Table 1: 2.2 s). The added viscosity
 is the predicted one: 21 Pa s at the 1.1 ms steps of the lift (predicted
 19.5 Pa s at 1.2 ms), 8.0 Pa s at the run's mean step (2.91 ms), about the
-plastic viscosity. It matters where the concrete is a thin layer: there the
-viscous stress, eta U / h, is of the order of the yield stress, while the
-collapse of the full-height column is gravity against inertia (viscous time
-1.4 ms; validation/case_results.py). The smoothing does what the paper used
+plastic viscosity. It matters because the concrete that leaves the cone is
+a thin layer from the start: at 0.3 and 0.5 s it stands 20-40 mm deep (3-7
+spacings, the 95th percentile of the height at r = 0.12-0.14 m and at 0.8-0.9
+of the front radius) and its front moves at 0.35 and 0.28 m/s (0.20 and
+0.19 m/s smoothed). There the viscous stress eta U / h, about 10 Pa s x 0.3
+m/s / 0.03 m = 100 Pa, is of the order of the yield stress (200 Pa), and 21
+Pa s more triples it; the collapse of the full-height column inside the cone
+is gravity against inertia (viscous time 1.4 ms; validation/case_results.py)
+and feels little of it. The smoothing does what the paper used
 it for: in the fast spread under the lifting cone the front's roughness
 peaks at 5.5 mm (0.9 r0) at 0.42 s without it, and stays below 1.3 mm to
 0.5 s with it; after 1.5 s both fronts are equally rough (3.0 and 3.1 mm,
