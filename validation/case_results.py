@@ -15,7 +15,12 @@ scene in `validation/scenes/`, `cone.lift_speed` 0.15 and 1 m/s, to 17 s;
 `case_mix1_flow.py` and its siblings draw them): the sweep runs each once.
 The measurements are EN 12350-8's as `solver/slump.py` takes them: the spread
 is the mean of the largest diameter and the one at 90 degrees to it, t500 the
-time from the start of the lift to the first touch of the 500 mm circle. A run
+time from the start of the lift to the first touch of the 500 mm circle. The
+paper words its t500 otherwise, "the time for the SCC mix to spread to a
+diameter of 500 mm" (section 1; "the flow spread to a diameter of 500 mm in
+2.2 s", section 9.1): the table gives that time as well, when the diameter
+reading first reaches 500 mm (`slumpcase.diameter_time`). The check stays on
+EN 12350-8's t500, the observable declared before the runs. A run
 that has not stopped by 17 s has no final spread or stop time here, as in the
 paper (run.until_stopped runs on; the results of such runs are the headline
 benchmark's, benchmarks/test_headline.py). Each row says whether the run
@@ -65,15 +70,23 @@ Between the two limits of the friction the t500 of the paper lies: with
 both walls no-slip (the limit of infinite friction) the run at the paper's
 resolution stopped at 484 mm by 0.8 s and never reached 500 mm (Roussel &
 Coussot's pancake on a no-slip plate: 461 mm), and with the paper's friction
-read as a traction it reached 500 mm at 0.66 s. If t500 grows steadily with
-the friction, some friction between the two gives 2.2 s, which is what the
-paper's fit found for its own law; whether that is 0.55 N s/m per particle
-under another reading of "per particle" the runs cannot tell. The paper's
-runs also smoothed the velocity, Eq. (21), which ours do not: with it, and
-the paper's friction, resolution and lift speed, t500 is 1.55 s
-(`case_smoothing.py`, 2026-12-18). The smoothing is a numerical viscosity of
-about the plastic viscosity at that run's mean step, and it slows the thin
-layer: it accounts for 0.9 s of the 1.54 s between our t500 and the paper's.
+read as a traction it reached 500 mm at 0.66 s. But t500 does not grow
+steadily with the friction. Ten times the paper's friction gives 0.58 s
+(`case_sensitivity.py`, 2026-12-18): the fast spread ends near 500 mm at
+both frictions, and which side of the circle it ends on decides t500.
+
+The paper's runs also smoothed the velocity, Eq. (21), which ours do not.
+With it, and the paper's friction, resolution and lift speed
+(`case_smoothing.py`, 2026-12-18), the first touch of the circle comes at
+1.55 s, and the diameter reaches 500 mm at **2.04 s**. The paper's own
+wording is "the flow spread to a diameter of 500 mm in 2.2 s", so by that
+wording this run is within 0.16 s of the paper's. The smoothing is a
+numerical viscosity of about the plastic viscosity at that run's mean step,
+and it slows the thin layer that leaves the cone. So the paper's
+configuration, friction and smoothing together, comes close to its t500,
+and without the smoothing the same model reaches 500 mm 2.7 times
+sooner. The paper fitted its friction with the smoothing on: the fit is of
+the two together.
 `case_sensitivity.py` measures t500 against the friction and the wall
 condition at the paper's resolution. After 500 mm the flow is a plug sliding
 on the friction plate (`case_final_spread.py`: 649 mm at 17 s for a plug on
@@ -104,19 +117,15 @@ def _mm(x):
     return "—" if x is None or not math.isfinite(x) else f"{1000 * x:.0f}"
 
 
-def _s(x):
-    return "—" if x is None else f"{x:.2f}"
-
-
 def run(level):
     from verification.framework import Result
 
     res = Result("results", level)
     table1 = mixes.load()
     summaries = slumpcase.stored_results(res, RUNS(level), level)
-    lines = ["| run | particles | velocity smoothing, Eq. (21) | simulated to (s) | t500 (s) | Table 1 t500 (s) | paper's simulated t500 (s) | spread at 17 s (mm) | "
+    lines = ["| run | particles | velocity smoothing, Eq. (21) | simulated to (s) | t500 (s) | 500 mm diameter at (s) | Table 1 t500 (s) | paper's simulated t500 (s) | spread at 17 s (mm) | "
              "paper at 17 s (mm) | final spread (mm) | Table 1 spread (mm) | stopped at (s) | wall time per simulated s | the paper's |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for label, s in summaries.items():
         mix = label.split("-")[0]
         m = table1[mix]
@@ -124,8 +133,8 @@ def run(level):
         at17 = sweep.spread_at(s, 17.0)
         final = s["final_spread_m"] if s.get("stopped") else None
         smoothing = f"yes, s = {s['scene']['smoothing']['strength']:g}" if "smoothing" in s["effects"] else "no (the paper's runs: yes)"
-        lines.append(f"| {label} | {s['particles']['fluid']} | {smoothing} | {s['time_s']:.2f} | {_s(t5)} | {m.t500_s:g} | {_s(PAPER_T500.get(mix))} | "
-                     f"{_mm(at17)} | {_mm(PAPER_17S.get(mix))} | {_mm(final)} | {m.spread_mm:g} | {_s(s.get('stop_time_s'))} | "
+        lines.append(f"| {label} | {s['particles']['fluid']} | {smoothing} | {s['time_s']:.2f} | {slumpcase.seconds(t5)} | {slumpcase.seconds(slumpcase.diameter_time(s))} | {m.t500_s:g} | {slumpcase.seconds(PAPER_T500.get(mix))} | "
+                     f"{_mm(at17)} | {_mm(PAPER_17S.get(mix))} | {_mm(final)} | {m.spread_mm:g} | {slumpcase.seconds(s.get('stop_time_s'))} | "
                      f"{s['wall_time_s'] / s['time_s']:.0f} s | {_cost(mix)} |")
         res.check(f"{label}: wall time per simulated second (s)", s["wall_time_s"] / s["time_s"])
         res.check(f"{label}: simulated to (s)", s["time_s"])

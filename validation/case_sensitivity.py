@@ -82,7 +82,26 @@ highest concrete 0.049 m above the plate against 0.187 m, and free-slip
 walls give 503 mm; the 5,000-particle run reaches 496 mm at 1 s, with t500
 0.88 s, in 479 steps against 558.
 
-**Measurements.** From the summary: t500 and the spread at the study's end
+**What the full level shows so far** (2026-12-18: the paper's resolution and
+lift speed, ten times the paper's friction beside the figure run, to 3 s;
+the other three runs are not run yet). Ten times the friction does not delay
+t500: the first touch of the 500 mm circle comes at 0.58 s against 0.66 s.
+The front is rougher in the fast spread (a mean roughness of 4.4 against
+3.8 mm from 0.4 to 0.8 s) and a tongue of it reaches the circle first. The
+mean front diameter passes 500 mm at 1.51 s against 0.85 s, and the
+diameter reading at 0.87 s against 0.75 s. In both runs the fast spread
+ends near 500 mm: at 0.8 s the diameter is 497 mm (10x) and 502 mm (1x).
+From there the spread creeps, 497 to 524 mm by 3 s (10x) and 502 to 552 mm
+(1x). So the friction sets where the fast phase ends against 500 mm and how
+fast the creep goes after it. A t500 of 2.2 s needs the fast phase to end
+just short of 500 mm, with the creep then taking 1.5 s to close the gap:
+this is a friction fitted to the end of the fast phase, not a property the
+flow shows over a range of frictions. With the friction between 1x and 10x,
+EN's t500 stays between 0.58 and 0.66 s.
+
+**Measurements.** From the summary: t500 (EN 12350-8's first touch), the
+time at which the diameter reading reaches 500 mm (the paper's wording,
+`slumpcase.diameter_time`), and the spread at the study's end
 (3 s; the quick runs' 0.25 s). From the frame then: the fraction of the concrete above the cone's initial top (z > H =
 0.3 m, where no concrete was at the start) and the highest concrete particle.
 
@@ -145,8 +164,9 @@ def run(level):
     res = Result("sensitivity", level)
     summaries = slumpcase.stored_results(res, RUNS(level), level)
     end = slumpcase.study_end(level)
-    lines = [f"| run | walls | c_f (Pa s/m) | simulated to (s) | t500 (s) | spread at {end:g} s (mm) | concrete above 0.3 m | highest concrete (m) |",
-             "|---|---|---|---|---|---|---|---|"]
+    lines = [f"| run | walls | c_f (Pa s/m) | simulated to (s) | t500 (s) | 500 mm diameter at (s) | spread at {end:g} s (mm) | concrete above 0.3 m | "
+             "highest concrete (m) |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for label, s in summaries.items():
         w = s["scene"]["wall"]
         t5 = s.get("t500_s")
@@ -164,7 +184,7 @@ def run(level):
                 res.check(f"{label}: abs(spread at {end:g} s minus the yield pancake's on a no-slip plate, {1000 * held:.0f} mm) (m)",
                           abs(sweep.spread_at(s, end) - held), slumpcase.EN_DIAMETERS)
         lines.append(f"| {label} | base {w[0]['condition']}, cone {w[1]['condition']} | {w[0]['friction_coefficient']:.4g} | "
-                     f"{s['time_s']:.2f} | {'—' if t5 is None else f'{t5:.2f}'} | {cells} |")
+                     f"{s['time_s']:.2f} | {slumpcase.seconds(t5)} | {slumpcase.seconds(slumpcase.diameter_time(s))} | {cells} |")
         if t5 is not None:
             res.check(f"{label}: t500 (s)", t5)
     res.markdown("## Runs\n\n" + "\n".join(lines))

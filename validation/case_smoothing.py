@@ -90,8 +90,10 @@ against the figure run's 1,126 (that run's log: its frames before 7 s hold
 no step count), and its own cost is 4.7 ms a step, 0.5 % of the run's wall
 time: what the paper found it added to its computing time, this kernel,
 which reuses the step's neighbours and corrected kernel, hardly adds.
-This run is the paper's configuration, its friction and its smoothing: it
-closes 0.9 s of the 1.54 s between the figure run's t500 and the paper's.
+This run is the paper's configuration, its friction and its smoothing. Its
+diameter reading reaches 500 mm at 2.04 s (0.75 s without the smoothing). In
+the paper's own wording, "the flow spread to a diameter of 500 mm in 2.2 s".
+EN 12350-8's first touch of the circle comes at 1.55 s.
 """
 import math
 
@@ -140,7 +142,7 @@ def _row(label, s, end, rho):
         added = rho * SIGMA2 * r0**2 / (2 * dt) if smoothed else 0.0
         cells = f"{cost[0]} | {1e3 * dt:.3g} | {added:.3g}"
     return (f"| {label} | {'yes' if smoothed else 'no'} | {s['time_s']:.2f} | {cells} | "
-            f"{'—' if t5 is None else f'{t5:.2f}'} | {1000 * sweep.spread_at(s, end):.0f} | "
+            f"{slumpcase.seconds(t5)} | {slumpcase.seconds(slumpcase.diameter_time(s))} | {1000 * sweep.spread_at(s, end):.0f} | "
             f"{1000 * rough[-1]:.1f} ({rough[-1] / r0:.2f} r0) | {1000 * float(np.mean(rough)):.1f} |")
 
 
@@ -164,9 +166,9 @@ def run(level):
             slumpcase.run_checks(res, {label: summaries[label]}, monotone=monotone)
     rho = next(iter(summaries.values()))["scene"]["material"]["density"]
     lines = ["## Runs", "",
-             f"| run | smoothing | simulated to (s) | steps | mean dt (ms) | added viscosity at the mean dt (Pa s) | t500 (s) | "
+             f"| run | smoothing | simulated to (s) | steps | mean dt (ms) | added viscosity at the mean dt (Pa s) | t500 (s) | 500 mm diameter at (s) | "
              f"spread at {end:g} s (mm) | front roughness at {end:g} s (mm) | mean front roughness to {end:g} s (mm) |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     lines += [_row(label, s, end, rho) for label, s in reached.items()]
     if plain_label in reached and smoothed_label in reached:
         plain, smoothed = reached[plain_label], reached[smoothed_label]

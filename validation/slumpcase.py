@@ -18,6 +18,7 @@ import math
 
 import numpy as np
 
+from solver import slump
 from solver.io import VTKHDFSeries
 from solver.particles import FLUID
 
@@ -80,6 +81,20 @@ def frame_near(summary, t):
     series = VTKHDFSeries(f"{summary['folder']}/particles.vtkhdf")
     times = np.array(series.times())
     return series.read(int(np.argmin(np.abs(times - t))))
+
+
+def seconds(x):
+    """A time (s) in a table: two decimals, a dash where there is none."""
+    return "—" if x is None else f"{x:.2f}"
+
+
+def diameter_time(summary, diameter=0.5):
+    """Time (s) from the start of the lift until the spread's diameter (EN 12350-8's reading, the mean of d1 and d2)
+    first reaches ``diameter`` (m); None if it has not. The paper's wording of t500, "the time for the SCC mix to
+    spread to a diameter of 500 mm" (its section 1), where EN 12350-8's t500 (``t500_s``) is the first touch of the
+    circle by any of the front."""
+    sp = summary["spread"]
+    return slump.t500(sp["t"], 0.5 * np.asarray(sp["diameter_m"]), summary.get("lift_start_s", 0.0), radius=0.5 * diameter)
 
 
 def moments(summary, times):
