@@ -40,6 +40,7 @@ import pytest
 
 from solver import scene
 from solver.run import CHECKPOINT, MODEL_REVISION, SUMMARY, Runner
+from validation import slumpcase, sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 MIX1 = ROOT / "validation" / "scenes" / "mix1.toml"
@@ -67,7 +68,7 @@ def _run(name):
     _of_this_model(out)
     if not (out / CHECKPOINT).exists() and first != out and (first / SUMMARY).exists() \
             and json.loads((first / SUMMARY).read_text())["status"] == "finished":
-        shutil.copytree(first, out, dirs_exist_ok=True)
+        sweep.copy_to_resume(first, out)
     resume = (out / CHECKPOINT).exists()
     with open(OUT / f"{name}.log", "a") as log:
         Runner(scene.load(MIX1, RUNS[name]), out, resume=resume, stream=log).run()
@@ -76,8 +77,6 @@ def _run(name):
 
 def _figure_run():
     """The Mix 1 figure run in the validation store (validation/sweep.py), run or resumed there if not finished."""
-    from validation import slumpcase, sweep
-
     r = slumpcase.runs("mix1.toml", "full")[0]
     folder = r.folder("full")
     sweep.run_one(sweep.SCENES / r.scene, r.overrides, folder)
@@ -86,8 +85,6 @@ def _figure_run():
 
 @pytest.mark.parametrize("name", sorted(RUNS) + [FIGURE_RUN])
 def test_headline(benchmark, name):
-    from validation import sweep
-
     OUT.mkdir(parents=True, exist_ok=True)
     summary = benchmark.pedantic(_figure_run if name == FIGURE_RUN else _run, args=() if name == FIGURE_RUN else (name,),
                                  rounds=1, iterations=1)

@@ -136,7 +136,7 @@ def run_one(scene_file, overrides, folder, threads=None):
     sc = scenes.load(scene_file, list(overrides))
     earlier = _earlier(folder, sc) if state == "new" else None
     if earlier is not None:
-        _copy_to_resume(earlier, folder)
+        copy_to_resume(earlier, folder)
         state = "resumable"
     folder.mkdir(parents=True, exist_ok=True)
     with open(folder / LOG, "a") as log:
@@ -167,7 +167,7 @@ def _earlier(folder, scene):
     return None if best is None else best[0]
 
 
-def _copy_to_resume(earlier, folder):
+def copy_to_resume(earlier, folder):
     """The run in ``earlier`` copied into ``folder``, to go on from its last frame: its frames and log, its checkpoint
     last (the folder reads as resumable only once that is whole), not its summary (which says finished)."""
     folder.mkdir(parents=True, exist_ok=True)
