@@ -68,7 +68,7 @@ friction per particle in N s/m (Fig. 3), whose reading as a traction is ours
 implementation, which the paper does not give in enough detail to repeat.
 Between the two limits of the friction the t500 of the paper lies: with
 both walls no-slip (the limit of infinite friction) the run at the paper's
-resolution stopped at 484 mm by 0.8 s and never reached 500 mm (Roussel &
+resolution stopped at 487 mm by 0.8 s and never reached 500 mm (Roussel &
 Coussot's pancake on a no-slip plate: 461 mm), and with the paper's friction
 read as a traction it reached 500 mm at 0.66 s. But t500 does not grow
 steadily with the friction. Ten times the paper's friction gives 0.58 s

@@ -83,8 +83,9 @@ walls give 503 mm; the 5,000-particle run reaches 496 mm at 1 s, with t500
 0.88 s, in 479 steps against 558.
 
 **What the full level shows so far** (2026-12-18: the paper's resolution and
-lift speed, ten times the paper's friction beside the figure run, to 3 s;
-the other three runs are not run yet). Ten times the friction does not delay
+lift speed, to 3 s: ten times the paper's friction and both walls no-slip
+beside the figure run; a tenth of the friction and free-slip walls are not
+run yet). Ten times the friction does not delay
 t500: the first touch of the 500 mm circle comes at 0.58 s against 0.66 s.
 The front is rougher in the fast spread (a mean roughness of 4.4 against
 3.8 mm from 0.4 to 0.8 s) and a tongue of it reaches the circle first. The
@@ -97,7 +98,9 @@ fast the creep goes after it. A t500 of 2.2 s needs the fast phase to end
 just short of 500 mm, with the creep then taking 1.5 s to close the gap:
 this is a friction fitted to the end of the fast phase, not a property the
 flow shows over a range of frictions. With the friction between 1x and 10x,
-EN's t500 stays between 0.58 and 0.66 s.
+EN's t500 stays between 0.58 and 0.66 s. With both walls no-slip, the limit
+of infinite friction, the spread stops at 487 mm by 0.8 s and never reaches
+500 mm (Roussel & Coussot's pancake on a no-slip plate: 461 mm).
 
 **Measurements.** From the summary: t500 (EN 12350-8's first touch), the
 time at which the diameter reading reaches 500 mm (the paper's wording,
