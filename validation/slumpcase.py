@@ -188,7 +188,7 @@ def spread_table(summaries, times=(0.2, 1.0, 2.2, 3.0, 5.0, 10.0, 17.0)):
         cells = [f"{1000 * sweep.spread_at(s, t):.0f}" if math.isfinite(sweep.spread_at(s, t)) else "—" for t in times]
         t5 = s.get("t500_s")
         lines.append(f"| {label} | {s['particles']['fluid']} | " + " | ".join(cells) +
-                     f" | {t5 if t5 is None else round(t5, 2)} | {s.get('stop_time_s') or '—'} | {s['wall_time_s']:.0f} |")
+                     f" | {seconds(t5)} | {seconds(s.get('stop_time_s'))} | {s['wall_time_s']:.0f} |")
     return "\n".join(lines)
 
 
