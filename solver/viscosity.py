@@ -278,6 +278,9 @@ class Viscosity(Effect):
         Key("viscosity", "nonlinear_history", Number(0, integer=True), 0, "-",
             "Picard: Anderson acceleration over this many earlier iterates (0: the damped Picard iteration alone; "
             "from rest it can hold a Bingham flow still: verification/case_accuracy_cost.py)"),
+        Key("viscosity", "nonlinear_forcing", Number(0.0, 1.0), 0.0, "-",
+            "Picard: inexact iterates, each PCG to max(viscosity.tolerance, this times the previous iterate's change) "
+            "(0: every iterate to viscosity.tolerance)"),
     )
 
     def __init__(self, scene, context):
@@ -294,6 +297,7 @@ class Viscosity(Effect):
         self.nonlinear_floor = sec["nonlinear_velocity_floor"]
         self.damping = sec["nonlinear_damping"]
         self.history = sec["nonlinear_history"]
+        self.forcing = sec["nonlinear_forcing"]
         self.max_condition = scene["kernel"]["max_condition"]
         self.kappa = context.kappa
         self.r0 = context.dx
@@ -384,7 +388,15 @@ class Viscosity(Effect):
         iterates a step against 30 and came closer to a reference step
         (benchmarks/README.md). It is off by default, so the verification
         references keep plain Picard; the mix scenes declare it since
-        2026-12-18 (validation/scenes/mix1.toml). A slump next to no-slip walls, or friction walls whose slip
+        2026-12-18 (validation/scenes/mix1.toml). Inexact iterates
+        (``nonlinear_forcing``, f > 0): iterate k's PCG stops at a relative
+        residual of max(``tolerance``, f times the change of iterate k-1), the
+        first at f; a change below ``nonlinear_tolerance`` after a looser solve is
+        confirmed by one solve at ``tolerance`` before it is accepted (a loose
+        solve stops early from its start u_k and looks converged). In the
+        creeping flow of the paper-resolution Mix 1 run at 9.5 s, f = 0.05 halved
+        the viscous PCG iterations with as many iterates and as close to a
+        tight step (benchmarks/README.md, "Inexact Picard iterates"). A slump next to no-slip walls, or friction walls whose slip
         length is below a spacing, flips particles between yielded and
         unyielded from one iterate to the next: undamped, 7 of 12 logged steps of
         a 1,000-particle Mix 1 run (0.25 s) stopped at 30 iterates without
@@ -420,21 +432,26 @@ class Viscosity(Effect):
 
         if self.rheology.name == "newtonian" or not self.picard:
             mu, _ = self._viscosity(ctx, st.v)
-            iterations = self._linear_solve(ctx, vstar, mu, vstar, dt, row_of, drag(mu), {})
+            iterations = self._linear_solve(ctx, vstar, mu, vstar, dt, row_of, drag(mu), {}, self.tolerance)
             self.last_info["viscous_iterations"] = iterations
             return
         iterations, change, last, omega = 0, np.inf, np.inf, 1.0
         best, best_change, stalled = None, np.inf, 0  # the F(u_k) of smallest change, kept if the step does not converge
         reuse = {}  # the first iterate's AMG aggregation serves the step's others (same rows, same pattern)
         anderson = Anderson(self.history)
+        confirm = False
         for k in range(self.nonlinear_max_iterations):
             mu, _ = self._viscosity(ctx, vstar)
             previous = vstar[ctx.fluid].copy()
-            iterations += self._linear_solve(ctx, load, mu, vstar, dt, row_of, drag(mu), reuse)
+            # inexact Picard: an iterate still far from the fixed point needs no tighter solve than its distance
+            tolerance = self.tolerance if confirm else max(self.tolerance, self.forcing * min(change, 1.0))
+            iterations += self._linear_solve(ctx, load, mu, vstar, dt, row_of, drag(mu), reuse, tolerance)
             scale = max(float(np.abs(vstar[ctx.fluid]).max()) if ctx.fluid.any() else 0.0, self.nonlinear_floor)
             change = float(np.abs(vstar[ctx.fluid] - previous).max()) / scale  # the fixed-point residual |F(u_k) - u_k|
-            if change <= self.nonlinear_tolerance:
+            if change <= self.nonlinear_tolerance and tolerance == self.tolerance:
                 break  # keeping F(u_k), the newer iterate
+            # a loose solve stopped early from its start u_k looks converged: only an exact one confirms it
+            confirm = change <= self.nonlinear_tolerance
             if change < best_change:
                 best, best_change, stalled = vstar[ctx.fluid].copy(), change, 0
             else:
@@ -454,8 +471,9 @@ class Viscosity(Effect):
         self.last_info["nonlinear_iterations"] = k + 1
         self.last_info["nonlinear_change"] = change
 
-    def _linear_solve(self, ctx, load, mu, out, dt, row_of, drag, reuse):
-        """Solve rho V u - dt L(mu) u + rho V k dt (u - target) = rho V load for the fluid rows into ``out`` (from its values).
+    def _linear_solve(self, ctx, load, mu, out, dt, row_of, drag, reuse, tolerance):
+        """Solve rho V u - dt L(mu) u + rho V k dt (u - target) = rho V load for the fluid rows into ``out`` (from its values),
+        to the relative residual ``tolerance``.
 
         ``drag`` = (k, target) per particle (wall friction, solver.friction); ``reuse`` holds a
         preconditioner's setup from an earlier solve on the same rows (filled when empty). Returns the PCG iterations
@@ -472,13 +490,13 @@ class Viscosity(Effect):
         x0 = out[rows]
         x0[:, ~b.any(axis=0)] = 0.0  # a component with no load is zero, at no iteration
         a = (indptr, indices, data)
-        x, iterations = self._solve(a, b, x0, self.tolerance * norm_ref, reuse)
+        x, iterations = self._solve(a, b, x0, tolerance * norm_ref, reuse)
         ax = np.empty_like(x)
         matmul(*a, x, ax)
         residual = np.sqrt(((b - ax) ** 2).sum(axis=0)) / norm_ref
         for d in range(3):
-            if not converged(iterations[d], residual[d], self.tolerance, self.max_iterations):
-                raise SolverDiverged(f"implicit viscous PCG ({'xyz'[d]}) did not reach viscosity.tolerance = {self.tolerance:g} "
+            if not converged(iterations[d], residual[d], tolerance, self.max_iterations):
+                raise SolverDiverged(f"implicit viscous PCG ({'xyz'[d]}) did not reach its tolerance {tolerance:g} "
                                      f"(limit {self.max_iterations} iterations): relative residual {residual[d]:.2e} after {iterations[d]}")
         out[rows] = x
         return int(iterations.sum())

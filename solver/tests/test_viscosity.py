@@ -284,7 +284,7 @@ def test_a_picard_step_that_does_not_converge_stops_when_stalled_and_keeps_its_b
     increments = [0.5, 0.1, 0.01] + [0.02 * k for k in range(1, 20)]
     solves = []
 
-    def scripted(ctx, load, mu, out, dt, row_of, drag, reuse):
+    def scripted(ctx, load, mu, out, dt, row_of, drag, reuse, tolerance):
         out[ctx.fluid, 0] += increments[len(solves)]
         solves.append((ctx.state.pid[ctx.fluid].copy(), out[ctx.fluid].copy()))
         return 1
@@ -299,3 +299,59 @@ def test_a_picard_step_that_does_not_converge_stops_when_stalled_and_keeps_its_b
     order = np.argsort(sim.state.pid)
     kept = sim.state.v[order][np.searchsorted(sim.state.pid[order], pid)]
     assert np.array_equal(kept, best)
+
+
+def test_inexact_picard_confirms_convergence_with_an_exact_solve(tmp_path):
+    # Scripted linear solves (F(u_k) = u_k + c_k along x) that record their tolerance. With
+    # nonlinear_forcing = 0.1 the first solve goes to 0.1 (no change measured yet), the next ones to 0.1
+    # times the last change; a change below nonlinear_tolerance (1e-3) after such a loose solve may be the
+    # PCG stopping early from its start u_k (from the paper-resolution Mix 1 run at 9.5 s, forcing 0.3
+    # "converged" 19 % of the largest speed away from a tight solve): the step ends only after an exact one.
+    path = tmp_path / "wave.toml"
+    path.write_text(WAVE)
+    sim = Simulation(scene.load(path, ["viscosity.model=bingham", "viscosity.solver=implicit", "material.yield_stress=200",
+                                       "viscosity.tolerance=1e-6", "viscosity.nonlinear_forcing=0.1"]))
+    visc = next(e for e in sim.effects if e.name == "viscosity")
+    increments = [0.5, 0.05, 0.0005, 0.0002]
+    tolerances = []
+
+    def scripted(ctx, load, mu, out, dt, row_of, drag, reuse, tolerance):
+        out[ctx.fluid, 0] += increments[len(tolerances)]
+        tolerances.append(tolerance)
+        return 1
+
+    visc._linear_solve = scripted
+    sim.state.v[sim.state.kind == FLUID, 0] = 1.0
+    info = sim.step(dt_cap=1e-3)
+    assert info.effects["viscosity.nonlinear_iterations"] == 4
+    changes = [0.5 / 1.5, 0.05 / 1.55]
+    assert tolerances == pytest.approx([0.1, 0.1 * changes[0], 0.1 * changes[1], 1e-6])
+
+
+def test_inexact_picard_stops_no_further_from_the_converged_wave_than_exact_iterates(tmp_path):
+    # the yielded Bingham shear wave above, two 50-ms steps (a third stops it: the yield stress holds it),
+    # Anderson over 3 iterates with Jacobi-PCG to 1e-5 as in the mix scenes. What the loose solves save
+    # shows at scale (benchmarks/README.md): here each solve takes a few PCG iterations either way
+    path = tmp_path / "wave.toml"
+    path.write_text(WAVE)
+    base = ["viscosity.model=bingham", "viscosity.solver=implicit", "material.yield_stress=200",
+            "material.plastic_viscosity=9.77", "material.density=2454", "timestep.max=1.0", "timestep.cfl=100",
+            "viscosity.nonlinear_history=3", "viscosity.preconditioner=jacobi", "viscosity.tolerance=1e-5"]
+
+    def decay(*overrides):
+        sim = Simulation(scene.load(path, base + list(overrides)))
+        fluid = sim.state.kind == FLUID
+        sim.state.v[fluid, 0] = 0.5 * np.sin(2 * np.pi * sim.state.x[fluid, 2] / L)
+        changes = [sim.step(dt_cap=0.05).effects["viscosity.nonlinear_change"] for _ in range(2)]
+        return sim.state.v[fluid].copy(), max(changes)
+
+    converged, _ = decay("viscosity.nonlinear_tolerance=1e-8", "viscosity.tolerance=1e-10", "viscosity.nonlinear_max_iterations=300")
+    scale = np.abs(converged).max()
+    errors = {}
+    for forcing in (0.0, 0.1):
+        v, change = decay(f"viscosity.nonlinear_forcing={forcing}")
+        assert change <= 1e-3  # converged (the inexact run: confirmed by an exact solve)
+        errors[forcing] = np.abs(v - converged).max() / scale
+    # the loose solves add nothing to what the Picard stop leaves: no further from the converged velocity
+    # than the exact iterates, within half again (measured: 0.98e-3 of the largest speed against 2.09e-3)
+    assert errors[0.1] <= 1.5 * errors[0.0]
