@@ -16,6 +16,7 @@ wall time on this machine and the Picard iterates it took.
 | viscous PCG tolerance | `viscosity.tolerance` | 1e-4, 1e-6, 1e-8 (default) | 1e-8 |
 | Picard tolerance | `viscosity.nonlinear_tolerance` | 1e-2, 1e-3 (default), 1e-4 | 1e-3, 1e-4 |
 | Anderson acceleration | `viscosity.nonlinear_history` | 0 (default), 3 | 0, 3 |
+| inexact Picard iterates (PCG to forcing times the last change) | `viscosity.nonlinear_forcing` | 0 (default), 0.05, 0.1 | 0, 0.1 |
 | regularisation | `material.papanastasiou_m` | 1e3, 1e4, 1e5 s (default, the paper's) | 1e5 |
 
 All but resolution are swept at one N (full: 15; quick: 10; below N = 10
@@ -53,6 +54,7 @@ KNOBS = {  # name: (scene key, {level: values}, default)
     "viscous PCG tolerance": ("viscosity.tolerance", {"full": [1e-4, 1e-6, 1e-8], "quick": [1e-8]}, 1e-8),
     "Picard tolerance": ("viscosity.nonlinear_tolerance", {"full": [1e-2, 1e-3, 1e-4], "quick": [1e-3, 1e-4]}, 1e-3),
     "Anderson acceleration": ("viscosity.nonlinear_history", {"full": [0, 3], "quick": [0]}, 0),
+    "inexact Picard iterates": ("viscosity.nonlinear_forcing", {"full": [0.0, 0.05, 0.1], "quick": [0.1]}, 0.0),
     "regularisation m (s)": ("material.papanastasiou_m", {"full": [1e3, 1e4, 1e5], "quick": [1e5]}, 1e5),
 }
 REFERENCE = {"viscosity.nonlinear_tolerance": 1e-4}  # the most exact solve of the model: Picard to 1e-4, PCG to 1e-8
