@@ -52,7 +52,8 @@ def test_stored_pages_show_what_is_stored_and_say_what_they_lack(quick_matrix, t
 
 def test_an_index_written_for_some_cases_keeps_the_partial_pages_of_the_others(tmp_path):
     """``--stored --case X`` rewrites the index for X only: the other cases' rows stay, and so must the list of
-    partial pages. Verdict: after a partial page a, then a full page b alone, the index still names a as partial."""
+    partial pages. Verdict: after a partial page a, then a full page b alone, the index still names a as partial, and
+    its rows stay in the order of the cases."""
     from verification.framework import Result, write_index
 
     prov = {"git commit": "test", "numpy": "-", "numba": "-", "date": "-"}
@@ -66,3 +67,6 @@ def test_an_index_written_for_some_cases_keeps_the_partial_pages_of_the_others(t
     index = (tmp_path / "index.md").read_text()
     assert "Overall: **PASS so far**" in index and "(each page lists what it lacks): [a](a.md)." in index
     assert "| [a](a.md) | x |" in index and "| [b](b.md) | y |" in index
+    write_index([b], tmp_path, prov, "validation")  # b alone again keeps its place after a: the rows stay by case
+    index = (tmp_path / "index.md").read_text()
+    assert index.index("| [a](a.md) | x |") < index.index("| [b](b.md) | y |")

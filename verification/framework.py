@@ -236,15 +236,17 @@ def write_index(results, out=REPORTS, prov=None, layer="verification"):
         "| case | quantity | value | tolerance | verdict | wall time |",
         "|---|---|---|---|---|---|",
     ]
+    rows = list(kept)
     for res in results:
         for i, r in enumerate(res.rows):
             if not r.checked and r.passed:
                 continue
             tol = f"{r.op} {_fmt(r.tolerance)}" if r.checked else "—"
-            lines.append(
+            rows.append(
                 f"| [{res.case}]({res.case}.md) | {r.quantity} | {_fmt(r.value)} | {tol} | {r.verdict} | {res.wall_s:.1f} s |"
             )
-    lines += kept
+    # by case, each case's rows in their order: a case run alone keeps its place in the table
+    lines += sorted(rows, key=lambda row: row.split("](", 1)[0][3:])
     lines += ["", f"git commit {prov['git commit']}; numpy {prov['numpy']}, numba {prov['numba']}; {prov['date']}."]
     if kept:
         lines += ["", "Rows of cases not run this time are kept from their last run (each page has its provenance)."]
