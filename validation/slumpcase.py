@@ -185,7 +185,8 @@ def spread_table(summaries, times=(0.2, 1.0, 2.2, 3.0, 5.0, 10.0, 17.0)):
     lines = ["| run | particles | " + " | ".join(f"spread at {t:g} s (mm)" for t in times) + " | t500 (s) | stopped at (s) | wall time (s) |",
              "|---|---|" + "---|" * (len(times) + 3)]
     for label, s in summaries.items():
-        cells = [f"{1000 * sweep.spread_at(s, t):.0f}" if math.isfinite(sweep.spread_at(s, t)) else "—" for t in times]
+        spreads = (sweep.spread_at(s, t) for t in times)
+        cells = [f"{1000 * d:.0f}" if math.isfinite(d) else "—" for d in spreads]
         t5 = s.get("t500_s")
         lines.append(f"| {label} | {s['particles']['fluid']} | " + " | ".join(cells) +
                      f" | {seconds(t5)} | {seconds(s.get('stop_time_s'))} | {s['wall_time_s']:.0f} |")
