@@ -393,10 +393,14 @@ class Viscosity(Effect):
         residual of max(``tolerance``, f times the change of iterate k-1), the
         first at f; a change below ``nonlinear_tolerance`` after a looser solve is
         confirmed by one solve at ``tolerance`` before it is accepted (a loose
-        solve stops early from its start u_k and looks converged). In the
-        creeping flow of the paper-resolution Mix 1 run at 9.5 s, f = 0.05 halved
-        the viscous PCG iterations with as many iterates and as close to a
-        tight step (benchmarks/README.md, "Inexact Picard iterates"). A slump next to no-slip walls, or friction walls whose slip
+        solve stops early from its start u_k and looks converged), and a stalled
+        step's best iterate, if loosely solved, is solved from once more at
+        ``tolerance`` (the PCG's residual is the whole system's: what a loose
+        solve leaves may sit at a few particles, and in a 1,000-particle slump it
+        shot one ahead of the front). In the creeping flow of the
+        paper-resolution Mix 1 run at 9.5 s, f = 0.05 took 43 % fewer viscous PCG
+        iterations with as many iterates and as close to a tight step
+        (benchmarks/README.md, "Inexact Picard iterates"). A slump next to no-slip walls, or friction walls whose slip
         length is below a spacing, flips particles between yielded and
         unyielded from one iterate to the next: undamped, 7 of 12 logged steps of
         a 1,000-particle Mix 1 run (0.25 s) stopped at 30 iterates without
@@ -453,7 +457,7 @@ class Viscosity(Effect):
             # a loose solve stopped early from its start u_k looks converged: only an exact one confirms it
             confirm = change <= self.nonlinear_tolerance
             if change < best_change:
-                best, best_change, stalled = vstar[ctx.fluid].copy(), change, 0
+                best, best_change, best_loose, stalled = vstar[ctx.fluid].copy(), change, tolerance > self.tolerance, 0
             else:
                 stalled += 1
                 if stalled == STALLED:
@@ -467,6 +471,9 @@ class Viscosity(Effect):
                 vstar[ctx.fluid] = previous + omega * (vstar[ctx.fluid] - previous)
         if change > self.nonlinear_tolerance:  # not converged: the best iterate, not the last
             vstar[ctx.fluid], change = best, best_change
+            if best_loose:  # solved from, exactly: a loose solve's error may sit at a few particles (a global residual)
+                mu, _ = self._viscosity(ctx, vstar)
+                iterations += self._linear_solve(ctx, load, mu, vstar, dt, row_of, drag(mu), reuse, self.tolerance)
         self.last_info["viscous_iterations"] = iterations
         self.last_info["nonlinear_iterations"] = k + 1
         self.last_info["nonlinear_change"] = change

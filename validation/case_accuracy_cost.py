@@ -21,6 +21,7 @@ validation/slumpcase.py), the finest at 2,000 particles.
 | viscous PCG tolerance | `viscosity.tolerance` | 1e-3, 1e-4, 1e-6 | 1e-3 | 1e-5 (the mix scenes') |
 | regularisation m (s) | `material.papanastasiou_m` | 1e3, 1e4 | 1e3 | 1e5 (the paper's) |
 | kernel correction | `kernel.correction` | false | false | true |
+| inexact Picard iterates | `viscosity.nonlinear_forcing` | 0.05, 0.1 | 0.1 | 0 |
 
 A knob is one line of `KNOBS`; its runs join the case matrix (validation/sweep.py).
 The wall time is the run's own, and the runs share the machine through the
@@ -57,6 +58,7 @@ KNOBS = {  # name: (scene key, {level: values}, the default as the scenes have i
     "viscous PCG tolerance": ("viscosity.tolerance", {"full": [1e-3, 1e-4, 1e-6], "quick": [1e-3]}, 1e-5),
     "regularisation m (s)": ("material.papanastasiou_m", {"full": [1e3, 1e4], "quick": [1e3]}, 1e5),
     "kernel correction": ("kernel.correction", {"full": [False], "quick": [False]}, True),
+    "inexact Picard iterates": ("viscosity.nonlinear_forcing", {"full": [0.05, 0.1], "quick": [0.1]}, 0.0),
 }
 REFERENCE = ("Picard tolerance", 1e-4)  # the default's solve, ten times tighter
 READING = 0.01  # m: EN 12350-8 reads the spread to 10 mm

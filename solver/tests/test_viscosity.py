@@ -355,3 +355,27 @@ def test_inexact_picard_stops_no_further_from_the_converged_wave_than_exact_iter
     # the loose solves add nothing to what the Picard stop leaves: no further from the converged velocity
     # than the exact iterates, within half again (measured: 0.98e-3 of the largest speed against 2.09e-3)
     assert errors[0.1] <= 1.5 * errors[0.0]
+
+
+def test_a_stalled_inexact_picard_step_solves_from_its_best_iterate_exactly(tmp_path):
+    # The scripted stall above with nonlinear_forcing = 0.1: the best iterate (the third) came from a loose solve,
+    # whose error the PCG's global residual may leave at a few particles (a 1,000-particle slump shot one ahead
+    # of its front without this rule: benchmarks/README.md). The step ends with one more solve, at viscosity.tolerance.
+    path = tmp_path / "wave.toml"
+    path.write_text(WAVE)
+    sim = Simulation(scene.load(path, ["viscosity.model=bingham", "viscosity.solver=implicit", "material.yield_stress=200",
+                                       "viscosity.tolerance=1e-6", "viscosity.nonlinear_forcing=0.1"]))
+    visc = next(e for e in sim.effects if e.name == "viscosity")
+    increments = [0.5, 0.1, 0.01] + [0.02 * k for k in range(1, 20)]
+    tolerances = []
+
+    def scripted(ctx, load, mu, out, dt, row_of, drag, reuse, tolerance):
+        out[ctx.fluid, 0] += increments[len(tolerances)]
+        tolerances.append(tolerance)
+        return 1
+
+    visc._linear_solve = scripted
+    sim.state.v[sim.state.kind == FLUID, 0] = 1.0
+    sim.step(dt_cap=1e-3)
+    assert len(tolerances) == 3 + STALLED + 1
+    assert tolerances[2] > 1e-6 and tolerances[-1] == 1e-6
