@@ -83,24 +83,40 @@ walls give 503 mm; the 5,000-particle run reaches 496 mm at 1 s, with t500
 0.88 s, in 479 steps against 558.
 
 **What the full level shows so far** (2026-12-18: the paper's resolution and
-lift speed, to 3 s: ten times the paper's friction and both walls no-slip
-beside the figure run; a tenth of the friction and free-slip walls are not
-run yet). Ten times the friction does not delay
-t500: the first touch of the 500 mm circle comes at 0.58 s against 0.66 s.
-The front is rougher in the fast spread (a mean roughness of 4.4 against
-3.8 mm from 0.4 to 0.8 s) and a tongue of it reaches the circle first. The
-mean front diameter passes 500 mm at 1.51 s against 0.85 s, and the
-diameter reading at 0.87 s against 0.75 s. In both runs the fast spread
-ends near 500 mm: at 0.8 s the diameter is 497 mm (10x) and 502 mm (1x).
-From there the spread creeps, 497 to 524 mm by 3 s (10x) and 502 to 552 mm
-(1x). So the friction sets where the fast phase ends against 500 mm and how
-fast the creep goes after it. A t500 of 2.2 s needs the fast phase to end
-just short of 500 mm, with the creep then taking 1.5 s to close the gap:
-this is a friction fitted to the end of the fast phase, not a property the
-flow shows over a range of frictions. With the friction between 1x and 10x,
-EN's t500 stays between 0.58 and 0.66 s. With both walls no-slip, the limit
-of infinite friction, the spread stops at 487 mm by 0.8 s and never reaches
-500 mm (Roussel & Coussot's pancake on a no-slip plate: 461 mm).
+lift speed, to 3 s: a tenth and ten times the paper's friction and both
+walls no-slip beside the figure run; free-slip walls to 0.3 s).
+
+| walls | EN t500 (s) | 500 mm diameter at (s) | spread at 0.8 s | at 2 s | at 3 s (mm) |
+|---|---|---|---|---|---|
+| a tenth of the paper's friction | 0.51 | 0.52 | 586 | 743 | 845 |
+| the paper's friction (the figure run) | 0.66 | 0.75 | 502 | 536 | 552 |
+| ten times it | 0.58 | 0.87 | 497 | 514 | 524 |
+| both no-slip | never | never | 486 | 486 | 487 |
+
+Across two decades of the friction EN's t500 moves between 0.51 and 0.66 s,
+not in order, while the spread at 3 s moves from 845 to 524 mm. Ten times
+the friction does not delay t500: the front is rougher in the fast spread
+(a mean roughness of 4.4 against 3.8 mm from 0.4 to 0.8 s) and a tongue of
+it reaches the circle first. The mean front diameter passes 500 mm at 1.51 s
+against 0.85 s, and the diameter reading at 0.87 s against 0.75 s. At the
+paper's friction and at ten times it the fast spread ends near 500 mm (502
+and 497 mm at 0.8 s), and the spread then creeps, to 552 and 524 mm by 3 s.
+At a tenth of it there is no such end: the slip length eta / c is then 6.7
+mm, about a spacing, and the yielded concrete slides on the plate; at 3 s it
+is at 845 mm, its diameter still growing by 100 mm/s (Table 1's final spread of the
+laboratory test is 805 mm). So the friction sets where the fast phase ends
+and how fast the spread goes on from there, and t500 little. A t500 of 2.2 s
+would need the fast phase to end just short of 500 mm, with the creep then
+taking 1.5 s to close the gap: a friction fitted to the end of the fast
+phase, not a property the flow shows over a range of frictions. With both
+walls no-slip, the limit of infinite friction, the spread stops at 487 mm by
+0.8 s and never reaches 500 mm (Roussel & Coussot's pancake on a no-slip
+plate: 461 mm).
+
+Free-slip walls at the paper's resolution are slow to run: by 0.3 s the
+fastest particle moves at 7.8 m/s (the free fall from the cone's top gives
+2.4 m/s) and the CFL step is 0.14 ms, some 20,000 steps to 3 s. Their t500,
+0.19 s, is in; the run resumes from its checkpoint at 0.3 s.
 
 **Measurements.** From the summary: t500 (EN 12350-8's first touch), the
 time at which the diameter reading reaches 500 mm (the paper's wording,
@@ -186,7 +202,9 @@ def run(level):
                 held = 2.0 * yield_radius(m["yield_stress"], m["density"], cone_volume(s["scene"]))
                 res.check(f"{label}: abs(spread at {end:g} s minus the yield pancake's on a no-slip plate, {1000 * held:.0f} mm) (m)",
                           abs(sweep.spread_at(s, end) - held), slumpcase.EN_DIAMETERS)
-        lines.append(f"| {label} | base {w[0]['condition']}, cone {w[1]['condition']} | {w[0]['friction_coefficient']:.4g} | "
+        friction = w[0]["condition"] == "friction"  # the coefficient acts on friction walls only
+        lines.append(f"| {label} | base {w[0]['condition']}, cone {w[1]['condition']} | "
+                     f"{format(w[0]['friction_coefficient'], '.4g') if friction else '—'} | "
                      f"{s['time_s']:.2f} | {slumpcase.seconds(t5)} | {slumpcase.seconds(slumpcase.diameter_time(s))} | {cells} |")
         if t5 is not None:
             res.check(f"{label}: t500 (s)", t5)
