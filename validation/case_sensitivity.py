@@ -84,7 +84,7 @@ walls give 503 mm; the 5,000-particle run reaches 496 mm at 1 s, with t500
 
 **What the full level shows so far** (2026-12-18: the paper's resolution and
 lift speed, to 3 s: a tenth and ten times the paper's friction and both
-walls no-slip beside the figure run; free-slip walls to 0.3 s).
+walls no-slip beside the figure run; free-slip walls to 0.3 s, below).
 
 | walls | EN t500 (s) | 500 mm diameter at (s) | spread at 0.8 s | at 2 s | at 3 s (mm) |
 |---|---|---|---|---|---|
@@ -113,10 +113,18 @@ walls no-slip, the limit of infinite friction, the spread stops at 487 mm by
 0.8 s and never reaches 500 mm (Roussel & Coussot's pancake on a no-slip
 plate: 461 mm).
 
-Free-slip walls at the paper's resolution are slow to run: by 0.3 s the
-fastest particle moves at 7.8 m/s (the free fall from the cone's top gives
-2.4 m/s) and the CFL step is 0.14 ms, some 20,000 steps to 3 s. Their t500,
-0.19 s, is in; the run resumes from its checkpoint at 0.3 s.
+Free-slip walls at the paper's resolution let the concrete into the plate.
+By 0.3 s the fastest particle moves at 7.8 m/s (the free fall from the
+cone's top gives 2.4 m/s), and the CFL step is 0.14 ms, some 20,000 steps to
+3 s. The fast particles are inside the plate: at 0.3 s, 652 concrete particles
+are below its surface, 62 of them deeper than 3 mm (the first dummy layer,
+half a spacing down), the four fastest at 2.4 to 7.8 m/s. The friction walls'
+impermeability (solver/friction.py) belongs to the friction effect, so a
+free-slip or no-slip wall has the projection's contact alone: the no-slip
+run at 3 s has 117 particles below the surface, 23 deeper than 1 mm, at
+rest; the run at a tenth of the friction none. The free-slip run is stopped
+at 0.3 s (its t500, 0.19 s, is on the page) until the walls are impermeable
+whatever their condition.
 
 **Measurements.** From the summary: t500 (EN 12350-8's first touch), the
 time at which the diameter reading reaches 500 mm (the paper's wording,
