@@ -301,18 +301,14 @@ def test_a_picard_step_that_does_not_converge_stops_when_stalled_and_keeps_its_b
     assert np.array_equal(kept, best)
 
 
-def test_inexact_picard_confirms_convergence_with_an_exact_solve(tmp_path):
-    # Scripted linear solves (F(u_k) = u_k + c_k along x) that record their tolerance. With
-    # nonlinear_forcing = 0.1 the first solve goes to 0.1 (no change measured yet), the next ones to 0.1
-    # times the last change; a change below nonlinear_tolerance (1e-3) after such a loose solve may be the
-    # PCG stopping early from its start u_k (from the paper-resolution Mix 1 run at 9.5 s, forcing 0.3
-    # "converged" 19 % of the largest speed away from a tight solve): the step ends only after an exact one.
+def scripted_tolerances(tmp_path, increments):
+    """The tolerances of a step's linear solves, scripted as F(u_k) = u_k + c_k along x (c_k = ``increments[k]``),
+    from u = 1 along x, with nonlinear_forcing = 0.1 and viscosity.tolerance = 1e-6."""
     path = tmp_path / "wave.toml"
     path.write_text(WAVE)
     sim = Simulation(scene.load(path, ["viscosity.model=bingham", "viscosity.solver=implicit", "material.yield_stress=200",
                                        "viscosity.tolerance=1e-6", "viscosity.nonlinear_forcing=0.1"]))
     visc = next(e for e in sim.effects if e.name == "viscosity")
-    increments = [0.5, 0.05, 0.0005, 0.0002]
     tolerances = []
 
     def scripted(ctx, load, mu, out, dt, row_of, drag, reuse, tolerance):
@@ -323,6 +319,15 @@ def test_inexact_picard_confirms_convergence_with_an_exact_solve(tmp_path):
     visc._linear_solve = scripted
     sim.state.v[sim.state.kind == FLUID, 0] = 1.0
     info = sim.step(dt_cap=1e-3)
+    return tolerances, info
+
+
+def test_inexact_picard_confirms_convergence_with_an_exact_solve(tmp_path):
+    # The first solve goes to the forcing, 0.1 (no change measured yet), the next ones to 0.1 times the last
+    # change; a change below nonlinear_tolerance (1e-3) after such a loose solve may be the PCG stopping early
+    # from its start u_k (from the paper-resolution Mix 1 run at 9.5 s, forcing 0.3 "converged" 19 % of the
+    # largest speed away from a tight solve): the step ends only after an exact one.
+    tolerances, info = scripted_tolerances(tmp_path, [0.5, 0.05, 0.0005, 0.0002])
     assert info.effects["viscosity.nonlinear_iterations"] == 4
     changes = [0.5 / 1.5, 0.05 / 1.55]
     assert tolerances == pytest.approx([0.1, 0.1 * changes[0], 0.1 * changes[1], 1e-6])
@@ -358,24 +363,9 @@ def test_inexact_picard_stops_no_further_from_the_converged_wave_than_exact_iter
 
 
 def test_a_stalled_inexact_picard_step_solves_from_its_best_iterate_exactly(tmp_path):
-    # The scripted stall above with nonlinear_forcing = 0.1: the best iterate (the third) came from a loose solve,
-    # whose error the PCG's global residual may leave at a few particles (a 1,000-particle slump shot one ahead
-    # of its front without this rule: benchmarks/README.md). The step ends with one more solve, at viscosity.tolerance.
-    path = tmp_path / "wave.toml"
-    path.write_text(WAVE)
-    sim = Simulation(scene.load(path, ["viscosity.model=bingham", "viscosity.solver=implicit", "material.yield_stress=200",
-                                       "viscosity.tolerance=1e-6", "viscosity.nonlinear_forcing=0.1"]))
-    visc = next(e for e in sim.effects if e.name == "viscosity")
-    increments = [0.5, 0.1, 0.01] + [0.02 * k for k in range(1, 20)]
-    tolerances = []
-
-    def scripted(ctx, load, mu, out, dt, row_of, drag, reuse, tolerance):
-        out[ctx.fluid, 0] += increments[len(tolerances)]
-        tolerances.append(tolerance)
-        return 1
-
-    visc._linear_solve = scripted
-    sim.state.v[sim.state.kind == FLUID, 0] = 1.0
-    sim.step(dt_cap=1e-3)
+    # The scripted stall above, inexact: the best iterate (the third) came from a loose solve, whose error the
+    # PCG's global residual may leave at a few particles (a 1,000-particle slump shot one ahead of its front
+    # without this rule: benchmarks/README.md). The step ends with one more solve, at viscosity.tolerance.
+    tolerances, _ = scripted_tolerances(tmp_path, [0.5, 0.1, 0.01] + [0.02 * k for k in range(1, 20)])
     assert len(tolerances) == 3 + STALLED + 1
     assert tolerances[2] > 1e-6 and tolerances[-1] == 1e-6
