@@ -469,7 +469,7 @@ class Viscosity(Effect):
                 vstar[ctx.fluid] = anderson.next(previous, vstar[ctx.fluid], omega)
             elif omega < 1.0:
                 vstar[ctx.fluid] = previous + omega * (vstar[ctx.fluid] - previous)
-        if change > self.nonlinear_tolerance:  # not converged: the best iterate, not the last
+        if change > self.nonlinear_tolerance or tolerance > self.tolerance:  # not converged, or not confirmed: the best iterate
             vstar[ctx.fluid], change = best, best_change
             if best_loose:  # solved from, exactly: a loose solve's error may sit at a few particles (a global residual)
                 mu, _ = self._viscosity(ctx, vstar)
