@@ -443,19 +443,18 @@ class Viscosity(Effect):
         best, best_change, stalled = None, np.inf, 0  # the F(u_k) of smallest change, kept if the step does not converge
         reuse = {}  # the first iterate's AMG aggregation serves the step's others (same rows, same pattern)
         anderson = Anderson(self.history)
-        confirm = False
         for k in range(self.nonlinear_max_iterations):
             mu, _ = self._viscosity(ctx, vstar)
             previous = vstar[ctx.fluid].copy()
-            # inexact Picard: an iterate still far from the fixed point needs no tighter solve than its distance
-            tolerance = self.tolerance if confirm else max(self.tolerance, self.forcing * min(change, 1.0))
+            # inexact Picard: an iterate still far from the fixed point needs no tighter solve than its distance; one
+            # that looked converged after a loose solve (we are still here) is confirmed by an exact one
+            converged_looking = change <= self.nonlinear_tolerance
+            tolerance = self.tolerance if converged_looking else max(self.tolerance, self.forcing * min(change, 1.0))
             iterations += self._linear_solve(ctx, load, mu, vstar, dt, row_of, drag(mu), reuse, tolerance)
             scale = max(float(np.abs(vstar[ctx.fluid]).max()) if ctx.fluid.any() else 0.0, self.nonlinear_floor)
             change = float(np.abs(vstar[ctx.fluid] - previous).max()) / scale  # the fixed-point residual |F(u_k) - u_k|
             if change <= self.nonlinear_tolerance and tolerance == self.tolerance:
                 break  # keeping F(u_k), the newer iterate
-            # a loose solve stopped early from its start u_k looks converged: only an exact one confirms it
-            confirm = change <= self.nonlinear_tolerance
             if change < best_change:
                 best, best_change, best_loose, stalled = vstar[ctx.fluid].copy(), change, tolerance > self.tolerance, 0
             else:
