@@ -52,16 +52,9 @@ unilateral contact: the fluid leaves the wall, air between) carries no
 traction: a lifted cone does not drag the concrete that has left its wall.
 
 Impermeability. The viscous term treats a friction wall as free-slip in every
-component, the normal one included (no ghost coupling), so nothing in the
-viscous solve keeps an unyielded plug (mu = eta + m tau0 = 2e7 Pa s for Mix
-1) from carrying its bottom layer into the plate: in the 5,000-particle Mix 1
-run a ring of the bottom layer sank through the plate's dummy layers at 1-5
-cm/s from 0.55 s, 12 mm deep by 1 s (validation/test_coarse_slump.py), where
-a no-slip wall's ghost holds the normal velocity. After the step's drag, a
-particle less than r0 / 2 (the first lattice layer's height) above a friction
-wall's surface loses the part of its velocity that moves into the wall,
-v -= n min(n . (v - v_w), 0): the kinematic condition of a wall, whatever
-its slip.
+component, the normal one included (no ghost coupling): what keeps the
+concrete out of the wall is the kinematic condition every wall has
+(solver.boundaries), applied after this effect's correction.
 
 Time integration. The drag rate k_a = sum_w g_aw / (rho V_a) is about 1e3 /s
 at the paper's resolution, above 1 / dt: it is implicit. With an implicit
@@ -86,8 +79,7 @@ from .viscosity import MIN_HEIGHT, ghost_beta
 
 @njit(cache=True, parallel=True)
 def wall_drag(start, nbr, dx, fv, vol, kind, wall, normal, depth, v, coefficient, mu, kappa, rho, h_min, detached):
-    """Per fluid particle: drag rate k_a = sum_w g_aw / (rho V_a) (1/s), the wall normal and velocity (g-weighted), delta_a (1/m),
-    and the height above the nearest friction wall's surface (m; inf away from them).
+    """Per fluid particle: drag rate k_a = sum_w g_aw / (rho V_a) (1/s), the wall normal and velocity (g-weighted) and delta_a (1/m).
 
     ``mu`` (Pa s) the effective viscosity per particle, ``h_min`` (m) the floor of a's height above the wall in beta;
     pairs ``detached`` (out of contact, solver.projection) are skipped.
@@ -95,7 +87,6 @@ def wall_drag(start, nbr, dx, fv, vol, kind, wall, normal, depth, v, coefficient
     n = start.shape[0] - 1
     k_out = np.zeros(n)
     delta = np.zeros(n)
-    height = np.full(n, np.inf)
     nrm = np.zeros((n, 3))
     vw = np.zeros((n, 3))
     for a in prange(n):
@@ -112,7 +103,6 @@ def wall_drag(start, nbr, dx, fv, vol, kind, wall, normal, depth, v, coefficient
             g_v = 2.0 * kappa * vol[a] * vol[b] * mu[a] * fv[k] * ghost_beta(k, b, dx, normal, depth, h_min)
             g = g_t * g_v / (g_t + g_v) if g_t + g_v > 0.0 else 0.0
             delta[a] += area
-            height[a] = min(height[a], proj - depth[b])
             g_sum += g
             for d in range(3):
                 nrm[a, d] += g * normal[b, d]
@@ -123,7 +113,7 @@ def wall_drag(start, nbr, dx, fv, vol, kind, wall, normal, depth, v, coefficient
             for d in range(3):
                 vw[a, d] /= g_sum
                 nrm[a, d] = nrm[a, d] / norm if norm > 0.0 else 0.0
-    return k_out, nrm, vw, delta, height
+    return k_out, nrm, vw, delta
 
 
 def drag_target(normal, wall_velocity, v):
@@ -141,19 +131,11 @@ class WallSlip:
     def rates(self, mu, v):
         """(k (1/s), target (m/s)) per particle for the viscosities ``mu`` (Pa s); the target's normal part is v's."""
         st, nb, e = self.ctx.state, self.ctx.nb, self.effect
-        k, normal, vw, delta, height = wall_drag(nb.start, nb.nbr, nb.dx, self.ctx.fv, st.vol, st.kind, st.wall, st.normal, st.depth,
-                                                 st.v, e.coefficient, mu, self.ctx.kappa, e.rho, MIN_HEIGHT * self.ctx.dx, self.ctx.detached)
+        k, normal, vw, delta = wall_drag(nb.start, nb.nbr, nb.dx, self.ctx.fv, st.vol, st.kind, st.wall, st.normal, st.depth,
+                                   st.v, e.coefficient, mu, self.ctx.kappa, e.rho, MIN_HEIGHT * self.ctx.dx, self.ctx.detached)
         # the wetted friction area (m^2): sum_a V_a delta_a
         e.last_info["friction_area_m2"] = float((st.vol * delta).sum())
-        self.normal, self.wall_velocity, self.height = normal, vw, height
         return k, drag_target(normal, vw, v)
-
-    def impermeable(self, v, h_first):
-        """Remove the velocity into the wall (relative to it) of the particles within ``h_first`` (m) of its surface."""
-        rn = np.einsum("ij,ij->i", v - self.wall_velocity, self.normal)
-        into = (self.height < h_first) & (rn < 0.0)
-        v[into] -= rn[into, None] * self.normal[into]
-        return int(into.sum())
 
 
 @register
@@ -183,5 +165,4 @@ class Friction(Effect):
         if not ctx.drag_applied:
             k, target = ctx.drag.rates(ctx.mu, v)
             v -= (1.0 - np.exp(-k * dt))[:, None] * (v - target)
-        self.last_info["friction_impermeable"] = ctx.drag.impermeable(v, MIN_HEIGHT * ctx.dx)
         ctx.drag, ctx.drag_applied = None, False

@@ -39,7 +39,7 @@ EXTENDABLE = ("run", "output")  # scene sections that a resume may change: when 
 # expresses (a wall condition, a discretisation), so that a checkpoint of the old model is not resumed by the new
 # one and a sweep does not reuse a run of it (validation/sweep.py puts it in the run's key). Checkpoints before
 # the stamp carry none.
-MODEL_REVISION = "2026-12-17: walls out of contact exert no stress (friction, viscous no-slip ghost); Picard keeps its best iterate"
+MODEL_REVISION = "2026-12-18: every wall is impermeable whatever its condition (solver.boundaries), not only friction walls"
 SUMMARY = "summary.json"
 
 

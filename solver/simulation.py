@@ -5,7 +5,9 @@ The step (paper section 4), with the effects composed once from the scene:
   2. kernel values, corrected kernel and corrected gradients (Eqs. (17)-(19));
   3. time step from Eq. (13), the force criterion and each effect's limit;
   4. predictor (Eq. (6)): v* = v + dt sum(effects);
-  5. free surface, pressure Poisson equation (Eq. (10)) by PCG, corrector (Eq. (11));
+  5. free surface, pressure Poisson equation (Eq. (10)) by PCG, corrector (Eq. (11)),
+     the effects' velocity corrections, and every wall's kinematic condition
+     (solver.boundaries: nothing moves into a wall);
   6. positions (Eq. (12)): x += v dt (walls move with their prescribed velocity);
   7. steps 4 to 6 again from the step's start while an effect does not accept
      the result (Effect.accept: the paper's fibre penalty iteration, section 8).
@@ -22,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import allocator, blas, correction, geometry, kernels, neighbours, packing, particles
+from . import allocator, blas, boundaries, correction, geometry, kernels, neighbours, packing, particles
 from .projection import Projection
 from .scene import SceneError, effect_registry
 
@@ -234,6 +236,7 @@ class Simulation:
         timings["update"] += time.perf_counter() - t5
         self._check()
         reported = {f"{e.name}.{k}": v for e in self.effects for k, v in e.last_info.items()}
+        reported["walls.held"] = self.held
         if self.projection.unilateral:
             reported["projection.contact_passes"] = info.contact_passes
             reported["projection.separated"] = info.separated
@@ -265,6 +268,7 @@ class Simulation:
         for e in self.effects:
             _timed(timings, e.name, e.correct_velocity, ctx, v, dt)
         t4 = time.perf_counter()
+        self.held = boundaries.impermeable(ctx, v)  # the kinematic condition of every wall, after all that corrects v
         st.v = v
         st.x += v * dt  # Eq. (12)
         ctx.near_surface = info.near_surface

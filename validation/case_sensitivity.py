@@ -46,7 +46,7 @@ paper's spacing) the wall is the no-slip wall, where it is far above (an
 unyielded plug, mu = eta + m tau0) it is the traction.
 
 With that law (exploratory runs, 2026-12-15, Mix 1; the quick ones before
-friction walls were made impermeable, solver/friction.py):
+friction walls were made impermeable, now solver/boundaries.py):
 
 | run | walls | concrete above the cone's top at 0.25 s | spread at 0.25 s |
 |---|---|---|---|
@@ -119,12 +119,13 @@ cone's top gives 2.4 m/s), and the CFL step is 0.14 ms, some 20,000 steps to
 3 s. The fast particles are inside the plate: at 0.3 s, 652 concrete particles
 are below its surface, 62 of them deeper than 3 mm (the first dummy layer,
 half a spacing down), the four fastest at 2.4 to 7.8 m/s. The friction walls'
-impermeability (solver/friction.py) belongs to the friction effect, so a
-free-slip or no-slip wall has the projection's contact alone: the no-slip
-run at 3 s has 117 particles below the surface, 23 deeper than 1 mm, at
-rest; the run at a tenth of the friction none. The free-slip run is stopped
-at 0.3 s (its t500, 0.19 s, is on the page) until the walls are impermeable
-whatever their condition.
+impermeability then belonged to the friction effect, so a free-slip or
+no-slip wall had the projection's contact alone: the no-slip run at 3 s had
+117 particles below the surface, 23 deeper than 1 mm, at rest; the run at a
+tenth of the friction none. Since the model revision of 2026-12-18 every wall
+holds the fluid out whatever its condition (solver/boundaries.py), and the
+free-slip run (stopped at 0.3 s, its t500 of 0.19 s on the page) and the
+no-slip run wait to be run again on it.
 
 **Measurements.** From the summary: t500 (EN 12350-8's first touch), the
 time at which the diameter reading reaches 500 mm (the paper's wording,

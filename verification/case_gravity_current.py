@@ -53,18 +53,19 @@ half a spacing) against h_0; and the layer's depth in spacings, h_0 / r0.
 similarity law (the virtual origin alone moves it by about 1 %, and EN
 12350-8 reads a spread of 600 mm to 10 mm, 1.7 %; 5 % is what the slump
 pages can claim for their own layer, three spacings deep) and eta within 5 %
-of eta_N. Quick level: the 2,000-particle front at 5 s, measured 3.8 % short,
-within 6 %, so that a regression of the thin-layer flow trips it.
+of eta_N. Quick level: the 2,000-particle front at 5 s, measured 9.9 % short
+(3.8 % before the plate's kinematic condition, below), within 12 %, so that
+a regression of the thin-layer flow trips it.
 
 **What the runs show.** At every resolution the front follows the
-similarity law within 8 % from 0.5 s and within 5.4 % from 3 s, and the
-finest run passes: its front 3.5 % ahead at 5 s and its spreading rate (eta) 3.8 %
-above Huppert's. Its height at the axis is 5 % above h_0 (28.7 against
-27.2 mm; the highest particle, so the surface's roughness adds to it). The
-error does not shrink steadily with the spacing: at 2,002 particles (the
-layer 2.0 spacings deep at the axis at 5 s) the front is 3.8 % short and
-spreads 6.1 % slow, at 5,338 (2.6 spacings) 4.7 % ahead, at 14,784 (3.8
-spacings) 3.5 % ahead. So at two to four spacings across the layer the
+similarity law within 8 % from 0.5 s and within 5.2 % from 3 s where the
+layer is more than two spacings deep, and the finest run passes: its front
+3.6 % ahead at 5 s and its spreading rate (eta) 3.8 % above Huppert's. Its
+height at the axis is 17 % above h_0 (31.9 against 27.2 mm; the highest
+particle, so the surface's roughness adds to it). The error does not shrink
+steadily with the spacing: at 2,002 particles (the layer 2.0 spacings deep
+at the axis at 5 s) the front is 9.9 % short and spreads 16.7 % slow, at
+5,338 (2.6 spacings) 4.3 % ahead, at 14,784 (3.8 spacings) 3.6 % ahead. So at two to four spacings across the layer the
 discretisation is not yet in its asymptotic range; a finer run (40,000
 particles, 5.4 spacings) would say whether the excess goes to zero, and was
 not run (about 25 minutes here). What it is not: the no-slip plate sits
@@ -74,8 +75,8 @@ order (h / r)^2, 1 %; half a spacing of the front's definition is 1.2 % at
 the finest run. What goes with it: the layer dilates. Inside half the front
 radius, the layer's height (the 95th percentile of the particles' heights,
 plus half a spacing) over the fluid volume per unit plate area there is
-0.99, 1.53 and 1.14 at 5 s for 2,002, 5,338 and 14,784 particles: the layer
-that holds no more particles than its depth lags, the ones that stand taller
+0.69, 1.54 and 1.16 at 5 s for 2,002, 5,338 and 14,784 particles: the layer
+that holds fewer particles than its depth lags, the ones that stand taller
 than their volume run ahead, the most dilated the most. At 5,338 particles
 about two spacings' worth of fluid stands in three layers. Nothing in the
 model closes such a layer: where a pressure row's support holds a free-surface
@@ -90,10 +91,25 @@ full of holes, which lower the columns' mean. And it shows what a particle
 layer cannot do: it does not taper below about two spacings, and ends in a
 step of 10 to 17 mm where the similarity profile goes to zero.
 
+The plate's kinematic condition (solver/boundaries.py, since 2026-12-18).
+Before it the no-slip plate held the layer by its viscous ghost and the
+projection's contact alone, and the 2,002-particle current sank into it:
+at 5 s 265 of its particles were below the plate's surface, down to 0.86 r0
+(161 at 0.5 s), and its front was 3.8 % short. Held out of the plate, its
+bottom layer would move down at a median 2 to 7 mm/s after the projection
+(from 1 s; the fluid's median speed is 4 to 30 mm/s), where lubrication
+gives about 0.1 mm/s at that height: the pressure of a layer this thin does
+not carry all of its weight while it spreads (a layer at rest, two to five
+spacings deep, it carries to 1e-3 of g dt). So the layer above settles onto
+the held bottom layer, the two merge (the height at the axis 19.4 mm, 1.4
+spacings, against 27.0 before), and the thinner layer carries less flux.
+The two finer runs, more than two spacings deep, moved by less than half a
+per cent (5,338: 4.7 to 4.3 % ahead; 14,784: 3.5 to 3.6 %).
+
 What it means for the slump: Mix 1 at the paper's spacing ends in a layer
 about three spacings deep at about the same radius (300 mm). A Newtonian
-layer that deep runs 3.5 to 5 % ahead of lubrication theory here, 10 to 15 mm
-of radius, 20 to 30 mm of a spread's diameter: the discretisation's share in
+layer that deep runs 3.6 to 4.3 % ahead of lubrication theory here, 10 to 13 mm
+of radius, 20 to 26 mm of a spread's diameter: the discretisation's share in
 a slump spread, before rheology and friction enter.
 """
 import math
@@ -216,7 +232,7 @@ def run(level):
     eta, _ = effective_eta(finest)
     label = f"{finest['n']:,} particles"
     if level == "quick":
-        res.check(f"{label}: abs(front at 5 s / similarity law - 1)", abs(miss), 0.06)
+        res.check(f"{label}: abs(front at 5 s / similarity law - 1)", abs(miss), 0.12)
     else:
         res.check(f"{label}: abs(front at 5 s / similarity law - 1)", abs(miss), 0.05)
         res.check(f"{label}: abs(eta from the spreading rate / eta_N - 1)", abs(eta / ETA_N - 1), 0.05)
