@@ -53,7 +53,7 @@ def test_stored_pages_show_what_is_stored_and_say_what_they_lack(quick_matrix, t
 def test_an_index_written_for_some_cases_keeps_the_partial_pages_of_the_others(tmp_path):
     """``--stored --case X`` rewrites the index for X only: the other cases' rows stay, and so must the list of
     partial pages. Verdict: after a partial page a, then a full page b alone, the index still names a as partial, and
-    its rows stay in the order of the cases."""
+    its rows, and the list of partial pages, stay in the order of the cases."""
     from verification.framework import Result, write_index
 
     prov = {"git commit": "test", "numpy": "-", "numba": "-", "date": "-"}
@@ -70,3 +70,6 @@ def test_an_index_written_for_some_cases_keeps_the_partial_pages_of_the_others(t
     write_index([b], tmp_path, prov, "validation")  # b alone again keeps its place after a: the rows stay by case
     index = (tmp_path / "index.md").read_text()
     assert index.index("| [a](a.md) | x |") < index.index("| [b](b.md) | y |")
+    b.lacks("run b2: not run")  # b partial as well: the list of partial pages is in the order of the cases too
+    write_index([b], tmp_path, prov, "validation")
+    assert "(each page lists what it lacks): [a](a.md), [b](b.md)." in (tmp_path / "index.md").read_text()

@@ -222,7 +222,7 @@ def write_index(results, out=REPORTS, prov=None, layer="verification"):
     prov = prov or provenance()
     kept = _kept_rows(Path(out) / "index.md", {r.case for r in results})
     ok = all(r.passed for r in results) and not any("| FAIL" in row for row in kept)
-    partial = [r.case for r in results if r.partial] + _kept_partial(Path(out) / "index.md", {r.case for r in results})
+    partial = sorted([r.case for r in results if r.partial] + _kept_partial(Path(out) / "index.md", {r.case for r in results}))
     lines = [
         f"# {layer.capitalize()}",
         "",
