@@ -11,6 +11,25 @@ fibres homogeneous at all times, the lift speed visible at 0.2 s only).
 (`case_mix2_flow.py`), with `validation/scenes/mix4.toml`; the quick level
 has 25 fibres. With five times Mix 2's fibres the homogeneity check has five
 times the ends, and so a KS critical value sqrt(5) smaller.
+
+**What the run shows so far** (0.15 m/s to 3 s, model revision of
+2026-12-18; the 1 m/s run and the rest to 17 s are not run yet). The front
+first touches the 500 mm circle (EN 12350-8's t500) at 2.89 s, and the
+diameter reading is 497 mm at 3 s, where the paper and the laboratory have
+t500 = 3 s. Nothing is fitted to Mix 4: the walls have the friction the
+paper gives for every mix (0.55 N s/m per particle, mapped to a traction as
+in solver/friction.py), and the yield stress is the paper's 200 Pa. The
+same model spreads Mix 1 (the same yield stress, a plastic viscosity 5.6
+times lower) to 500 mm in 0.66 s against its 2.2 s (results.md), so the
+agreement here is not a model that matches the paper's timing across the
+mixes. At 3 s the front still moves at 13 mm/s (Table 1's final spread is
+850 mm). The fibre ends are no more segregated than at the start (the KS
+distance against the matrix fell by 0.077 from t = 0, where the cone's wall
+thins them), and the fibres lie flat: A_zz = 0.022 at 3 s against the
+isotropic 1/3, most within 10 degrees of the plate (the paper does not quantify it). Cost:
+1,189 s of wall time to 3 s (998 steps), against the paper's 65 h (234,000
+s) on one core of 2 GHz: 197 times less; the fibres' projection takes 1.2 s
+of it (0.1 %), the viscous solve 720 s (61 %), the pressure 248 s.
 """
 
 from . import slumpcase

@@ -98,9 +98,12 @@ def diameter_time(summary, diameter=0.5):
 
 
 def moments(summary, times):
-    """The figure times: a number is a flow time (s), "t500" the time the spread reached 500 mm (the last frame if never)."""
+    """The figure times: a number is a flow time (s), "t500" the time the spread reached 500 mm (the last frame if never).
+    A run that ended before a flow time shows its last frame for it; an unfinished one (``--stored``) leaves it out."""
     out = []
     for t in times:
+        if t != "t500" and t > summary["time_s"] + 1e-9 and summary["status"] == sweep.UNFINISHED:
+            continue
         if t == "t500":
             t5 = summary.get("t500_s")
             out.append(("at 500 mm" if t5 is not None else f"500 mm not reached, t = {summary['time_s']:.2f} s",

@@ -18,3 +18,11 @@ def test_the_time_to_a_500_mm_diameter_is_read_between_the_samples():
 
 def test_a_time_in_a_table_has_two_decimals_or_a_dash():
     assert (slumpcase.seconds(2.2), slumpcase.seconds(None)) == ("2.20", "—")
+
+
+def test_a_figure_time_past_a_runs_end_is_its_last_frame_or_left_out_while_it_runs():
+    """Figs. 6-16 at 0.2, 3 and 17 s. Verdict: a run that stopped at 3 s shows its last frame for 17 s; a run stored
+    unfinished at 3 s (``--stored``) has no 17-s picture yet, rather than its 3-s frame twice."""
+    stopped = {"time_s": 3.0, "status": "finished"}
+    assert slumpcase.moments(stopped, (0.2, 3.0, 17.0)) == [("t = 0.2 s", 0.2), ("t = 3 s", 3.0), ("t = 3 s", 3.0)]
+    assert slumpcase.moments(stopped | {"status": "running"}, (0.2, 3.0, 17.0)) == [("t = 0.2 s", 0.2), ("t = 3 s", 3.0)]
