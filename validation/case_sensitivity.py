@@ -123,9 +123,15 @@ impermeability then belonged to the friction effect, so a free-slip or
 no-slip wall had the projection's contact alone: the no-slip run at 3 s had
 117 particles below the surface, 23 deeper than 1 mm, at rest; the run at a
 tenth of the friction none. Since the model revision of 2026-12-18 every wall
-holds the fluid out whatever its condition (solver/boundaries.py), and the
-free-slip run (stopped at 0.3 s, its t500 of 0.19 s on the page) and the
-no-slip run wait to be run again on it.
+holds the fluid out whatever its condition (solver/boundaries.py). On it the
+free-slip run has no particle below the plate's surface at 0.1, 0.2 and 0.3 s
+(before: 652 at 0.3 s), its fastest particle moves at 2.3 m/s (7.8 before;
+the free fall from the cone's top gives 2.4), the CFL step at 0.3 s is 0.27
+ms (0.14 before), and it first touches 500 mm at 0.21 s (0.19 before) and
+spreads 627 mm by 0.3 s. At 0.27 ms a step it would take about 2.5 h to 3 s,
+and it is stopped at 0.3 s again; the no-slip run is not run again yet. The
+table's rows are of the earlier revision (the friction runs' walls were
+impermeable in it already).
 
 **Measurements.** From the summary: t500 (EN 12350-8's first touch), the
 time at which the diameter reading reaches 500 mm (the paper's wording,
