@@ -41,7 +41,7 @@ STEP_TARGET_S = 0.060  # a full Mix 1 step at 23,581 particles
 SEARCH_TARGET_US = 0.5  # neighbour search per particle per rebuild
 FIBRE_TARGET = 0.10  # the fibre constraint's share of a Mix 4 step
 FLAT_TARGET = 1.30  # largest over smallest cost per particle-step, 5,000 to 100,000
-PAPER_S = {"mix1_paper_run": 40 * 3600.0}  # paper section 9: 40 h for 2.2 s of Mix 1
+PAPER_S = {"mix1_paper_run": 40 * 3600.0, "mix4_paper_run": 65 * 3600.0}  # paper section 9.2: 40 h for 2.2 s of Mix 1, 65 h for 3 s with fibres
 HEADLINE_TARGET_S = 600.0  # issue 4: the 2.2 s run in under 10 minutes
 SIZES = (5_000, 23_581, 100_000)
 

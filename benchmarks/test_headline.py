@@ -1,11 +1,13 @@
-"""The headline runs: whole slump-flow runs of Mix 1 at the paper's resolution, timed.
+"""The headline runs: whole slump-flow runs at the paper's resolution, timed.
 
 The paper (section 9) took 40 h for 2.2 s of Mix 1 on 23,581 particles and
-stopped at 17 s, before the concrete stopped. These benchmarks time the same
-runs here, with validation/scenes/mix1.toml as it reads when they run:
+stopped at 17 s, before the concrete stopped, and 65 h for 3 s of a mix with
+fibres. These benchmarks time the same runs here, with validation/scenes/mix1.toml
+and mix4.toml as they read when they run:
 
   test_mix1_paper_run   2.2 s, the paper's 40 h run (target: under 10 minutes on
                         the 2-core machine, issue 4)
+  test_mix4_paper_run   3 s of Mix 4 (590 fibres, Table 3), the paper's 65 h run
   test_mix1_to_stop     until the flow stops (run.until_stopped, run.end_time = 120 s
                         a cap: a plug sliding on the paper's friction plate slows to
                         slump.stop_speed after about 68 s, reports/validation/
@@ -43,12 +45,14 @@ from solver.run import CHECKPOINT, MODEL_REVISION, SUMMARY, Runner
 from validation import slumpcase, sweep
 
 ROOT = Path(__file__).resolve().parents[1]
-MIX1 = ROOT / "validation" / "scenes" / "mix1.toml"
+SCENES = ROOT / "validation" / "scenes"
 OUT = ROOT / "runs" / "headline"
-RUNS = {
-    "mix1_paper_run": ["run.end_time=2.2", "output.every=0.1"],
-    "mix1_to_stop": ["run.end_time=120", "run.until_stopped=true", "output.every=0.5"],
+RUNS = {  # name: (scene file, overrides)
+    "mix1_paper_run": ("mix1.toml", ["run.end_time=2.2", "output.every=0.1"]),
+    "mix4_paper_run": ("mix4.toml", ["run.end_time=3", "output.every=0.1"]),
+    "mix1_to_stop": ("mix1.toml", ["run.end_time=120", "run.until_stopped=true", "output.every=0.5"]),
 }
+PAPER_WALL_S = {"mix1_paper_run": 40 * 3600, "mix4_paper_run": 65 * 3600}  # paper section 9.2
 EXTENDS = {"mix1_to_stop": "mix1_paper_run"}  # a run that goes on from where another one finished
 FIGURE_RUN = "mix1_figure_run"
 
@@ -71,7 +75,8 @@ def _run(name):
         sweep.copy_to_resume(first, out)
     resume = (out / CHECKPOINT).exists()
     with open(OUT / f"{name}.log", "a") as log:
-        Runner(scene.load(MIX1, RUNS[name]), out, resume=resume, stream=log).run()
+        file, overrides = RUNS[name]
+        Runner(scene.load(SCENES / file, overrides), out, resume=resume, stream=log).run()
     return json.loads((out / SUMMARY).read_text())
 
 
@@ -90,14 +95,15 @@ def test_headline(benchmark, name):
                                  rounds=1, iterations=1)
     wall = summary["wall_time_s"]
     benchmark.extra_info.update({
-        "overrides": summary.get("overrides", RUNS.get(name)),
+        "scene": RUNS[name][0] if name in RUNS else "mix1.toml",
+        "overrides": summary.get("overrides", RUNS[name][1] if name in RUNS else None),
         "cost_to_2.2_s": sweep.cost_to(summary, 2.2),  # (steps, wall s) at the paper's 2.2 s, where the frame holds it
         "model_revision": summary.get("model_revision"),  # the page marks a run of an earlier model
         "particles": summary["particles"],
         "simulated_s": summary["time_s"],
         "wall_time_s": wall,
         "wall_per_simulated_s": wall / summary["time_s"] if summary["time_s"] else None,
-        "paper_wall_time_s": 40 * 3600 if name == "mix1_paper_run" else None,
+        "paper_wall_time_s": PAPER_WALL_S.get(name),
         "steps": summary["steps"],
         "dt_s": summary["dt_s"],
         "pcg_iterations": summary["pcg_iterations"],
