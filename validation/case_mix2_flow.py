@@ -30,6 +30,21 @@ first frame to the last by at most the critical value at the 1 % level
 (validation/slumpcase.py, fibre_checks). The
 orientation tensor over time and the out-of-plane angles are reported. t500
 against Table 1 is on the results page.
+
+**What the run shows so far** (0.15 m/s to 3 s, model revision of
+2026-12-18; the 1 m/s run and the rest to 17 s are not run yet). The front
+first touches the 500 mm circle (EN 12350-8's t500) at 2.60 s, and the
+diameter reading reaches 500 mm at 2.90 s, where the paper and the
+laboratory have t500 = 3 s: within a tenth to four tenths of a second, with
+nothing fitted to Mix 2 (the paper's friction and yield stress, Table 1's
+density and plastic viscosity). As for Mix 4 (`case_mix4_flow.py`), the same
+model spreads Mix 1 to 500 mm in 0.66 s against the paper's 2.2 s, so this is
+not a model that matches the paper's timing across the mixes. The fibre ends
+are no more segregated than at the start (the KS distance against the
+matrix fell by 0.10 from t = 0), and the fibres lie flat, A_zz = 0.034 at 3 s
+against the isotropic 1/3. Cost: 1,256 s of wall time to 3 s (1,097 steps),
+against the paper's 65 h for 3 s with fibres; the fibres' projection takes
+0.2 s of it.
 """
 
 from . import slumpcase
