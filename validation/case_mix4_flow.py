@@ -30,6 +30,10 @@ isotropic 1/3, most within 10 degrees of the plate (the paper does not quantify 
 1,189 s of wall time to 3 s (998 steps), against the paper's 65 h (234,000
 s) on one core of 2 GHz: 197 times less; the fibres' projection takes 1.2 s
 of it (0.1 %), the viscous solve 720 s (61 %), the pressure 248 s.
+Lifted at 1 m/s (to 3 s as well), the concrete is at 332 mm by 0.2 s
+against 220 mm, first touches 500 mm at 2.02 s, and spreads 522 mm by 3 s
+against 497 mm: the paper sees the lift speed at 0.2 s only, here 25 mm of
+it remain at 3 s, within EN 12350-8's 50 mm.
 """
 
 from . import slumpcase
