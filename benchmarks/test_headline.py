@@ -40,6 +40,7 @@ from pathlib import Path
 
 import pytest
 
+from benchmarks.page import PAPER_S
 from solver import scene
 from solver.run import CHECKPOINT, MODEL_REVISION, SUMMARY, Runner
 from validation import slumpcase, sweep
@@ -52,7 +53,6 @@ RUNS = {  # name: (scene file, overrides)
     "mix4_paper_run": ("mix4.toml", ["run.end_time=3", "output.every=0.1"]),
     "mix1_to_stop": ("mix1.toml", ["run.end_time=120", "run.until_stopped=true", "output.every=0.5"]),
 }
-PAPER_WALL_S = {"mix1_paper_run": 40 * 3600, "mix4_paper_run": 65 * 3600}  # paper section 9.2
 EXTENDS = {"mix1_to_stop": "mix1_paper_run"}  # a run that goes on from where another one finished
 FIGURE_RUN = "mix1_figure_run"
 
@@ -103,7 +103,7 @@ def test_headline(benchmark, name):
         "simulated_s": summary["time_s"],
         "wall_time_s": wall,
         "wall_per_simulated_s": wall / summary["time_s"] if summary["time_s"] else None,
-        "paper_wall_time_s": PAPER_WALL_S.get(name),
+        "paper_wall_time_s": PAPER_S.get(name),
         "steps": summary["steps"],
         "dt_s": summary["dt_s"],
         "pcg_iterations": summary["pcg_iterations"],
