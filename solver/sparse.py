@@ -113,22 +113,28 @@ def pcg(indptr, indices, data, b, x, tol, max_iterations, norm_ref=0.0):
 
 
 @njit(cache=True, inline="always")
-def _row_product(indptr, indices, data, x, out, i):
-    """Row i of out = A x for the CSR matrix A and a block x of shape (n, k)."""
-    k = x.shape[1]
-    for c in range(k):
-        out[i, c] = 0.0
+def _row_product(indptr, indices, data, x, i):
+    """Row i of A x for the CSR matrix A and a block x of shape (n, 3): its three sums.
+
+    Summed in three local scalars, which stay in registers; summed into out[i, c]
+    instead, each entry stored and reloaded the three sums (Numba cannot rule out
+    that out and x overlap), and the product took twice the time for the same
+    bits (benchmarks/README.md, "The lockstep product in registers").
+    """
+    s0 = s1 = s2 = 0.0
     for e in range(indptr[i], indptr[i + 1]):
         j, v = indices[e], data[e]
-        for c in range(k):
-            out[i, c] += v * x[j, c]
+        s0 += v * x[j, 0]
+        s1 += v * x[j, 1]
+        s2 += v * x[j, 2]
+    return s0, s1, s2
 
 
 @njit(cache=True, parallel=True)
 def matmul(indptr, indices, data, x, out):
-    """out = A x for the CSR matrix A and a block x of shape (n, k)."""
+    """out = A x for the CSR matrix A and a block x of shape (n, 3)."""
     for i in prange(indptr.shape[0] - 1):
-        _row_product(indptr, indices, data, x, out, i)
+        out[i, 0], out[i, 1], out[i, 2] = _row_product(indptr, indices, data, x, i)
 
 
 CHUNKS = 64  # row blocks of the lockstep PCG's reductions: fixed, so that its sums do not depend on the thread count
@@ -136,30 +142,43 @@ CHUNKS = 64  # row blocks of the lockstep PCG's reductions: fixed, so that its s
 
 @njit(cache=True, parallel=True)
 def _product_dots(indptr, indices, data, p, q, bounds):
-    """q = A p for the block p (n, k); returns p . q per column, summed block by block over ``bounds``."""
-    k = p.shape[1]
-    part = np.zeros((bounds.shape[0] - 1, k))
+    """q = A p for the block p (n, 3); returns p . q per column, summed block by block over ``bounds``."""
+    part = np.zeros((bounds.shape[0] - 1, 3))
     for c in prange(bounds.shape[0] - 1):
+        d0 = d1 = d2 = 0.0
         for i in range(bounds[c], bounds[c + 1]):
-            _row_product(indptr, indices, data, p, q, i)
-            for col in range(k):
-                part[c, col] += p[i, col] * q[i, col]
+            q0, q1, q2 = _row_product(indptr, indices, data, p, i)
+            q[i, 0], q[i, 1], q[i, 2] = q0, q1, q2
+            d0 += p[i, 0] * q0
+            d1 += p[i, 1] * q1
+            d2 += p[i, 2] * q2
+        part[c, 0], part[c, 1], part[c, 2] = d0, d1, d2
     return part.sum(axis=0)
 
 
 @njit(cache=True, parallel=True)
 def _advance(x, r, p, q, inverse, alpha, bounds):
-    """x += alpha p, r -= alpha q column by column; returns (|r|^2, r . M^-1 r) per column (M the diagonal),
-    summed block by block over ``bounds``."""
-    k = x.shape[1]
-    rr, rz = np.zeros((bounds.shape[0] - 1, k)), np.zeros((bounds.shape[0] - 1, k))
+    """x += alpha p, r -= alpha q column by column (n, 3); returns (|r|^2, r . M^-1 r) per column (M the diagonal),
+    summed block by block over ``bounds`` (in local scalars, as in _row_product)."""
+    rr, rz = np.zeros((bounds.shape[0] - 1, 3)), np.zeros((bounds.shape[0] - 1, 3))
     for b in prange(bounds.shape[0] - 1):
+        rr0 = rr1 = rr2 = rz0 = rz1 = rz2 = 0.0
         for i in range(bounds[b], bounds[b + 1]):
-            for c in range(k):
-                x[i, c] += alpha[c] * p[i, c]
-                r[i, c] -= alpha[c] * q[i, c]
-                rr[b, c] += r[i, c] * r[i, c]
-                rz[b, c] += r[i, c] * r[i, c] * inverse[i]
+            x[i, 0] += alpha[0] * p[i, 0]
+            x[i, 1] += alpha[1] * p[i, 1]
+            x[i, 2] += alpha[2] * p[i, 2]
+            r0 = r[i, 0] - alpha[0] * q[i, 0]
+            r1 = r[i, 1] - alpha[1] * q[i, 1]
+            r2 = r[i, 2] - alpha[2] * q[i, 2]
+            r[i, 0], r[i, 1], r[i, 2] = r0, r1, r2
+            rr0 += r0 * r0
+            rr1 += r1 * r1
+            rr2 += r2 * r2
+            rz0 += r0 * r0 * inverse[i]
+            rz1 += r1 * r1 * inverse[i]
+            rz2 += r2 * r2 * inverse[i]
+        rr[b, 0], rr[b, 1], rr[b, 2] = rr0, rr1, rr2
+        rz[b, 0], rz[b, 1], rz[b, 2] = rz0, rz1, rz2
     return rr.sum(axis=0), rz.sum(axis=0)
 
 
@@ -173,7 +192,7 @@ def _direction(p, r, inverse, beta):
 
 @njit(cache=True)
 def block_pcg(indptr, indices, data, b, x, atol, max_iterations):
-    """Jacobi-preconditioned CG on A x_c = b_c for the columns c of the blocks b, x (n, k), in lockstep, from x.
+    """Jacobi-preconditioned CG on A x_c = b_c for the three columns c of the blocks b, x (n, 3), in lockstep, from x.
 
     A is the SPD CSR matrix (indptr, indices, data) with the diagonal first in
     each row. Column c stops when |b_c - A x_c| <= atol (the recursive
@@ -186,6 +205,8 @@ def block_pcg(indptr, indices, data, b, x, atol, max_iterations):
     0.55 ms (benchmarks/README.md). Returns (x, iterations per column).
     """
     n, k = b.shape
+    if k != 3:
+        raise ValueError("block_pcg solves three columns (the velocity components)")
     inverse = np.empty(n)
     for i in range(n):
         inverse[i] = 1.0 / data[indptr[i]]
