@@ -145,24 +145,40 @@ def gradient(start, nbr, gw, vol, phi):
 
 
 @njit(cache=True, parallel=True)
-def fluid_velocity_gradient(start, nbr, dx, gs, vol, kind, v, max_condition):
-    """Corrected velocity gradient G_ij = dv_i/dx_j over fluid neighbours only (1/s).
+def fluid_corrector(start, nbr, dx, gs, vol, kind, max_condition):
+    """The gradient correction M^-1 of :func:`fluid_velocity_gradient`, rebuilt from fluid neighbours alone.
 
-    Eq. (17) in difference form, with the gradient correction M^-1 rebuilt from
-    the fluid neighbours alone, so that linear fields are reproduced next to
-    walls and the free surface as well. Walls do not enter: their effect on the
-    normal velocity reaches the pressure equation as a boundary flux. (Letting
-    wall neighbours carry v_a instead underestimates tangential derivatives next
-    to a wall, and fluid sliding along it compresses unseen.) Where the fluid-only
-    matrix is ill-conditioned, M^-1 := I as in :func:`corrected_gradients`.
-    Rows of wall particles are zero.
+    Returns (inv, ok): M^-1 per particle (n, 3, 3) and whether it is used (n,),
+    False where M is too ill-conditioned (M^-1 := I there) and on wall rows.
+    It depends on the positions alone: a step that takes several gradients of
+    one configuration (the viscous Picard iterates) builds it once.
     """
+    n = start.shape[0] - 1
+    inv = np.zeros((n, 3, 3))
+    ok = np.zeros(n, dtype=np.bool_)
+    for a in prange(n):
+        if kind[a] != 0:
+            continue
+        mat = np.zeros((3, 3))
+        for k in range(start[a], start[a + 1]):
+            b = nbr[k]
+            if kind[b] != 0:
+                continue
+            for i in range(3):
+                for j in range(3):
+                    mat[i, j] -= vol[b] * gs[k, i] * dx[k, j]
+        ok[a] = _corrector(mat, inv[a], max_condition)
+    return inv, ok
+
+
+@njit(cache=True, parallel=True)
+def fluid_gradient(start, nbr, gs, vol, kind, v, inv, ok):
+    """G_ij = dv_i/dx_j over fluid neighbours (1/s), with the correction (inv, ok) of :func:`fluid_corrector`."""
     n = start.shape[0] - 1
     out = np.zeros((n, 3, 3))
     for a in prange(n):
         if kind[a] != 0:
             continue
-        mat = np.zeros((3, 3))
         t = np.zeros((3, 3))
         for k in range(start[a], start[a + 1]):
             b = nbr[k]
@@ -171,10 +187,8 @@ def fluid_velocity_gradient(start, nbr, dx, gs, vol, kind, v, max_condition):
             for i in range(3):
                 dv = vol[b] * (v[b, i] - v[a, i])
                 for j in range(3):
-                    mat[i, j] -= vol[b] * gs[k, i] * dx[k, j]
                     t[i, j] += dv * gs[k, j]
-        inv = np.zeros((3, 3))
-        if not _corrector(mat, inv, max_condition):
+        if not ok[a]:
             out[a] = t
             continue
         # dv_i/dx_j = sum_b V_b (v_b - v_a)_i (M^-1 grad W~_ab)_j = sum_k t_ik M^-1_jk
@@ -182,9 +196,25 @@ def fluid_velocity_gradient(start, nbr, dx, gs, vol, kind, v, max_condition):
             for j in range(3):
                 acc = 0.0
                 for k in range(3):
-                    acc += t[i, k] * inv[j, k]
+                    acc += t[i, k] * inv[a, j, k]
                 out[a, i, j] = acc
     return out
+
+
+def fluid_velocity_gradient(start, nbr, dx, gs, vol, kind, v, max_condition):
+    """Corrected velocity gradient G_ij = dv_i/dx_j over fluid neighbours only (1/s).
+
+    Eq. (17) in difference form, with the gradient correction M^-1 rebuilt from
+    the fluid neighbours alone (:func:`fluid_corrector`), so that linear fields
+    are reproduced next to walls and the free surface as well. Walls do not
+    enter: their effect on the normal velocity reaches the pressure equation as
+    a boundary flux. (Letting wall neighbours carry v_a instead underestimates
+    tangential derivatives next to a wall, and fluid sliding along it
+    compresses unseen.) Where the fluid-only matrix is ill-conditioned,
+    M^-1 := I as in :func:`corrected_gradients`. Rows of wall particles are zero.
+    """
+    inv, ok = fluid_corrector(start, nbr, dx, gs, vol, kind, max_condition)
+    return fluid_gradient(start, nbr, gs, vol, kind, v, inv, ok)
 
 
 def fluid_divergence(start, nbr, dx, gs, vol, kind, v, max_condition):

@@ -303,17 +303,24 @@ class Viscosity(Effect):
         self.r0 = context.dx
         self.mu_max = self.rheology.eta
 
-    def _rates(self, ctx, v):
-        """Shear rate sqrt(2 d:d) per particle (1/s) of the velocity field v."""
+    def _corrector(self, ctx):
+        """The fluid-only gradient correction of this configuration (solver.correction.fluid_corrector)."""
         st = ctx.state
-        grad = correction.fluid_velocity_gradient(ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.gs, st.vol, st.kind, v, self.max_condition)
+        return correction.fluid_corrector(ctx.nb.start, ctx.nb.nbr, ctx.nb.dx, ctx.gs, st.vol, st.kind, self.max_condition)
+
+    def _rates(self, ctx, v, corrector):
+        """Shear rate sqrt(2 d:d) per particle (1/s) of the velocity field v, with the gradient correction ``corrector``."""
+        st = ctx.state
+        grad = correction.fluid_gradient(ctx.nb.start, ctx.nb.nbr, ctx.gs, st.vol, st.kind, v, *corrector)
         return shear_rate(grad, ctx.fluid)
 
-    def _viscosity(self, ctx, v):
-        """Effective (secant) viscosity mu = tau / gamma_dot of v (Pa s), and its shear rate."""
+    def _viscosity(self, ctx, v, corrector=None):
+        """Effective (secant) viscosity mu = tau / gamma_dot of v (Pa s), and its shear rate. ``corrector``: the
+        configuration's gradient correction where the caller keeps it (the Picard iterates of one step share it:
+        the gradient of an iterate then costs 57 % of a gradient that builds it, benchmarks/README.md)."""
         if self.rheology.name == "newtonian":
             return np.full(len(ctx.state), self.rheology.eta), None
-        gd = self._rates(ctx, v)
+        gd = self._rates(ctx, v, self._corrector(ctx) if corrector is None else corrector)
         mu = self.rheology.viscosity(gd)
         fl = ctx.fluid
         self.last_info["yielded_fraction"] = float(self.rheology.yielded(gd[fl], mu[fl]).mean()) if fl.any() else 0.0
@@ -443,8 +450,9 @@ class Viscosity(Effect):
         best, best_change, stalled = None, np.inf, 0  # the F(u_k) of smallest change, kept if the step does not converge
         reuse = {}  # the first iterate's AMG aggregation serves the step's others (same rows, same pattern)
         anderson = Anderson(self.history)
+        corrector = self._corrector(ctx)
         for k in range(self.nonlinear_max_iterations):
-            mu, _ = self._viscosity(ctx, vstar)
+            mu, _ = self._viscosity(ctx, vstar, corrector)
             previous = vstar[ctx.fluid].copy()
             # inexact Picard: an iterate still far from the fixed point needs no tighter solve than its distance; one
             # that looked converged after a loose solve (we are still here) is confirmed by an exact one
@@ -471,7 +479,7 @@ class Viscosity(Effect):
         if change > self.nonlinear_tolerance or tolerance > self.tolerance:  # not converged, or not confirmed: the best iterate
             vstar[ctx.fluid], change = best, best_change
             if best_loose:  # solved from, exactly: a loose solve's error may sit at a few particles (a global residual)
-                mu, _ = self._viscosity(ctx, vstar)
+                mu, _ = self._viscosity(ctx, vstar, corrector)
                 iterations += self._linear_solve(ctx, load, mu, vstar, dt, row_of, drag(mu), reuse, self.tolerance)
         self.last_info["viscous_iterations"] = iterations
         self.last_info["nonlinear_iterations"] = k + 1
