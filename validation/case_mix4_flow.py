@@ -12,24 +12,35 @@ fibres homogeneous at all times, the lift speed visible at 0.2 s only).
 has 25 fibres. With five times Mix 2's fibres the homogeneity check has five
 times the ends, and so a KS critical value sqrt(5) smaller.
 
-**What the run shows so far** (0.15 m/s to 3 s, model revision of
-2026-12-18; the 1 m/s run and the rest to 17 s are not run yet). The front
-first touches the 500 mm circle (EN 12350-8's t500) at 2.89 s, and the
-diameter reading is 497 mm at 3 s, where the paper and the laboratory have
-t500 = 3 s. Nothing is fitted to Mix 4: the walls have the friction the
-paper gives for every mix (0.55 N s/m per particle, mapped to a traction as
-in solver/friction.py), and the yield stress is the paper's 200 Pa. The
-same model spreads Mix 1 (the same yield stress, a plastic viscosity 5.6
-times lower) to 500 mm in 0.66 s against its 2.2 s (results.md), so the
-agreement here is not a model that matches the paper's timing across the
-mixes. At 3 s the front still moves at 13 mm/s (Table 1's final spread is
-850 mm). The fibre ends are no more segregated than at the start (the KS
-distance against the matrix fell by 0.077 from t = 0, where the cone's wall
-thins them), and the fibres lie flat: A_zz = 0.022 at 3 s against the
-isotropic 1/3, most within 10 degrees of the plate (the paper does not quantify it). Cost:
-1,189 s of wall time to 3 s (998 steps), against the paper's 65 h (234,000
-s) on one core of 2 GHz: 197 times less; the fibres' projection takes 1.2 s
-of it (0.1 %), the viscous solve 720 s (61 %), the pressure 248 s.
+**What the runs show so far** (model revision of 2026-12-18; 0.15 m/s to
+the paper's 17 s, 1 m/s to 3 s). The front first touches the 500 mm circle
+(EN 12350-8's t500) at 2.89 s, and the diameter reading is 497 mm at 3 s,
+where the paper and the laboratory have t500 = 3 s. Nothing is fitted to
+Mix 4: the walls have the friction the paper gives for every mix (0.55 N s/m
+per particle, mapped to a traction as in solver/friction.py), and the yield
+stress is the paper's 200 Pa. The same model spreads Mix 1 (the same yield
+stress, a plastic viscosity 5.6 times lower) to 500 mm in 0.66 s against its
+2.2 s (results.md), so the agreement here is not a model that matches the
+paper's timing across the mixes. The spread goes on: 540 mm at 5 s, 600 mm
+at 10 s and 647 mm at 17 s (Fig. 16a; the paper gives no number for it), the
+front still moving at 2.7 mm/s then, towards Table 1's final 850 mm. At 17 s
+the layer is 4.4 spacings (27 mm) deep at most, 3.6 at half the front radius
+and 1.8 at 0.9 of it: the outer tenth of the spread is one or two particles
+deep, where a spacing is a third of the layer, and the plate's bottom
+particles move vertically at up to 25 mm/s (99th percentile 5.9 mm/s),
+faster than the front (the chatter of reports/validation/mix1_flow.md). The
+fibre ends are no more segregated than at the start: the KS distance against
+the matrix fell by 0.077 from t = 0 to 3 s (the cone's wall thins them at
+the start) and by 0.076 to 17 s, and the fibres lie flat, A_zz = 0.022 at 3 s
+and 0.0098 at 17 s against the isotropic 1/3 (the paper does not quantify
+it). Cost: 1,189 s of wall time to 3 s (998 steps), against the paper's 65 h
+(234,000 s) on one core of 2 GHz, 197 times less; the fibres' projection took
+1.2 s of it (0.1 %), the viscous solve 720 s (61 %), the pressure 248 s. To
+17 s, 5,895 s (3,098 steps; from 3.6 s on with the faster viscous PCG of
+benchmarks/README.md, "The lockstep product in registers", the same bits),
+77 % of it in the viscous solve: 11.6 Picard iterates and 1,960 PCG
+iterations a step on average, rising from 4 and 110-160 in the first
+second to 17 and 4,200 after 13 s as the flow slows.
 Lifted at 1 m/s (to 3 s as well), the concrete is at 332 mm by 0.2 s
 against 220 mm, first touches 500 mm at 2.02 s, and spreads 522 mm by 3 s
 against 497 mm: the paper sees the lift speed at 0.2 s only, here 25 mm of
