@@ -12,8 +12,8 @@ fibres homogeneous at all times, the lift speed visible at 0.2 s only).
 has 25 fibres. With five times Mix 2's fibres the homogeneity check has five
 times the ends, and so a KS critical value sqrt(5) smaller.
 
-**What the runs show so far** (model revision of 2026-12-18; 0.15 m/s to
-the paper's 17 s, 1 m/s to 3 s). The front first touches the 500 mm circle
+**What the runs show** (model revision of 2026-12-18; both lift speeds to
+the paper's 17 s). The front first touches the 500 mm circle
 (EN 12350-8's t500) at 2.89 s, and the diameter reading is 497 mm at 3 s,
 where the paper and the laboratory have t500 = 3 s. Nothing is fitted to
 Mix 4: the walls have the friction the paper gives for every mix (0.55 N s/m
@@ -41,10 +41,13 @@ benchmarks/README.md, "The lockstep product in registers", the same bits),
 77 % of it in the viscous solve: 11.6 Picard iterates and 1,960 PCG
 iterations a step on average, rising from 4 and 110-160 in the first
 second to 17 and 4,200 after 13 s as the flow slows.
-Lifted at 1 m/s (to 3 s as well), the concrete is at 332 mm by 0.2 s
+Lifted at 1 m/s (to 17 s), the concrete is at 332 mm by 0.2 s
 against 220 mm, first touches 500 mm at 2.02 s, and spreads 522 mm by 3 s
-against 497 mm: the paper sees the lift speed at 0.2 s only, here 25 mm of
-it remain at 3 s, within EN 12350-8's 50 mm.
+against 497 mm and 557 against 540 mm at 5 s; from 10 s on the two runs are
+within a millimetre (601 against 600 mm at 10 s, 648 mm at 17 s, 1.0 mm
+apart). The paper sees the lift speed at 0.2 s only; here it is gone by 10
+s. Its fibres too end as flat (A_zz = 0.0050) and no more segregated (the KS
+distance fell by 0.020 from t = 0). Wall time: 6,012 s (from 3 s on with the faster PCG).
 """
 
 from . import slumpcase
