@@ -30,6 +30,20 @@ and scales with their goodness of fit, and the sections against each other
 aggregates: they need 20,508 particles): the paste's r_s in the three
 sections of the axisymmetric flow, which must agree (the same Holm-adjusted
 1 % level).
+
+**What the full level shows** (2026-12-18, the first Mix 1 run to 17 s of
+model revision 2026-12-18). No settlement and no sorting: 162 to 178
+aggregates per section, and none of the six tests against the paste of the
+same slab rejects (the smallest Holm-adjusted p-value 0.99; unadjusted, 0.17
+to 0.70); the three sections agree with each other (aggregates: p = 1.0 for
+every pair). The Weibull fits are not good: shape 1.57 to 1.73, and the KS
+test of the fit gives p = 0.006 to 0.027, so it rejects at 5 % in all three
+sections. That is what a homogeneous layer makes: along a diametrical slab
+through a layer of nearly even depth the count per unit r_s is nearly flat
+out to the front and falls there, which no Weibull density does. The paper
+calls the Weibull the best fit among those it tried and does not say which
+or how well; here the histograms are the paste's own, the finding the
+paper draws from them.
 """
 import numpy as np
 

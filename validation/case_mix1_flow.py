@@ -40,6 +40,23 @@ No constant is tuned to these numbers: the friction coefficient is the
 paper's (walls.friction_coefficient, reports/validation/ and
 `reports/verification/wall_friction.md` for how 0.55 N s/m maps to it).
 
+**What the full level shows** (2026-12-18, model revision 2026-12-18, the
+paper's resolution). At 0.15 m/s the concrete first touches the 500 mm
+circle at 0.64 s and the diameter reading reaches 500 mm at 0.69 s, against
+the paper's 2.2 s (the results page says why: the collapse is gravity
+against inertia, and the paper's smoothing, Eq. (21), which this scene
+leaves out, slows it). Then 541 mm at 2.2 s, 554 at 3 s, 603 at 7 s, 628 at
+10 s and **671 mm at 17 s**, against the paper's "just over 600 mm", the
+front still moving at 2.7 mm/s. The excess is what is left of the fast
+start: the closed-form plug sliding on the paper's friction
+(`case_final_spread.py`, which has no inertial collapse) spreads 461, 594
+and 649 mm at 2.2, 10 and 17 s, so this run leads it by 80, 34 and 22 mm,
+a lead that shrinks as the sliding plug forgets its start; and that plug
+is itself 49 mm past the paper's 600 mm at 17 s. The run took 7,388 s of
+wall time to 17 s (3,213 steps; 80 % of it in the viscous solve), 657 s of
+them to the paper's 2.2 s with nothing else on the machine (the paper: 40 h).
+The run at 1 m/s is stored to 0.24 s so far.
+
 **The layer against the spacing.** The cone's 5.5 litres spread to 600 mm
 make a layer 19 mm thick on average, three of the paper's 6.15 mm spacings;
 the table below the spread gives its largest height and its height towards

@@ -38,7 +38,7 @@ diameter reading reaches 500 mm at 2.90 s, where the paper and the
 laboratory have t500 = 3 s: within a tenth to four tenths of a second, with
 nothing fitted to Mix 2 (the paper's friction and yield stress, Table 1's
 density and plastic viscosity). As for Mix 4 (`case_mix4_flow.py`), the same
-model spreads Mix 1 to 500 mm in 0.66 s against the paper's 2.2 s, so this is
+model spreads Mix 1 to 500 mm in 0.64 s against the paper's 2.2 s, so this is
 not a model that matches the paper's timing across the mixes. The fibre ends
 are no more segregated than at the start (the KS distance against the
 matrix fell by 0.10 from t = 0), and the fibres lie flat, A_zz = 0.034 at 3 s

@@ -19,7 +19,7 @@ where the paper and the laboratory have t500 = 3 s. Nothing is fitted to
 Mix 4: the walls have the friction the paper gives for every mix (0.55 N s/m
 per particle, mapped to a traction as in solver/friction.py), and the yield
 stress is the paper's 200 Pa. The same model spreads Mix 1 (the same yield
-stress, a plastic viscosity 5.6 times lower) to 500 mm in 0.66 s against its
+stress, a plastic viscosity 5.6 times lower) to 500 mm in 0.64 s against its
 2.2 s (results.md), so the agreement here is not a model that matches the
 paper's timing across the mixes. The spread goes on: 540 mm at 5 s, 600 mm
 at 10 s and 647 mm at 17 s (Fig. 16a; the paper gives no number for it), the

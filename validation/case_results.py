@@ -43,10 +43,11 @@ simulated second of each run, is next to the paper's: 40 h for 2.2 s of Mix 1
 sharing it through the sweep (benchmarks/README.md has the timed runs).
 
 **Why Mix 1's t500 is not the paper's.** At the paper's resolution and lift
-speed the run reaches 500 mm at 0.66 s against the paper's 2.2 s (0.63 s
-with the plain Picard iteration the mix scenes used until 2026-12-18: the
-spread passes 500 mm at about 44 mm/s, so the 1.1 mm between the two runs
-there moves t500 by 0.027 s; benchmarks/README.md). What sets
+speed the run reaches 500 mm at 0.64 s against the paper's 2.2 s (the run
+of model revision 2026-12-18, all walls impermeable; 0.66 s on the revision
+before it, and 0.63 s with the plain Picard iteration the mix scenes used
+until 2026-12-18: the spread passes 500 mm at about 44 mm/s, so the 1.1 mm
+between those two runs there moves t500 by 0.027 s; benchmarks/README.md). What sets
 the early flow is not the rheology: the concrete's weight, rho g H = 7.2 kPa
 for the cone's 0.3 m, is 36 times the yield stress, and the viscous time
 eta / (rho g H) is 1.4 ms, so the collapse is gravity against inertia, whose
@@ -62,7 +63,7 @@ and t500 was 1.40 to 1.46 s (the fifth headline attempt and the record,
 2026-12-15 and 17, benchmarks/README.md); with the wall that pushes but does
 not pull
 (solver/projection.py) and a released pair exerting no friction, the cone
-carries none and t500 is 0.66 s. The paper's cone is a Dirichlet wall with
+carries none and t500 is 0.64 s. The paper's cone is a Dirichlet wall with
 friction per particle in N s/m (Fig. 3), whose reading as a traction is ours
 (reports/verification/wall_friction.md); its t500 is a property of that
 implementation, which the paper does not give in enough detail to repeat.
@@ -70,7 +71,7 @@ Between the two limits of the friction the t500 of the paper lies: with
 both walls no-slip (the limit of infinite friction) the run at the paper's
 resolution stopped at 487 mm by 0.8 s and never reached 500 mm (Roussel &
 Coussot's pancake on a no-slip plate: 461 mm), and with the paper's friction
-read as a traction it reached 500 mm at 0.66 s. But t500 does not grow
+read as a traction it reached 500 mm at 0.64 s. But t500 does not grow
 steadily with the friction. Ten times the paper's friction gives 0.58 s
 (`case_sensitivity.py`, 2026-12-18): the fast spread ends near 500 mm at
 both frictions, and which side of the circle it ends on decides t500.
@@ -91,6 +92,29 @@ the two together.
 condition at the paper's resolution. After 500 mm the flow is a plug sliding
 on the friction plate (`case_final_spread.py`: 649 mm at 17 s for a plug on
 the paper's friction, against the paper's "just over 600 mm").
+
+**Mix 1 at 17 s** (the run of 2026-12-18): 671 mm, 71 mm past the paper's
+600 mm, outside the 50 mm. It is ahead of that plug by 80 mm at 2.2 s, 34 mm
+at 10 s and 22 mm at 17 s: the fast start, fading, on top of a plug that is
+itself 49 mm past the paper's number at 17 s. So the run's excess is a
+start too fast (t500 above) and a friction, read as a traction, that lets
+the plug slide further in 17 s than the paper's did; `case_mix1_flow.py`
+has the run's numbers.
+
+**Mix 4 at 1 m/s** (2026-12-18): t500 2.02 s against 3 s, outside the half
+second, where the same mix at 0.15 m/s gives 2.89 s. The spread diameters
+of the two lift speeds differ by 112 mm at 0.2 s, 41 mm at 1 s, 26 mm at
+2.2 s and 25 mm at 3 s, and are within a millimetre from 10 s on (648 and
+647 mm at 17 s). Near 500 mm the diameter grows by about 30 mm/s, so a lead
+of 25 to 30 mm there moves t500 by 0.9 s: t500 reads a slowly moving front
+and magnifies a difference in diameter that the paper calls negligible
+("the difference in the flow diameters at the two rates is negligible",
+section 9.2). The paper states t500 = 3 s for Mixes 2 and 4 after saying that
+both rates were run, without a t500 for each; Table 1's 3 s is a
+laboratory reading, whose cone is lifted in 1 to 3 s (EN 12350-8), about
+the slow lift's 2 s rather than the fast one's 0.3 s. The check compares
+both speeds with Table 1, as declared before the runs, and the 1 m/s run
+misses it.
 """
 import math
 

@@ -40,10 +40,10 @@ CONE_BASE_DIAMETER = 0.2
 # s: run.end_time of the full-level studies (sensitivity, resolution, accuracy cost; the smoothing study, the paper's
 # configuration, goes on to 17 s); the figure runs go to the paper's 17 s. At the paper's resolution the Mix 1 run reached 3 s in 47 minutes of wall time and 7 s in 3
 # hours, every later second of creeping flow costing 20-25 minutes (runs/sweep/full, 2026-12-17, plain Picard; Anderson
-# saves a sixth to a third of the creeping flow's work after 8 s): sixteen study runs to 17 s would take this machine days. By 3 s t500 is long past
-# (0.66 s) and the spread has done nine tenths of its
-# growth to 7 s (554 mm against 594 mm; 200 mm at the start), so the studies compare the flow where their
-# differences arise, and say so.
+# saves a sixth to a third of the creeping flow's work after 8 s); with the viscous PCG of 2026-12-18 it reached 3 s in
+# 14 minutes, 7 s in 37 and 17 s in 2.1 hours: sixteen study runs to 17 s would still take this machine 1.4 days. By 3 s
+# t500 is long past (0.64 s) and the spread has done nine tenths of its growth to 7 s (554 mm against 603 mm; 200 mm at
+# the start), so the studies compare the flow where their differences arise, and say so.
 STUDY_END = 3.0
 
 
