@@ -55,7 +55,7 @@ a lead that shrinks as the sliding plug forgets its start; and that plug
 is itself 49 mm past the paper's 600 mm at 17 s. The run took 7,388 s of
 wall time to 17 s (3,213 steps; 80 % of it in the viscous solve), 657 s of
 them to the paper's 2.2 s with nothing else on the machine (the paper: 40 h).
-The run at 1 m/s is stored to 0.24 s so far.
+The run at 1 m/s is stored to 0.2 s so far (Fig. 6b).
 
 **The layer against the spacing.** The cone's 5.5 litres spread to 600 mm
 make a layer 19 mm thick on average, three of the paper's 6.15 mm spacings;

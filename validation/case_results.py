@@ -104,13 +104,14 @@ has the run's numbers.
 **Mix 4 at 1 m/s** (2026-12-18): t500 2.02 s against 3 s, outside the half
 second, where the same mix at 0.15 m/s gives 2.89 s. The spread diameters
 of the two lift speeds differ by 112 mm at 0.2 s, 41 mm at 1 s, 26 mm at
-2.2 s and 25 mm at 3 s, and are within a millimetre from 10 s on (648 and
-647 mm at 17 s). Near 500 mm the diameter grows by about 30 mm/s, so a lead
-of 25 to 30 mm there moves t500 by 0.9 s: t500 reads a slowly moving front
-and magnifies a difference in diameter that the paper calls negligible
-("the difference in the flow diameters at the two rates is negligible",
-section 9.2). The paper states t500 = 3 s for Mixes 2 and 4 after saying that
-both rates were run, without a t500 for each; Table 1's 3 s is a
+2.2 s and 24 mm at 3 s, and are within a millimetre from 10 s on (648 and
+647 mm at 17 s). When the fast lift's concrete first touches the circle,
+the slow lift's diameter is about 30 mm behind and grows by about 30 mm/s:
+0.9 s later it touches too. t500 reads a slowly moving front and magnifies
+a difference in diameter that the paper calls negligible ("the difference
+in the flow diameters at the two rates is negligible", section 9.2). The
+paper states t500 = 3 s for Mixes 2 and 4 and, in the next paragraph, that
+both rates were run, with no t500 for each; Table 1's 3 s is a
 laboratory reading, whose cone is lifted in 1 to 3 s (EN 12350-8), about
 the slow lift's 2 s rather than the fast one's 0.3 s. The check compares
 both speeds with Table 1, as declared before the runs, and the 1 m/s run
