@@ -55,7 +55,12 @@ a lead that shrinks as the sliding plug forgets its start; and that plug
 is itself 49 mm past the paper's 600 mm at 17 s. The run took 7,388 s of
 wall time to 17 s (3,213 steps; 80 % of it in the viscous solve), 657 s of
 them to the paper's 2.2 s with nothing else on the machine (the paper: 40 h).
-The run at 1 m/s is stored to 0.2 s so far (Fig. 6b).
+The run at 1 m/s, stored to 1.4 s so far, collapses much faster: 407 mm at
+0.2 s against 251 mm, the circle touched at 0.26 s, 615 mm at 0.5 s and
+621 mm at 1 s against 512 mm (the paper: "a slightly larger flow diameter"
+at 0.2 s). At 1 m/s the cone clears the concrete's 0.3 m in 0.3 s, about
+the free-fall time of the column (0.25 s), so the column falls free; at
+0.15 m/s the cone takes 2 s and lets it out from below.
 
 **The layer against the spacing.** The cone's 5.5 litres spread to 600 mm
 make a layer 19 mm thick on average, three of the paper's 6.15 mm spacings;

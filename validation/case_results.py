@@ -101,6 +101,10 @@ start too fast (t500 above) and a friction, read as a traction, that lets
 the plug slide further in 17 s than the paper's did; `case_mix1_flow.py`
 has the run's numbers.
 
+**Mix 1 at 1 m/s** (2026-12-18, the run stored to 1.4 s): t500 0.26 s, the
+fast lift letting the column fall free (`case_mix1_flow.py`); the same
+inertial collapse as at 0.15 m/s, with the cone no longer holding it.
+
 **Mix 4 at 1 m/s** (2026-12-18): t500 2.02 s against 3 s, outside the half
 second, where the same mix at 0.15 m/s gives 2.89 s. The spread diameters
 of the two lift speeds differ by 112 mm at 0.2 s, 41 mm at 1 s, 26 mm at
