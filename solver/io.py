@@ -324,10 +324,10 @@ def write_text_atomic(path, text) -> None:
         Path(tmp).write_text(text, encoding="utf-8")
 
 
-def write_figure_atomic(path, figure) -> None:
-    """Save a matplotlib figure as PNG atomically."""
+def write_figure_atomic(path, figure, **savefig) -> None:
+    """Save a matplotlib figure as PNG (110 dpi) atomically; ``savefig``: further keywords of ``Figure.savefig``."""
     with _replacing(path) as tmp:
-        figure.savefig(tmp, format="png", dpi=110)
+        figure.savefig(tmp, format="png", dpi=110, **savefig)
 
 
 def save_checkpoint(path, arrays, meta) -> None:

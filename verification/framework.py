@@ -26,12 +26,13 @@ import platform
 import re
 import subprocess
 import sys
-import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import matplotlib
+
+from solver import io as solver_io
 
 matplotlib.use("Agg")
 
@@ -144,13 +145,11 @@ def provenance():
     }
 
 
-def _atomic_write(path, data):
+def _atomic_write(path, text):
+    """A page, atomically (solver.io: fsynced, with the umask's permissions), its folder made if missing."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    with os.fdopen(fd, "wb") as fh:
-        fh.write(data.encode() if isinstance(data, str) else data)
-    os.replace(tmp, path)
+    solver_io.write_text_atomic(path, text)
 
 
 def _fmt(x):
@@ -171,8 +170,6 @@ def rows_table(result):
 
 def write_page(result, module, out=REPORTS, prov=None):
     """``out/<case>.md`` with its PNG figures beside it; returns the page path."""
-    import io
-
     prov = prov or provenance()
     verdict = ("PASS" if result.passed else "FAIL") + (" so far: a partial page" if result.partial else "")
     parts = [(module.__doc__ or "").strip(), "", f"## Verdict: {verdict}", ""]
@@ -181,10 +178,9 @@ def write_page(result, module, out=REPORTS, prov=None):
         parts += [f"- {what}" for what in result.partial] + [""]
     parts += [rows_table(result), ""]
     parts += [s.strip() + "\n" for s in result.sections]
+    Path(out).mkdir(parents=True, exist_ok=True)
     for name, fig in result.figures:
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
-        _atomic_write(Path(out) / name, buf.getvalue())
+        solver_io.write_figure_atomic(Path(out) / name, fig, bbox_inches="tight")
         parts += [f"![{name}]({name})", ""]
     parts += ["## Provenance", "", f"- level: `{result.level}`", f"- wall time: {result.wall_s:.1f} s"]
     parts += [f"- {k}: {v}" for k, v in prov.items()]
