@@ -24,13 +24,41 @@ convergence, R < 0 oscillation, R > 1 divergence); for monotone convergence the
 observed order is p = ln(1 / R) / ln r, the extrapolated value f_ext = f3 +
 (f3 - f2) / (r^p - 1), and its uncertainty GCI = 1.25 |f3 - f2| / (r^p - 1) (the
 band in which f_ext lies with about 95 % confidence). Otherwise the page
-reports R and no extrapolation.
+reports R and no extrapolation. An observed order above 2, the order the
+verification cases observe for this discretisation (Poiseuille 1.95 and
+2.12, the Bingham channel 1.99: reports/verification/), says the differences are not yet
+those of the asymptotic range, where the leading error term alone is left: the
+extrapolation then takes p = 2 (Roache's practice of bounding p by the formal
+order), which gives the larger, honest GCI, and the page shows both.
 
 **Checks.** The convergence ratio of each observable is reported with its
 class; the one fact checked is of the runs themselves, that each finished.
 Whether the paper's resolution is converged is what R and the GCI say: the
 paper's result is within its own GCI of f_ext only if |f3(23,581) - f_ext| is
 small against it, which the table shows.
+
+**What the runs show** (model revision of 2026-12-18, the four runs to 3 s,
+each on one thread beside another run). The spread at 3 s is 562, 557, 542
+and 540 mm from the coarsest to the finest: from the paper's 23,581
+particles to twice as many it moves by 2 mm. t500 is 0.66, 0.64, 0.79 and
+0.81 s: it jumps by 0.16 s between 11,790 and 23,581 particles and then by
+0.015 s, less than the 0.02 s between the spread's samples (it is
+interpolated between them). Over the three finest runs both converge
+monotonically, with observed orders of 8.7 and 10.3, far above the 2 of the
+verification cases: the differences are not those of one leading error term
+(between the three coarsest the spread diverges, R = 3, and t500
+oscillates), so the page bounds the order at 2. With it the extrapolated
+spread at 3 s is 536 mm with a GCI of 4 mm, and the paper's resolution is
+5.5 mm (1 %) above it; the extrapolated t500 is 0.83 s with a GCI of 0.03 s,
+and the paper's resolution is 0.04 s (5 %) below it. So resolution does not
+explain the distance to the paper's t500 of 2.2 s: at zero spacing this
+model's Mix 1 reaches 500 mm in about 0.8 s. These runs are homogeneous;
+the Mix 1 figure run at 23,581 particles, which carries Table 2's aggregates,
+touches the circle at 0.64 s and is at 554 mm at 3 s (against 0.79 s and
+542 mm here), a difference of the same size as the jump in t500 between the
+two middle resolutions. Cost to 3 s: 248, 560, 1,611 and 4,245 s of wall
+time in 826, 986, 1,114 and 1,403 steps; each doubling of the count costs
+2.3 to 2.9 times more, the particles times a shorter step.
 """
 import math
 
@@ -40,6 +68,7 @@ FULL = (5895, 11790, 23581, 47162)
 QUICK = (500, 1000, 2000)
 RATIO = 2 ** (1 / 3)  # spacing ratio between successive runs
 SAFETY = 1.25  # Roache's factor of safety for three or more solutions
+ORDER_BOUND = 2.0  # the largest order trusted: what the verification cases observe (Poiseuille 1.95-2.12, Bingham channel 1.99)
 
 
 def RUNS(level):
@@ -51,15 +80,17 @@ def RUNS(level):
 
 
 def extrapolate(f1, f2, f3):
-    """Convergence ratio R, and for 0 < R < 1 the observed order, f_ext and the GCI; else (R, nan, nan, nan)."""
+    """Convergence ratio R, and for 0 < R < 1 the observed order p, the order used (p bounded by ORDER_BOUND), f_ext
+    and the GCI with the order used; else (R, nan, nan, nan, nan)."""
     if not all(map(math.isfinite, (f1, f2, f3))) or f2 == f1:
-        return math.nan, math.nan, math.nan, math.nan
+        return (math.nan,) * 5
     R = (f3 - f2) / (f2 - f1)
     if not 0.0 < R < 1.0:
-        return R, math.nan, math.nan, math.nan
+        return (R,) + (math.nan,) * 4
     p = math.log(1.0 / R) / math.log(RATIO)
-    step = (f3 - f2) / (RATIO ** p - 1.0)
-    return R, p, f3 + step, SAFETY * abs(step)
+    used = min(p, ORDER_BOUND)
+    step = (f3 - f2) / (RATIO ** used - 1.0)
+    return R, p, used, f3 + step, SAFETY * abs(step)
 
 
 def _class(R):
@@ -83,12 +114,13 @@ def run(level):
         slumpcase.check_finished(res, label, s)
         lines.append(f"| {label} | {s['particles']['fluid']} | {1000 * s['spacing_m']:.2f} | " +
                      " | ".join(f"{f(s):.4g}" for f in observables.values()) + f" | {s['wall_time_s']:.0f} |")
-    lines += ["", "| observable | R | behaviour | observed order | extrapolated | GCI |", "|---|---|---|---|---|---|"]
+    lines += ["", "| observable | R | behaviour | observed order | order used | extrapolated | GCI |", "|---|---|---|---|---|---|---|"]
     for name, f in observables.items():
         values = [f(s) for s in summaries.values()][-3:]
-        R, p, ext, gci = extrapolate(*values)
-        lines.append(f"| {name} | {R:.3g} | {_class(R)} | {p:.3g} | {ext:.4g} | {gci:.2g} |")
+        R, p, used, ext, gci = extrapolate(*values)
+        lines.append(f"| {name} | {R:.3g} | {_class(R)} | {p:.3g} | {used:.3g} | {ext:.4g} | {gci:.2g} |")
         res.check(f"{name}: convergence ratio R of the three finest runs", R)
+        res.check(f"{name}: observed order of the three finest runs", p)
         if math.isfinite(ext):
             res.check(f"{name}: extrapolated to zero spacing", ext)
             res.check(f"{name}: grid convergence index (uncertainty of the extrapolation)", gci)
