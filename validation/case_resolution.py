@@ -29,7 +29,7 @@ verification cases observe for this discretisation (Poiseuille 1.95 and
 2.12, the Bingham channel 1.99: reports/verification/), says the differences are not yet
 those of the asymptotic range, where the leading error term alone is left: the
 extrapolation then takes p = 2 (Roache's practice of bounding p by the formal
-order), which gives the larger, honest GCI, and the page shows both.
+order), which gives the larger, more conservative GCI; the page shows both.
 
 **Checks.** The convergence ratio of each observable is reported with its
 class; the one fact checked is of the runs themselves, that each finished.
