@@ -103,7 +103,8 @@ def run(level):
     from verification.framework import Result
 
     res = Result("resolution", level)
-    summaries = sweep.results(RUNS(level), level)
+    summaries = sweep.results(RUNS(level), level, frames=False)
+    slumpcase.note_records(res, summaries)
     t_obs = slumpcase.study_end(level)
     observables = {f"spread at {t_obs:g} s (m)": lambda s: sweep.spread_at(s, t_obs)}
     if level == "full":

@@ -151,7 +151,7 @@ def run(level):
 
     res = Result("results", level)
     table1 = mixes.load()
-    summaries = slumpcase.stored_results(res, RUNS(level), level)
+    summaries = slumpcase.stored_results(res, RUNS(level), level, frames=False)
     lines = ["| run | particles | velocity smoothing, Eq. (21) | simulated to (s) | t500 (s) | 500 mm diameter at (s) | Table 1 t500 (s) | paper's simulated t500 (s) | spread at 17 s (mm) | "
              "paper at 17 s (mm) | final spread (mm) | Table 1 spread (mm) | stopped at (s) | wall time per simulated s | the paper's |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]

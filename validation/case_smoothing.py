@@ -157,7 +157,7 @@ def run(level):
 
     res = Result("smoothing", level)
     runs = RUNS(level)
-    summaries = slumpcase.stored_results(res, runs, level)
+    summaries = slumpcase.stored_results(res, runs, level, frames=False)
     end = slumpcase.study_end(level)
     reached = {label: s for label, s in summaries.items() if s["time_s"] >= end - 1e-9}
     plain_label, smoothed_label = (r.label for r in runs)

@@ -15,6 +15,7 @@ quick runs check the machinery and what holds of any run; they cannot reach
 500 mm, and the comparison with the paper is the full level's.
 """
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -113,10 +114,12 @@ def moments(summary, times):
     return out
 
 
-def stored_results(res, wanted, level):
+def stored_results(res, wanted, level, frames=True):
     """The summaries of the runs ``wanted`` that are there (sweep.results with partial=True: under ``--stored``, an
-    unfinished one to its last checkpoint), each one not there or not finished recorded on the page (Result.lacks)."""
-    summaries = sweep.results(wanted, level, partial=True)
+    unfinished one to its last checkpoint), each one not there or not finished recorded on the page (Result.lacks).
+    ``frames=False``: the case reads no frames, and a run's record may stand in for it (:func:`note_records`)."""
+    summaries = sweep.results(wanted, level, partial=True, frames=frames)
+    note_records(res, summaries)
     for r in wanted:
         s = summaries.get(r.label)
         if s is None:
@@ -125,6 +128,14 @@ def stored_results(res, wanted, level):
             res.lacks(f"{r.label}: unfinished, stored to t = {s['time_s']:.2f} s of {s['scene']['run']['end_time']:g} s "
                       f"(step {s['steps']}, {s['wall_time_s'] / 3600:.1f} h of wall time)")
     return summaries
+
+
+def note_records(res, summaries):
+    """Name on the page the runs read from their records (validation/sweep.py), not from this checkout's store."""
+    kept = [f"{label} (`{Path(s['record']).name}`)" for label, s in summaries.items() if s.get("record")]
+    if kept:
+        res.markdown("**Runs read from their records** (`reports/validation/runs/`: each the summary of a run that this "
+                     "checkout's store does not hold, or holds less far, as the checkout that ran it kept it): " + ", ".join(kept) + ".")
 
 
 def check_finished(res, label, s):

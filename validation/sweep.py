@@ -40,6 +40,20 @@ table, the sensitivity and smoothing studies), asks for them with ``results(...,
 and gets every run that has a summary, an unfinished one (``status =
 "running"``) to its last checkpoint; any other case needs all its runs
 finished, and :class:`NotStored` skips it.
+
+Records: the store is not in git, and a new checkout starts without it. Every
+summary that :func:`results` reads at a level of ``RECORDED`` (the full one,
+whose runs take hours) is kept as the run's record,
+``reports/validation/runs/<level>/<scene>-<key>.json`` (``ARCHIVE``), a copy of
+its summary.json committed with the pages (:func:`keep`). A case that reads
+only its runs' summaries, not their frames (the results table, the smoothing
+and resolution studies: ``results(..., frames=False)``), is drawn under
+``--stored`` from the record of a run that the store lacks or holds less far:
+the table of eight runs to 17 s can then be drawn in a checkout that holds
+some of them, the others recorded by the checkouts that ran them. A record
+is found as a run folder is (the same key, or the same inputs but for keys
+added since) and is of the same model revision; a new revision starts with
+none.
 """
 import hashlib
 import json
@@ -50,7 +64,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from solver import scene as scenes
+from solver import io, scene as scenes
 from solver.run import CHECKPOINT, MODEL_REVISION, SUMMARY, RunFailed, Runner, same_inputs, same_physics
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -59,6 +73,8 @@ STORE = ROOT / "runs" / "sweep"  # where runs live; the test suite points it at 
 LOG = "run.log"
 DONE = ("finished", "blew-up")  # a run in either state is not run again
 UNFINISHED = "running"  # the status in the summary of a run stopped before its end (read only when STORED_ONLY)
+ARCHIVE = ROOT / "reports" / "validation" / "runs"  # the records: <level>/<folder name>.json, each a run's summary.json
+RECORDED = ("full",)  # the levels whose runs are recorded; a quick run takes seconds to run again
 STORED_ONLY = False  # True (python -m validation --stored): results() runs nothing and reads what is stored
 
 
@@ -98,17 +114,31 @@ class Run:
         exact = base / f"{Path(self.scene).stem}-{self.key()}"
         if exact.exists():
             return exact
+        return self._same_inputs(base.glob(f"{Path(self.scene).stem}-*"), lambda other: other / SUMMARY) or exact
+
+    def record(self, level, archive=None):
+        """The run's record, ``<archive>/<level>/<scene>-<key>.json`` (archive: ARCHIVE unless given), or the record
+        of a run that :meth:`folder` would take for this one; None where there is none."""
+        base = Path(archive or ARCHIVE) / level
+        exact = base / f"{Path(self.scene).stem}-{self.key()}.json"
+        if exact.exists():
+            return exact
+        return self._same_inputs(base.glob(f"{Path(self.scene).stem}-*.json"), lambda other: other)
+
+    def _same_inputs(self, candidates, summary_of):
+        """The first of ``candidates`` whose summary (the file ``summary_of(candidate)``) is of this model revision and
+        of this run's inputs but for keys added since at their defaults (solver.run.same_inputs); None if none is."""
         scene = None
-        for other in sorted(base.glob(f"{Path(self.scene).stem}-*")):
+        for other in sorted(candidates):
             try:
-                stored = json.loads((other / SUMMARY).read_text())
+                stored = json.loads(summary_of(other).read_text())
             except (OSError, ValueError):
                 continue  # not started, or its summary being replaced: not a run to take over
             if stored.get("model_revision") == MODEL_REVISION:
                 scene = scene or self.resolved()
                 if same_inputs(scene, stored["scene"]):
                     return other
-        return exact
+        return None
 
 
 def status(folder):
@@ -229,28 +259,61 @@ def execute(runs, level, scheduler=None, workers=None, fresh=False, say=print, s
     return states
 
 
-def results(runs, level, store=None, partial=False):
-    """Label -> summary.json of each run (run here, one after another, if not done yet).
+def results(runs, level, store=None, partial=False, frames=True, archive=None):
+    """Label -> summary.json of each run (run here, one after another, if not done yet), with ``folder`` its folder.
 
     With ``STORED_ONLY`` nothing is run: a run not done raises :class:`NotStored`,
     unless ``partial``, where the runs with a summary are returned (an unfinished
     one with ``status`` "running" and ``time_s`` its last checkpoint's) and the
-    others left out (NotStored if that leaves none).
+    others left out (NotStored if that leaves none). ``frames=False``: the case
+    reads only the summaries, and under ``STORED_ONLY`` a run's record stands
+    in for a run that the store lacks or holds less far (its ``folder`` then
+    None, ``record`` the record's path). At a level of ``RECORDED`` every
+    summary read from the store is kept as its run's record (:func:`keep`).
     """
     out, missing = {}, []
     for r in runs:
-        folder = r.folder(level, store)
+        folder, summary = r.folder(level, store), None
         if not STORED_ONLY:
             run_one(SCENES / r.scene, r.overrides, folder)
-        elif not (status(folder) in DONE or partial and (folder / SUMMARY).exists()):
+        if not STORED_ONLY or status(folder) in DONE or partial and (folder / SUMMARY).exists():
+            summary = json.loads((folder / SUMMARY).read_text())
+            if level in RECORDED:
+                keep(summary, folder.name, level, archive)
+            summary["folder"] = str(folder)
+        recorded = r.record(level, archive) if STORED_ONLY and not frames and level in RECORDED else None
+        if recorded is not None:
+            kept = json.loads(recorded.read_text())
+            if (kept["status"] in DONE or partial) and (summary is None or further(kept, summary)):
+                summary = kept | {"folder": None, "record": str(recorded)}
+        if summary is None:
             missing.append(r.label)
             continue
-        summary = json.loads((folder / SUMMARY).read_text())
-        summary["folder"] = str(folder)
         out[r.label] = summary
     if missing and not (partial and out):  # a partial case with none of its runs has nothing to show either
         raise NotStored(missing)
     return out
+
+
+def further(a, b):
+    """The summary ``a`` goes further than ``b``: done where ``b`` is not, or, neither done, later in time."""
+    done_a, done_b = a["status"] in DONE, b["status"] in DONE
+    return done_a and not done_b or done_a == done_b and a["time_s"] > b["time_s"]
+
+
+def keep(summary, name, level, archive=None):
+    """Keep ``summary`` (a run's summary.json, as read) as the record ``<archive>/<level>/<name>.json`` (archive: ARCHIVE
+    unless given), unless the record there goes further (:func:`further`) or is the same: a checkout whose store lost a
+    run and runs it again does not shorten its record."""
+    path = Path(archive or ARCHIVE) / level / f"{name}.json"
+    try:
+        kept = json.loads(path.read_text())
+    except (OSError, ValueError):
+        kept = None
+    if kept == summary or kept is not None and further(kept, summary):
+        return
+    path.parent.mkdir(parents=True, exist_ok=True)
+    io.write_json_atomic(path, summary)
 
 
 def spread_at(summary, t):

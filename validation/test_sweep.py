@@ -164,3 +164,31 @@ def test_stored_only_runs_nothing_and_reads_what_is_stored(tmp_path, monkeypatch
     with pytest.raises(sweep.NotStored, match="never"):
         sweep.results([never], "quick", store=tmp_path, partial=True)
     assert sweep.status(tiny().folder("quick", tmp_path)) == "resumable"
+
+
+def test_a_record_stands_in_for_a_run_the_store_lacks(tmp_path, monkeypatch):
+    """A new checkout: the store is gone, the records (reports/validation/runs) are in git.
+
+    Setup: tiny() run into one store at a level made a recorded one, its record kept in a temporary archive; then,
+    under ``--stored``, another store that lacks it. Verdict: the record is the summary as the run wrote it; a case
+    that reads only summaries gets it (``folder`` None, ``record`` its path), one that reads frames is told the run
+    is not stored; where the store holds the run as far as its record, the store's is read; a record is not
+    replaced by a summary that goes less far (a run started again in a new checkout).
+    """
+    monkeypatch.setattr(sweep, "RECORDED", ("quick",))
+    archive = tmp_path / "records"
+    ran = sweep.results([tiny()], "quick", store=tmp_path / "a", archive=archive)["column"]
+    record = tiny().record("quick", archive)
+    assert record == archive / "quick" / f"{Path(ran['folder']).name}.json"
+    assert json.loads(record.read_text()) == json.loads((Path(ran["folder"]) / SUMMARY).read_text())
+
+    monkeypatch.setattr(sweep, "STORED_ONLY", True)
+    got = sweep.results([tiny()], "quick", store=tmp_path / "b", frames=False, archive=archive)["column"]
+    assert got["folder"] is None and got["record"] == str(record) and got["time_s"] == ran["time_s"]
+    with pytest.raises(sweep.NotStored, match="column"):
+        sweep.results([tiny()], "quick", store=tmp_path / "b", archive=archive)
+    assert sweep.results([tiny()], "quick", store=tmp_path / "a", frames=False, archive=archive)["column"]["folder"] == ran["folder"]
+
+    shorter = dict(json.loads(record.read_text()), status=sweep.UNFINISHED, time_s=0.025)
+    sweep.keep(shorter, Path(ran["folder"]).name, "quick", archive)
+    assert json.loads(record.read_text())["status"] == "finished"
