@@ -31,20 +31,42 @@ first frame to the last by at most the critical value at the 1 % level
 orientation tensor over time and the out-of-plane angles are reported. t500
 against Table 1 is on the results page.
 
-**What the run shows so far** (0.15 m/s to 3 s, model revision of
-2026-12-18; the 1 m/s run and the rest to 17 s are not run yet). The front
-first touches the 500 mm circle (EN 12350-8's t500) at 2.60 s, and the
-diameter reading reaches 500 mm at 2.90 s, where the paper and the
-laboratory have t500 = 3 s: within a tenth to four tenths of a second, with
-nothing fitted to Mix 2 (the paper's friction and yield stress, Table 1's
-density and plastic viscosity). As for Mix 4 (`case_mix4_flow.py`), the same
-model spreads Mix 1 to 500 mm in 0.64 s against the paper's 2.2 s, so this is
-not a model that matches the paper's timing across the mixes. The fibre ends
-are no more segregated than at the start (the KS distance against the
-matrix fell by 0.10 from t = 0), and the fibres lie flat, A_zz = 0.034 at 3 s
-against the isotropic 1/3. Cost: 1,256 s of wall time to 3 s (1,097 steps),
-against the paper's 65 h for 3 s with fibres; the fibres' projection takes
-0.2 s of it.
+**What the runs show** (model revision of 2026-12-18; 0.15 m/s to the
+paper's 17 s, 1 m/s stored to 10 s of it, so Fig. 13b is not drawn
+yet). Lifted at 0.15 m/s, the front first touches the 500 mm circle
+(EN 12350-8's t500) at 2.60 s, and the diameter reading reaches 500 mm at
+2.90 s, where the paper and the laboratory have t500 = 3 s: within a tenth
+to four tenths of a second, with nothing fitted to Mix 2 (the paper's
+friction and yield stress, Table 1's density and plastic viscosity). As for
+Mix 4 (`case_mix4_flow.py`), the same model spreads Mix 1 to 500 mm in
+0.64 s against the paper's 2.2 s, so this is not a model that matches the
+paper's timing across the mixes. The spread goes on: 543 mm at 5 s, 600 mm
+at 10 s and 652 mm at 17 s (Fig. 13a; the paper gives no number for it),
+the front still moving at 2.8 mm/s then, towards Table 1's final 760 mm.
+Mix 4, with the same yield stress and a plastic viscosity 1.3 times as high
+(54.3 against 42.1 Pa s), is at 540, 600 and 647 mm at the same times: the
+two fibre mixes spread alike here, where in the laboratory Mix 4 spread
+90 mm further (850 against 760 mm). At 17 s the layer is 4.1 spacings deep
+at most, 3.5 at half the front radius and 1.8 at 0.9 of it. The fibre
+ends are no more segregated than at the start: the KS distance against the
+matrix fell by 0.10 from t = 0 to 3 s (the cone's wall thins them at the
+start) and by 0.11 to 17 s. The fibres lie flat, A_zz = 0.034 at 3 s and
+0.014 at 17 s against the isotropic 1/3, and in the plane they lean
+circumferential: A_rr = 0.41 at 17 s against the 0.49 of fibres isotropic in
+the plane, the hoop direction being the one the spreading stretches (the
+paper does not quantify the orientation). Cost: 1,429 s of wall time to 3 s
+(1,101 steps, one thread beside the 1 m/s run), against the paper's 65 h
+for 3 s with fibres; to 17 s 8,842 s (3,202 steps; from 11.0 s on alone on
+two threads, continued from its checkpoint), 79 % of it in the viscous
+solve, the fibres' projection 0.65 s.
+Lifted at 1 m/s, the concrete is at 344 mm by 0.2 s against 226 mm, first
+touches 500 mm at 1.44 s, outside Table 1's half second (Mix 4 at 1 m/s:
+2.02 s), and is 29 mm ahead at 3 s (532 against 503 mm), 21 mm at 7 s,
+15 mm at 9 s and 16 mm at 10 s: the gap closed by about 3 mm/s from 5 to
+9 s and then held, where Mix 4's two lifts were within a millimetre from
+10 s on. Its fibres too end flat (A_zz = 0.0082
+at 10 s) and no more segregated (the KS distance fell by 0.053 from
+t = 0). Wall time: 5,374 s to 10 s (from 9.4 s on alone on two threads).
 """
 
 from . import slumpcase
