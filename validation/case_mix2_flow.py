@@ -31,9 +31,8 @@ first frame to the last by at most the critical value at the 1 % level
 orientation tensor over time and the out-of-plane angles are reported. t500
 against Table 1 is on the results page.
 
-**What the runs show** (model revision of 2026-12-18; 0.15 m/s to the
-paper's 17 s, 1 m/s stored to 10 s of it, so Fig. 13b is not drawn
-yet). Lifted at 0.15 m/s, the front first touches the 500 mm circle
+**What the runs show** (model revision of 2026-12-18; both lifts to the
+paper's 17 s). Lifted at 0.15 m/s, the front first touches the 500 mm circle
 (EN 12350-8's t500) at 2.60 s, and the diameter reading reaches 500 mm at
 2.90 s, where the paper and the laboratory have t500 = 3 s: within a tenth
 to four tenths of a second, with nothing fitted to Mix 2 (the paper's
@@ -62,11 +61,21 @@ solve, the fibres' projection 0.65 s.
 Lifted at 1 m/s, the concrete is at 344 mm by 0.2 s against 226 mm, first
 touches 500 mm at 1.44 s, outside Table 1's half second (Mix 4 at 1 m/s:
 2.02 s), and is 29 mm ahead at 3 s (532 against 503 mm), 21 mm at 7 s,
-15 mm at 9 s and 16 mm at 10 s: the gap closed by about 3 mm/s from 5 to
-9 s and then held, where Mix 4's two lifts were within a millimetre from
-10 s on. Its fibres too end flat (A_zz = 0.0082
-at 10 s) and no more segregated (the KS distance fell by 0.053 from
-t = 0). Wall time: 5,374 s to 10 s (from 9.4 s on alone on two threads).
+16 mm at 10 s, 12 mm at 12 s, 7 mm at 15 s and 6 mm at 17 s (658 against
+652 mm): the paper's "the effect diminishes after a few seconds", here over
+the whole 17 s rather than a few, where Mix 4's two lifts were within a
+millimetre from 10 s on. Its front moves at 2.4 mm/s at 17 s and its layer
+is as thick as the slower lift's (4.2, 3.5 and 1.8 spacings). Its fibres
+too end flat (A_zz = 0.0062 at 17 s) and no more segregated (the KS
+distance fell by 0.052 from t = 0, the p-value still 0.0006 at 17 s against
+0.15 at the slower lift: its ends started as thin by the cone's wall and
+were not mixed as far), but in the plane they are isotropic: A_rr = 0.48 at
+17 s against 0.50, within the standard error of 0.03 of 118 fibres, where
+the slower lift's 0.41 is 2.7 of them below. Wall time: 12,314 s to 17 s
+(2,941 steps; 86 % in the viscous solve, 3,970 viscous PCG iterations per
+step), on one thread beside another run but from 9.4 to 10 s and from
+14.9 s on, alone on two threads; continued from its checkpoint at 8.7, 9.4,
+10.0 and 14.9 s.
 """
 
 from . import slumpcase
