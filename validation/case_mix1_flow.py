@@ -40,27 +40,34 @@ No constant is tuned to these numbers: the friction coefficient is the
 paper's (walls.friction_coefficient, reports/validation/ and
 `reports/verification/wall_friction.md` for how 0.55 N s/m maps to it).
 
-**What the full level shows** (2026-12-18, model revision 2026-12-18, the
-paper's resolution). At 0.15 m/s the concrete first touches the 500 mm
-circle at 0.64 s and the diameter reading reaches 500 mm at 0.69 s, against
-the paper's 2.2 s (the results page says why: the collapse is gravity
-against inertia, and the paper's smoothing, Eq. (21), which this scene
-leaves out, slows it). Then 541 mm at 2.2 s, 554 at 3 s, 603 at 7 s, 628 at
-10 s and **671 mm at 17 s**, against the paper's "just over 600 mm", the
-front still moving at 2.7 mm/s. The excess is what is left of the fast
-start: the closed-form plug sliding on the paper's friction
-(`case_final_spread.py`, which has no inertial collapse) spreads 461, 594
-and 649 mm at 2.2, 10 and 17 s, so this run leads it by 80, 34 and 22 mm,
-a lead that shrinks as the sliding plug forgets its start; and that plug
-is itself 49 mm past the paper's 600 mm at 17 s. The run took 7,388 s of
-wall time to 17 s (3,213 steps; 80 % of it in the viscous solve), 657 s of
-them to the paper's 2.2 s with nothing else on the machine (the paper: 40 h).
-The run at 1 m/s, stored to 1.4 s so far, collapses much faster: 407 mm at
-0.2 s against 251 mm, the circle touched at 0.26 s, 615 mm at 0.5 s and
-621 mm at 1 s against 512 mm (the paper: "a slightly larger flow diameter"
-at 0.2 s). At 1 m/s the cone clears the concrete's 0.3 m in 0.3 s, about
-the free-fall time of the column (0.25 s), so the column falls free; at
-0.15 m/s the cone takes 2 s and lets it out from below.
+**What the full level shows** (model revision 2026-12-18, the paper's
+resolution; the 0.15 m/s run of 2026-12-21 drawn here and recorded in
+`reports/validation/runs/full/`, which repeats the run of 2026-12-18 to within
+a millimetre at every figure time). At 0.15 m/s the concrete first touches
+the 500 mm circle at 0.64 s and the diameter reading reaches 500 mm at 0.69 s,
+against the paper's 2.2 s (the results page says why: the collapse is gravity
+against inertia, and the paper's smoothing, Eq. (21), which this scene leaves
+out, slows it). Then 542 mm at 2.2 s, 555 at 3 s, 582 at 5 s, 629 at 10 s and
+**671 mm at 17 s**, against the paper's "just over 600 mm", the front still
+moving at 2.6 mm/s. The excess is what is left of the fast start: the
+closed-form plug sliding on the paper's friction (`case_final_spread.py`,
+which has no inertial collapse) spreads 461, 594 and 649 mm at 2.2, 10 and
+17 s, so this run leads it by 81, 35 and 22 mm, a lead that shrinks as the
+sliding plug forgets its start; and that plug is itself 49 mm past the
+paper's 600 mm at 17 s. The run of 2026-12-18 took 7,388 s of wall time to
+17 s (3,213 steps; 80 % of it in the viscous solve), 657 s of them to the
+paper's 2.2 s with nothing else on the machine (the paper: 40 h); the run
+drawn here took 3,209 steps and 14,083 s, most of them beside another run on
+the two vCPUs and paused for a while, 88 % of it in the viscous solve (12.4
+million viscous PCG iterations, 3,860 a step on average).
+The run at 1 m/s is not in this checkout's store (the table says "not run";
+its run of 2026-12-18 was stored to 1.4 s and kept no record), and it
+collapsed much faster: 407 mm at 0.2 s against 251 mm, the circle touched at
+0.26 s, 615 mm at 0.5 s and 621 mm at 1 s against 512 mm (the paper: "a
+slightly larger flow diameter" at 0.2 s). At 1 m/s the cone clears the
+concrete's 0.3 m in 0.3 s, about the free-fall time of the column (0.25 s),
+so the column falls free; at 0.15 m/s the cone takes 2 s and lets it out
+from below.
 
 **The layer against the spacing.** The cone's 5.5 litres spread to 600 mm
 make a layer 19 mm thick on average, three of the paper's 6.15 mm spacings;
