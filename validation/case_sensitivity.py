@@ -82,36 +82,52 @@ highest concrete 0.049 m above the plate against 0.187 m, and free-slip
 walls give 503 mm; the 5,000-particle run reaches 496 mm at 1 s, with t500
 0.88 s, in 479 steps against 558.
 
-**What the full level shows so far** (2026-12-18: the paper's resolution and
-lift speed, to 3 s: a tenth and ten times the paper's friction and both
-walls no-slip beside the figure run; free-slip walls to 0.3 s, below).
+**What the full level shows so far** (the paper's resolution and lift speed,
+to 3 s: a tenth and ten times the paper's friction and both walls no-slip
+beside the figure run, all run again on 2026-12-23 on the model revision of
+2026-12-18, two at a time on one thread each; free-slip walls to 0.3 s,
+below). The runs of 2026-12-18 in brackets: they came before that revision
+(solver/boundaries.py: the kinematic condition moved out of the friction
+effect, after all the step's velocity corrections, and onto every wall) and
+before that morning's two Picard commits.
 
 | walls | EN t500 (s) | 500 mm diameter at (s) | spread at 0.8 s | at 2 s | at 3 s (mm) |
 |---|---|---|---|---|---|
-| a tenth of the paper's friction | 0.51 | 0.52 | 586 | 743 | 845 |
-| the paper's friction (the figure run) | 0.66 | 0.75 | 502 | 536 | 552 |
-| ten times it | 0.58 | 0.87 | 497 | 514 | 524 |
-| both no-slip | never | never | 486 | 486 | 487 |
+| a tenth of the paper's friction | 0.51 (0.51) | 0.52 (0.52) | 611 (586) | 737 (743) | 777 (845) |
+| the paper's friction (the figure run) | 0.64 (0.66) | 0.69 (0.75) | 505 (502) | 537 (536) | 554 (552) |
+| ten times it | 0.62 (0.58) | 0.92 (0.87) | 497 (497) | 513 (514) | 525 (524) |
+| both no-slip | 0.70 (never) | never (never) | 494 (486) | 494 (486) | 494 (487) |
 
-Across two decades of the friction EN's t500 moves between 0.51 and 0.66 s,
-not in order, while the spread at 3 s moves from 845 to 524 mm. Ten times
-the friction does not delay t500: the front is rougher in the fast spread
-(a mean roughness of 4.4 against 3.8 mm from 0.4 to 0.8 s) and a tongue of
-it reaches the circle first. The mean front diameter passes 500 mm at 1.51 s
-against 0.85 s, and the diameter reading at 0.87 s against 0.75 s. At the
-paper's friction and at ten times it the fast spread ends near 500 mm (502
-and 497 mm at 0.8 s), and the spread then creeps, to 552 and 524 mm by 3 s.
+Where the wall holds the concrete (the paper's friction and more, no-slip)
+the rerun moves the spread by 1 to 8 mm and the times by up to 0.06 s, and
+the no-slip front, which stopped short of the circle before, now touches it
+with a tongue. At a tenth of the friction it moves the late spread: 777 mm
+at 3 s against 845, the diameter growing by 34 mm/s then against 100. There
+the slip length is about a spacing and the bottom layer slides, and it is
+that layer the kinematic condition acts on; which of the commits between the
+two runs does it (the revision or the Picard changes) is not isolated, since
+the earlier code was not run again. Across two decades of the friction EN's
+t500 moves between 0.51 and 0.64 s, not in order, while the spread at 3 s
+moves from 777 to 525 mm. Ten times the friction does not delay t500: the
+front is rougher in the fast spread (a mean roughness of 4.5 against 3.5 mm
+from 0.4 to 0.8 s; 4.4 against 3.8 in the 2026-12-18 runs) and a tongue of
+it reaches the circle first, while the diameter reading reaches 500 mm at
+0.92 s against 0.69 s. At the
+paper's friction and at ten times it the fast spread ends near 500 mm (505
+and 497 mm at 0.8 s), and the spread then creeps, to 554 and 525 mm by 3 s.
 At a tenth of it there is no such end: the slip length eta / c is then 6.7
 mm, about a spacing, and the yielded concrete slides on the plate; at 3 s it
-is at 845 mm, its diameter still growing by 100 mm/s (Table 1's final spread of the
+is at 777 mm and still spreading (Table 1's final spread of the
 laboratory test is 805 mm). So the friction sets where the fast phase ends
 and how fast the spread goes on from there, and t500 little. A t500 of 2.2 s
 would need the fast phase to end just short of 500 mm, with the creep then
 taking 1.5 s to close the gap: a friction fitted to the end of the fast
 phase, not a property the flow shows over a range of frictions. With both
-walls no-slip, the limit of infinite friction, the spread stops at 487 mm by
-0.8 s and never reaches 500 mm (Roussel & Coussot's pancake on a no-slip
-plate: 461 mm).
+walls no-slip, the limit of infinite friction, the spread stops by
+0.8 s, at 494 mm (487 mm on the revision before 2026-12-18), and the
+diameter reading never reaches 500 mm; a tongue of its front touches the
+circle at 0.70 s, EN's t500 (Roussel & Coussot's pancake on a no-slip plate:
+461 mm).
 
 Free-slip walls at the paper's resolution let the concrete into the plate.
 By 0.3 s the fastest particle moves at 7.8 m/s (the free fall from the
@@ -129,9 +145,11 @@ free-slip run has no particle below the plate's surface at 0.1, 0.2 and 0.3 s
 the free fall from the cone's top gives 2.4), the CFL step at 0.3 s is 0.27
 ms (0.14 before), and it first touches 500 mm at 0.21 s (0.19 before) and
 spreads 627 mm by 0.3 s. At 0.27 ms a step it would take about 2.5 h to 3 s,
-and it is stopped at 0.3 s again; the no-slip run is not run again yet. The
-table's rows are of the earlier revision (the friction runs' walls were
-impermeable in it already).
+and it is stopped at 0.3 s again (it is not in this checkout's store: the
+page lists it as not run). The no-slip run on it (2026-12-23) has no
+concrete particle below the plate's surface at 3 s (117 before, 23 of them
+deeper than 1 mm), its lowest particle 2.9 mm above it (2.7 mm in the figure
+run), and it stops 7 mm wider, at 494 mm.
 
 **Measurements.** From the summary: t500 (EN 12350-8's first touch), the
 time at which the diameter reading reaches 500 mm (the paper's wording,
