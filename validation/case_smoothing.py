@@ -39,7 +39,7 @@ run's own: the wall time its step spent in the smoothing effect (the run's time
 split per effect, solver/run.py), per step and as a share of the run. The
 steps and the mean step (3 s over the steps) are those to 3 s, where the
 run recorded them (solver/run.py has written each frame's step since
-2026-12-18; the figure run's first 7 s hold none).
+2026-12-18).
 
 **Checks.** What holds of every slump run, for both (it finishes, the two
 diameters agree within EN 12350-8's 50 mm), and for the run without smoothing
@@ -65,35 +65,43 @@ the paper's remark on the computing time comes to here is the steps, and
 there the smoothed run took fewer. That is the coarse end of the prediction;
 the full level measures it where the paper ran.
 
-**What the full level shows** (2026-12-18: the paper's resolution and lift
-speed, to 3 s; the smoothed run alone on the machine, 983 s of wall time).
-With the smoothing, the spread is slower throughout: 350, 453, 480, 505 and
-526 mm at 0.5, 1, 1.5, 2.2 and 3 s against 433, 509, 522, 539 and 552 mm,
-and t500 is **1.55 s against 0.66 s** (Table 1: 2.2 s). The added viscosity
-is the predicted one: 21 Pa s at the 1.1 ms steps of the lift (predicted
-19.5 Pa s at 1.2 ms), 8.0 Pa s at the run's mean step (2.91 ms), about the
+**What the full level shows** (the paper's resolution and lift speed; the
+smoothed run again on 2026-12-23, on the model revision of 2026-12-18, to
+4.1 s, one thread, beside other runs for most of its 1,448 s; in brackets
+the run of 2026-12-18, to 3 s, alone on the machine, 983 s, which came
+before that revision and before that morning's two Picard commits, as the
+sensitivity runs did: validation/case_sensitivity.py). With the smoothing,
+the spread is slower throughout: 358, 461, 487, 518 and 540 mm (350, 453,
+480, 505, 526) at 0.5, 1, 1.5, 2.2 and 3 s against 437, 513, 526, 542 and
+555 mm for the figure run, and t500 is **1.42 s (1.55) against 0.64 s**
+(Table 1: 2.2 s); by 4.1 s the two are 4 mm apart (566 and 570 mm). The
+rerun is 8-14 mm wider than the earlier smoothed run, where the figure run
+moved by 1-4 mm between the same two codes. The added viscosity is the
+predicted one: 21 Pa s at the 1.1 ms steps of the lift (predicted 19.5 Pa s
+at 1.2 ms), 8.3 Pa s at the run's mean step to 3 s (2.82 ms), about the
 plastic viscosity. It matters because the concrete that leaves the cone is
 a thin layer from the start: at 0.3 and 0.5 s it stands 20-40 mm deep (3-7
 spacings, the 95th percentile of the height at r = 0.12-0.14 m and at 0.8-0.9
-of the front radius) and its front moves at 0.35 and 0.28 m/s (0.20 and
-0.19 m/s smoothed). There the viscous stress eta U / h, about 10 Pa s x 0.3
-m/s / 0.03 m = 100 Pa, is of the order of the yield stress (200 Pa), and 21
-Pa s more triples it; the collapse of the full-height column inside the cone
-is gravity against inertia (viscous time 1.4 ms; validation/case_results.py)
-and feels little of it. The smoothing does what the paper used
-it for: in the fast spread under the lifting cone the front's roughness
-peaks at 5.5 mm (0.9 r0) at 0.42 s without it, and stays below 1.3 mm to
-0.5 s with it; after 1.5 s both fronts are equally rough (3.0 and 3.1 mm,
-half a spacing), and over the 3 s the smoothed front's mean roughness is
-0.82 of the other's. Its front never receded. It took 1,032 steps to 3 s
-against the figure run's 1,126 (that run's log: its frames before 7 s hold
-no step count), and its own cost is 4.7 ms a step, 0.5 % of the run's wall
-time: what the paper found it added to its computing time, this kernel,
-which reuses the step's neighbours and corrected kernel, hardly adds.
-This run is the paper's configuration, its friction and its smoothing. Its
-diameter reading reaches 500 mm at 2.04 s (0.75 s without the smoothing). In
-the paper's own wording, "the flow spread to a diameter of 500 mm in 2.2 s".
-EN 12350-8's first touch of the circle comes at 1.55 s.
+of the front radius; the 2026-12-18 runs) and its front moves at 0.35 and
+0.28 m/s (0.20 and 0.19 m/s smoothed). There the viscous stress eta U / h,
+about 10 Pa s x 0.3 m/s / 0.03 m = 100 Pa, is of the order of the yield
+stress (200 Pa), and 21 Pa s more triples it; the collapse of the
+full-height column inside the cone is gravity against inertia (viscous time
+1.4 ms; validation/case_results.py) and feels little of it. The smoothing
+does what the paper used it for in the fast spread under the lifting cone:
+to 0.5 s the front's roughness peaks at 4.6 mm (0.75 r0) without it and at
+2.9 mm with it (5.5 and 1.3 mm in the 2026-12-18 runs). Later it does not:
+from 1.5 to 3 s the smoothed front is the rougher, 4.6 against 3.6 mm on
+average (3.1 and 3.0 mm before), and over the 3 s its mean roughness is 1.10
+of the other's (0.82 before). Its front never receded. It took 1,064 steps
+to 3 s (1,032) against the figure run's 1,109, and its own cost is 9.7 ms a
+step, 0.8 % of the run's wall time (4.7 ms and 0.5 % alone on the machine):
+what the paper found it added to its computing time, this kernel, which
+reuses the step's neighbours and corrected kernel, hardly adds. This run is
+the paper's configuration, its friction and its smoothing. Its diameter
+reading reaches 500 mm at 1.83 s (2.04 s before; 0.69 s without the
+smoothing). In the paper's own wording, "the flow spread to a diameter of
+500 mm in 2.2 s". EN 12350-8's first touch of the circle comes at 1.42 s.
 """
 import math
 
