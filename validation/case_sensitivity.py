@@ -104,9 +104,20 @@ the no-slip front, which stopped short of the circle before, now touches it
 with a tongue. At a tenth of the friction it moves the late spread: 777 mm
 at 3 s against 845, the diameter growing by 34 mm/s then against 100. There
 the slip length is about a spacing and the bottom layer slides, and it is
-that layer the kinematic condition acts on; which of the commits between the
-two runs does it (the revision or the Picard changes) is not isolated, since
-the earlier code was not run again. Across two decades of the friction EN's
+that layer the kinematic condition acts on. It is the revision that moves
+it, not the Picard commits before it: the code just before the revision
+(007f0d7, the Picard commits in) run again, to 2.1 s, gives the earlier
+run's 586 and 743 mm at 0.8 and 2 s, and 646 mm at 1.5 s (611, 737 and 686
+on the revision), t500 0.51 s as both; from 1.5 to 2 s it surges by 97 mm
+(51 on the revision) and at 2.1 s it still grows by 150 mm/s (30). Neither
+run holds a particle below the plate (the lowest 1.9 mm above it at 0.8 s).
+Beyond r = 0.15 m the sheet's radial speed is the same in both (0.04 m/s in
+its bottom 12 mm at 0.8 s, 0.02 m/s at 1.5 s), but before the revision its
+bottom 12 mm rose at 0.8 s (mean vertical velocity +1 to +2 mm/s) and its
+bottom 50 mm at 1.5 s (+3 mm/s), where on the revision every layer settles
+(-2 to -8 mm/s at 0.8 s, -2 to -4 at 1.5 s) as a spreading sheet thins; what in the
+move of the condition to the end of the step turns the one into the other
+is not pinned down. Across two decades of the friction EN's
 t500 moves between 0.51 and 0.64 s, not in order, while the spread at 3 s
 moves from 777 to 525 mm. Ten times the friction does not delay t500: the
 front is rougher in the fast spread (a mean roughness of 4.5 against 3.5 mm
