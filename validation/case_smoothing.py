@@ -66,15 +66,22 @@ there the smoothed run took fewer. That is the coarse end of the prediction;
 the full level measures it where the paper ran.
 
 **What the full level shows** (the paper's resolution and lift speed; the
-smoothed run again on 2026-12-23, on the model revision of 2026-12-18, to
-4.1 s, one thread, beside other runs for most of its 1,448 s; in brackets
+smoothed run again on 2026-12-23, on the model revision of 2026-12-18,
+stored to 9.3 s, one thread, beside other runs for most of its 3,804 s; in brackets
 the run of 2026-12-18, to 3 s, alone on the machine, 983 s, which came
 before that revision and before that morning's two Picard commits, as the
 sensitivity runs did: validation/case_sensitivity.py). With the smoothing,
-the spread is slower throughout: 358, 461, 487, 518 and 540 mm (350, 453,
+the spread is slower to 3 s: 358, 461, 487, 518 and 540 mm (350, 453,
 480, 505, 526) at 0.5, 1, 1.5, 2.2 and 3 s against 437, 513, 526, 542 and
 555 mm for the figure run, and t500 is **1.42 s (1.55) against 0.64 s**
-(Table 1: 2.2 s); by 4.1 s the two are 4 mm apart (566 and 570 mm). The
+(Table 1: 2.2 s). Then the smoothed spread catches up and overtakes: 583
+against 582 mm at 5 s, 637 against 613 at 8 s, 664 against 624 at 9.3 s,
+its front rougher (a mean of 7.0 against 3.8 mm from 3 to 9.3 s). At 3 s its
+sheet beyond r = 0.2 m slides faster, 9.7 against 6.3 mm/s, at the same
+speed in every layer in both runs (each slides as a block on the friction
+plate); why the smoothed sheet slides faster, whether the smoothing next to
+the plate, where the bottom layer is averaged with the fluid above it only,
+undoes part of the wall's drag, is not checked. The
 rerun is 8-14 mm wider than the earlier smoothed run, where the figure run
 moved by 1-4 mm between the same two codes. The added viscosity is the
 predicted one: 21 Pa s at the 1.1 ms steps of the lift (predicted 19.5 Pa s
@@ -94,8 +101,9 @@ to 0.5 s the front's roughness peaks at 4.6 mm (0.75 r0) without it and at
 from 1.5 to 3 s the smoothed front is the rougher, 4.6 against 3.6 mm on
 average (3.1 and 3.0 mm before), and over the 3 s its mean roughness is 1.10
 of the other's (0.82 before). Its front never receded. It took 1,064 steps
-to 3 s (1,032) against the figure run's 1,109, and its own cost is 9.7 ms a
-step, 0.8 % of the run's wall time (4.7 ms and 0.5 % alone on the machine):
+to 3 s (1,032) against the figure run's 1,109, and its own cost is 9.2 ms a
+step, 0.5 % of the run's wall time to 9.3 s (4.7 ms and 0.5 % to 3 s alone
+on the machine):
 what the paper found it added to its computing time, this kernel, which
 reuses the step's neighbours and corrected kernel, hardly adds. This run is
 the paper's configuration, its friction and its smoothing. Its diameter
