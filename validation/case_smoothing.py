@@ -82,8 +82,8 @@ speed in every layer in both runs (each slides as a block on the friction
 plate); why the smoothed sheet slides faster, whether the smoothing next to
 the plate, where the bottom layer is averaged with the fluid above it only,
 undoes part of the wall's drag, is not checked. The
-rerun is 8-14 mm wider than the earlier smoothed run, where the figure run
-moved by 1-4 mm between the same two codes. The added viscosity is the
+rerun is 7-14 mm wider than the earlier smoothed run at 0.5-3 s, where the
+figure run moved by 3-4 mm between the same two codes. The added viscosity is the
 predicted one: 21 Pa s at the 1.1 ms steps of the lift (predicted 19.5 Pa s
 at 1.2 ms), 8.3 Pa s at the run's mean step to 3 s (2.82 ms), about the
 plastic viscosity. It matters because the concrete that leaves the cone is
