@@ -25,7 +25,7 @@ from typing import NamedTuple
 
 import numpy as np
 from numba import njit
-from scipy.spatial import ConvexHull, QhullError
+from scipy.spatial import ConvexHull, Delaunay, QhullError
 
 MIN_NEIGHBOURS = 3
 # over 180 deg, 0.5 deg apart (even, so +90 deg is one): the largest extent of a D = 0.8 m body is found to
@@ -167,6 +167,34 @@ def measure_spread(x, r0, centre=(0.0, 0.0), z_base=0.0, band=2.0, n_directions=
     d1, d2 = ext[i1], ext[(i1 + n_directions // 2) % n_directions]
     return Spread(float(0.5 * (d1 + d2)), float(d1), float(d2), float(theta[i1]),
                   float(front.mean()), float(front.max()), float(front.std()), len(p))
+
+
+def footprint_diameter(x, r0, centre=(0.0, 0.0), z_base=0.0, band=2.0):
+    """Diameter (m) of the disc whose area is the plate area that the spread covers, 2 sqrt(A / pi).
+
+    The EN reading (``measure_spread``) follows the farthest particle of each direction: a front that fingers
+    reads wider while the sheet behind it does not move. This reads the area instead. A is the area of the
+    Delaunay triangles of the coherent particles within ``band`` r0 of the plate (projected on it) whose edges
+    are all at most 2 r0 (what ``coherent`` counts as touching: a gap wider than that is uncovered plate), plus
+    the half width r0/2 along the covered region's boundary (a particle stands for a cube of side r0), so that a
+    lattice disc of radius R reads 2R within r0 and a hole or a notch reads as what it takes away.
+    """
+    x = np.asarray(x, dtype=float)
+    p = x[x[:, 2] - z_base <= band * r0, :2] - np.asarray(centre, dtype=float)
+    p = p[coherent(p, r0)]
+    try:
+        tri = Delaunay(p).simplices
+    except (QhullError, ValueError):  # fewer than three, or collinear (a single row): r0^2 a particle
+        return float(2 * np.sqrt(len(p) * r0 * r0 / np.pi))
+    a, b, c = (p[tri[:, k]] for k in range(3))
+    longest = np.maximum.reduce([np.hypot(*(b - a).T), np.hypot(*(c - b).T), np.hypot(*(a - c).T)])
+    tri, a, b, c = (v[longest <= 2.0 * r0 * (1 + 1e-9)] for v in (tri, a, b, c))
+    area = 0.5 * np.abs((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])).sum()
+    edges = np.sort(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]), axis=1)
+    edges, count = np.unique(edges, axis=0, return_counts=True)
+    rim = edges[count == 1]  # an edge of one kept triangle only is on the covered region's boundary
+    boundary = np.hypot(*(p[rim[:, 0]] - p[rim[:, 1]]).T).sum()
+    return float(2 * np.sqrt((area + 0.5 * r0 * boundary) / np.pi))
 
 
 def height_profile(x, r0, centre=(0.0, 0.0), z_base=0.0, r_max=None, n_bins=20):

@@ -190,3 +190,20 @@ def test_extents_equal_a_projection_of_every_particle(shape):
     i1 = np.argmax(ext)
     assert s.d1 == pytest.approx(ext[i1], abs=1e-12)
     assert s.d2 == pytest.approx(ext[(i1 + slump.N_DIRECTIONS // 2) % slump.N_DIRECTIONS], abs=1e-12)
+
+
+def test_footprint_of_a_disc_a_ring_and_a_tongue():
+    R = 0.2
+    assert slump.footprint_diameter(disc(R, layers=3), R0) == pytest.approx(2 * R, abs=R0)
+    # a hole takes its area away: a ring's footprint is the disc of the same area, 2 sqrt(R^2 - a^2)
+    a = 0.1
+    ring = lattice(lambda x, y: (np.hypot(x, y) <= R) & (np.hypot(x, y) > a), R + R0, layers=2)
+    assert slump.footprint_diameter(ring, R0) == pytest.approx(2 * math.sqrt(R * R - a * a), abs=2 * R0)
+    # a tongue two particles wide and 10 r0 long moves the EN front by 10 r0 but adds only its 20 r0^2
+    along = R - 0.5 * R0 + R0 * np.arange(1, 11)
+    tail = np.vstack([np.column_stack([along, np.full(10, y), np.full(10, 0.5 * R0)]) for y in (-0.5 * R0, 0.5 * R0)])
+    body = disc(R)
+    with_tail, without = (slump.footprint_diameter(p, R0) for p in (np.vstack([body, tail]), body))
+    # within 2 r0^2: where the tongue meets the rim, the lattice disc's boundary steps by up to r0
+    assert math.pi / 4 * (with_tail**2 - without**2) == pytest.approx(20 * R0 * R0, abs=2 * R0 * R0)
+    assert slump.measure_spread(np.vstack([body, tail]), R0).front_max - slump.measure_spread(body, R0).front_max > 9 * R0
