@@ -39,7 +39,10 @@ run's own: the wall time its step spent in the smoothing effect (the run's time
 split per effect, solver/run.py), per step and as a share of the run. The
 steps and the mean step (3 s over the steps) are those to 3 s, where the
 run recorded them (solver/run.py has written each frame's step since
-2026-12-18).
+2026-12-18). From the frames, where this checkout stores them: the
+footprint diameter (solver.slump.footprint_diameter: the covered plate area
+as a disc) next to the EN reading at 1, 3, 5, 7 and 9 s, for a front that
+fingers reads wider by EN than by the area it covers.
 
 **Checks.** What holds of every slump run, for both (it finishes, the two
 diameters agree within EN 12350-8's 50 mm), and for the run without smoothing
@@ -67,21 +70,22 @@ the full level measures it where the paper ran.
 
 **What the full level shows** (the paper's resolution and lift speed; the
 smoothed run again on 2026-12-23, on the model revision of 2026-12-18,
-stored to 9.3 s, one thread, beside other runs for most of its 3,804 s; in brackets
+stored to 13.6 s, one thread, beside other runs for most of its 9,349 s; in brackets
 the run of 2026-12-18, to 3 s, alone on the machine, 983 s, which came
 before that revision and before that morning's two Picard commits, as the
 sensitivity runs did: validation/case_sensitivity.py). With the smoothing,
 the spread is slower to 3 s: 358, 461, 487, 518 and 540 mm (350, 453,
 480, 505, 526) at 0.5, 1, 1.5, 2.2 and 3 s against 437, 513, 526, 542 and
 555 mm for the figure run, and t500 is **1.42 s (1.55) against 0.64 s**
-(Table 1: 2.2 s). Then the smoothed spread catches up and overtakes: 583
-against 582 mm at 5 s, 637 against 613 at 8 s, 664 against 624 at 9.3 s,
-its front rougher (a mean of 7.0 against 3.8 mm from 3 to 9.3 s). At 3 s its
+(Table 1: 2.2 s). Then the smoothed spread catches up and, by the EN
+reading, overtakes (by the area it covers it catches up and no more: the
+last paragraph): 583
+against 582 mm at 5 s, 637 against 613 at 8 s, 672 against 629 at 10 s and
+714 against 653 at 13.6 s, its front rougher (a mean of 9.3 against 4.0 mm
+from 3 to 13.6 s; 13.9 against 4.5 mm at 13.6 s). At 3 s its
 sheet beyond r = 0.2 m slides faster, 9.7 against 6.3 mm/s, at the same
 speed in every layer in both runs (each slides as a block on the friction
-plate); why the smoothed sheet slides faster, whether the smoothing next to
-the plate, where the bottom layer is averaged with the fluid above it only,
-undoes part of the wall's drag, is not checked. The
+plate); what that and the overtake come from is the last paragraph's. The
 rerun is 7-14 mm wider than the earlier smoothed run at 0.5-3 s, where the
 figure run moved by 3-4 mm between the same two codes. The added viscosity is the
 predicted one: 21 Pa s at the 1.1 ms steps of the lift (predicted 19.5 Pa s
@@ -101,8 +105,9 @@ to 0.5 s the front's roughness peaks at 4.6 mm (0.75 r0) without it and at
 from 1.5 to 3 s the smoothed front is the rougher, 4.6 against 3.6 mm on
 average (3.1 and 3.0 mm before), and over the 3 s its mean roughness is 1.10
 of the other's (0.82 before). Its front never receded. It took 1,064 steps
-to 3 s (1,032) against the figure run's 1,109, and its own cost is 9.2 ms a
-step, 0.5 % of the run's wall time to 9.3 s (4.7 ms and 0.5 % to 3 s alone
+to 3 s (1,032) against the figure run's 1,109, and its own cost is 9.8 ms a
+step, 0.3 % of the run's wall time to 13.6 s, whose late steps' viscous
+solves cost the more (4.7 ms and 0.5 % to 3 s alone
 on the machine):
 what the paper found it added to its computing time, this kernel, which
 reuses the step's neighbours and corrected kernel, hardly adds. This run is
@@ -110,6 +115,44 @@ the paper's configuration, its friction and its smoothing. Its diameter
 reading reaches 500 mm at 1.83 s (2.04 s before; 0.69 s without the
 smoothing). In the paper's own wording, "the flow spread to a diameter of
 500 mm in 2.2 s". EN 12350-8's first touch of the circle comes at 1.42 s.
+
+**Why the smoothed run overtakes** (2026-12-23, the figure run taken on from
+its 3 s frame to 9 s beside the smoothed one, and reading 582 and 620 mm
+at 5 and 9 s, its record's 582 and 621). Not by what the smoothing does
+in a step. A sheet that slides as a block is a uniform field, which the
+smoothing keeps; next to the friction plate (whose dummies lend the fluid
+particle its own velocity, solver/smoothing.py) one pass over the figure run's
+3 s state moves radial momentum from the layers above into the bottom one
+(+0.06 mm/s, 1 % of its 6 mm/s, in the bottom layer beyond r = 0.2 m;
+-0.01 to -0.05 mm/s in the four above) and takes 0.08 % of the sheet's radial
+momentum in all. Continued from one state with and without it (the
+checkpoint loaded into a solver.simulation.Simulation of each scene, so
+the two differ by the smoothing alone), the flows advance alike: from the
+figure run's 3 s state, 40 steps (0.29 s), the mean front radius 7.39
+against 7.32 mm/s and the sheet beyond 0.2 m 6.01 against 5.94 mm/s at the
+end (smoothed first); from the smoothed run's 9.8 s state, 30 steps (0.21 s),
+4.03 against 3.99 mm/s; and from that state without the smoothing, 100 steps
+(0.71 s), the EN diameter reaches 677.8 mm and the front's roughness 11.79 mm
+at 10.51 s, where the smoothed run itself reads 678.3 and 11.8. So the
+overtake is carried by the state the early smoothing left, and that state
+has a front that grows lobes. Its EN reading, which follows the farthest particle of
+each direction, runs ahead of the area it covers (the table "Footprint
+against the EN diameter", from the stored frames): the footprint diameter,
+that of the disc with the covered plate area (solver.slump.footprint_diameter),
+is 0.98 of the EN reading in the figure run at 1, 3, 5, 7 and 9 s (0.977-0.982),
+and falls in the smoothed run from 0.98 at 1 s to 0.96 at 5 s and 0.91 at 9 s,
+as its roughness grows from 5.0 mm at 4 s to 10.6 mm at 9 s (the figure run's
+3.6-4.1 mm). By the covered area the smoothed spread is behind the figure
+run's at 5 s (561 against 569 mm, the EN readings 583 and 582) and at 7 s
+(585 against 589; 619 and 603), and within half a spacing of it at 9 s (603
+against 606 mm; 660 and 620): what the EN reading shows as a lead of 40 mm
+is, by area, a spread that has caught up and no more.
+At 3 s the smoothed sheet is also the thicker (its column tops over the
+central 0.15 m 5.6 against 5.0 spacings; 540 against 554 mm spread), which
+drives the faster slide on a plate whose friction is a Navier slip with no
+static threshold. Why the smoothed front grows lobes and the other does not, from
+the rougher front the smoothing left at 1.5-3 s (4.6 against 3.6 mm), is not
+pinned down.
 """
 import math
 
@@ -118,6 +161,7 @@ import numpy as np
 from . import slumpcase, sweep
 
 SCENE = "mix1.toml"
+FOOTPRINT_TIMES = {"quick": (0.1, 0.25), "full": (1.0, 3.0, 5.0, 7.0, 9.0)}  # s: where the fronts are compared
 SIGMA2 = 0.502  # the corrected kernel's second moment over r0^2 at h = 1.3 r0 (solver/smoothing.py)
 
 
@@ -162,6 +206,36 @@ def _row(label, s, end, rho):
             f"{1000 * rough[-1]:.1f} ({rough[-1] / r0:.2f} r0) | {1000 * float(np.mean(rough)):.1f} |")
 
 
+def _footprint_table(res, runs, level, times):
+    """EN diameter against the footprint diameter (solver.slump.footprint_diameter), both read from the stored frame
+    nearest each of ``times`` (s) of each run of ``runs`` (plain, smoothed) whose frames this checkout stores (a run
+    known from its record only has none: its rows are left out)."""
+    from solver import slump
+    from solver.io import VTKHDFSeries
+    from solver.simulation import spacing
+
+    lines = ["| run | t (s) | diameter, EN reading (mm) | footprint diameter (mm) | footprint over EN diameter |", "|---|---|---|---|---|"]
+    read = {}
+    for run in runs:
+        path = run.folder(level) / "particles.vtkhdf"
+        if not path.exists():
+            continue
+        series = VTKHDFSeries(path)
+        stored = np.array(series.times())
+        r0 = spacing(run.resolved())
+        for t in (t for t in times if t <= stored[-1] + 1e-9):
+            tf, x, a = series.read(int(np.argmin(np.abs(stored - t))))
+            fluid = x[a["kind"] == slumpcase.FLUID]
+            en, foot = slump.measure_spread(fluid, r0).diameter, slump.footprint_diameter(fluid, r0)
+            read[run.label, round(tf, 6)] = foot
+            lines.append(f"| {run.label} | {tf:.2f} | {1000 * en:.0f} | {1000 * foot:.0f} | {foot / en:.3f} |")
+    plain, smoothed = (r.label for r in runs)
+    both = sorted({t for (_, t) in read if (plain, t) in read and (smoothed, t) in read})
+    if both:
+        res.check(f"footprint diameter at {both[-1]:g} s, smoothed minus not (m)", read[smoothed, both[-1]] - read[plain, both[-1]])
+    return "\n".join(lines) if read else "No run of this study has its frames in this checkout's store."
+
+
 def _cost(s):
     """Wall seconds per step of the smoothing effect, and its share of the run's wall time, over the run ``s``."""
     spent = s["time_split_s"]["smoothing"]
@@ -200,7 +274,8 @@ def run(level):
         res.check("wall time of the smoothing per step (s)", per_step)
         res.check("share of the run's wall time spent smoothing", share)
     times = tuple(t for t in (0.2, 0.5, 1.0, 2.2, 3.0, 5.0, 10.0, 17.0) if t <= final)
-    res.markdown("\n".join(lines) + "\n\n## Spread against time\n\n" + slumpcase.spread_table(summaries, times))
+    res.markdown("\n".join(lines) + "\n\n## Spread against time\n\n" + slumpcase.spread_table(summaries, times)
+                 + "\n\n## Footprint against the EN diameter\n\n" + _footprint_table(res, runs, level, FOOTPRINT_TIMES[level]))
     _figure(res, summaries)
     return res
 
