@@ -156,8 +156,15 @@ free-slip run has no particle below the plate's surface at 0.1, 0.2 and 0.3 s
 the free fall from the cone's top gives 2.4), the CFL step at 0.3 s is 0.27
 ms (0.14 before), and it first touches 500 mm at 0.21 s (0.19 before) and
 spreads 627 mm by 0.3 s. At 0.27 ms a step it would take about 2.5 h to 3 s,
-and it is stopped at 0.3 s again (it is not in this checkout's store: the
-page lists it as not run). The no-slip run on it (2026-12-23) has no
+and it is stopped at 0.3 s again. Run on (2026-12-23, one thread, 1,799 s)
+it spreads 850 mm by 0.4 s and 1,072 mm by 0.5 s, and stops at 0.507 s,
+step 1,669, when a particle leaves the domain: one that ran ahead of the
+front off the 1.5 m plate's edge (at r = 1.03 m, 3 mm below the plate's top,
+moving at 2.3 m/s). That is the page's FAIL for this run: the plate is too
+small for a spread that grows at about 2 m/s in diameter, not a failure of
+the step. A plate that held it to 3 s would be some metres wide, with
+millions of dummy particles at this spacing; the free-slip limit is read
+here to 0.5 s. The no-slip run on it (2026-12-23) has no
 concrete particle below the plate's surface at 3 s (117 before, 23 of them
 deeper than 1 mm), its lowest particle 2.9 mm above it (2.7 mm in the figure
 run), and it stops 7 mm wider, at 494 mm.
