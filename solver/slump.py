@@ -132,6 +132,13 @@ def coherent(p, r0, min_neighbours=MIN_NEIGHBOURS):
     return _has_neighbours(p, c, key, np.argsort(key), ny, nz, radius * radius, min_neighbours)
 
 
+def _on_plate(x, r0, centre, z_base, band):
+    """The coherent particles within ``band`` r0 of the plate, in plate coordinates about ``centre`` (N, 2), m."""
+    x = np.asarray(x, dtype=float)
+    p = x[x[:, 2] - z_base <= band * r0, :2] - np.asarray(centre, dtype=float)
+    return p[coherent(p, r0)]
+
+
 def measure_spread(x, r0, centre=(0.0, 0.0), z_base=0.0, band=2.0, n_directions=N_DIRECTIONS, n_sectors=N_SECTORS):
     """The spread at one instant from the coherent particles within ``band`` r0 of the plate.
 
@@ -139,9 +146,7 @@ def measure_spread(x, r0, centre=(0.0, 0.0), z_base=0.0, band=2.0, n_directions=
     d1 = max over theta, d2 = d(theta1 + 90 deg). Front radius per 5 deg sector = the largest distance from
     the axis of a particle in it plus r0/2; empty sectors are skipped.
     """
-    x = np.asarray(x, dtype=float)
-    p = x[x[:, 2] - z_base <= band * r0, :2] - np.asarray(centre, dtype=float)
-    p = p[coherent(p, r0)]
+    p = _on_plate(x, r0, centre, z_base, band)
     if len(p) == 0:
         return Spread(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0)
     r = np.hypot(p[:, 0], p[:, 1])
@@ -179,9 +184,7 @@ def footprint_diameter(x, r0, centre=(0.0, 0.0), z_base=0.0, band=2.0):
     the half width r0/2 along the covered region's boundary (a particle stands for a cube of side r0), so that a
     lattice disc of radius R reads 2R within r0 and a hole or a notch reads as what it takes away.
     """
-    x = np.asarray(x, dtype=float)
-    p = x[x[:, 2] - z_base <= band * r0, :2] - np.asarray(centre, dtype=float)
-    p = p[coherent(p, r0)]
+    p = _on_plate(x, r0, centre, z_base, band)
     try:
         tri = Delaunay(p).simplices
     except (QhullError, ValueError):  # fewer than three, or collinear (a single row): r0^2 a particle
