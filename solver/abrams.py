@@ -99,3 +99,8 @@ def cone_volume(raw_or_scene):
     v = {k.path: _value(raw_or_scene, k) for k in KEYS}
     r1, r2 = v["cone.base_radius"], v["cone.top_radius"]
     return math.pi * v["cone.height"] * (r1 * r1 + r1 * r2 + r2 * r2) / 3.0
+
+
+def plate_half_width(raw_or_scene):
+    """Half the side of the square base plate (m); the plate is centred on the cone's axis."""
+    return 0.5 * _value(raw_or_scene, next(k for k in KEYS if k.path == "plate.size"))

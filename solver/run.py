@@ -6,6 +6,11 @@ Files in the output folder (all written atomically, see :mod:`solver.io`):
   summary.json       the resolved scene, counts, step statistics, per frame the diagnostics and the cost to it;
   report.md/.png     a readable page of the same, when the run ends or stops.
 
+A slump-flow run (``template = "slump"``) also ends, finished, when concrete
+first lies beyond the plate's edge: the test is over there (EN 12350-8's plate
+must hold the spread), and the summary's ``diagnosis`` and ``left_plate`` say
+when and where; it would otherwise go on until the particle left the domain.
+
 Time steps are shortened so that every frame falls exactly on a multiple of
 ``output.every``; a resumed run starts from the checkpoint's state, with the
 same step sequence, and so ends where an uninterrupted run ends. A resume may
@@ -25,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import io, report
+from . import abrams, io, report
 from .particles import FLUID, Particles
 from .projection import SolverDiverged
 from .scene import SceneError, all_keys
@@ -70,7 +75,7 @@ class Runner:
             raise SceneError(f"--resume {str(self.out)!r}: no {CHECKPOINT} there to resume from")
         self.slump = None
         if scene["template"] == "slump":
-            self.slump = SlumpRecorder(threshold=scene["slump"]["stop_speed"])
+            self.slump = SlumpRecorder(threshold=scene["slump"]["stop_speed"], plate_half_width=abrams.plate_half_width(scene))
         if not resume:
             self.sim = Simulation(scene)
         io.check_writable(self.out)
@@ -160,7 +165,8 @@ class Runner:
         last_print = -math.inf
         t_start = sim.t
         until_stopped = self.scene["run"]["until_stopped"] and self.slump is not None
-        while sim.t < end * (1 - 1e-12) and s["steps"] < self.scene["run"]["max_steps"] and not (until_stopped and self.slump.stopped):
+        while sim.t < end * (1 - 1e-12) and s["steps"] < self.scene["run"]["max_steps"] and not (until_stopped and self.slump.stopped) \
+                and self._left_plate() is None:
             next_frame = min(end, self._next_frame(every))
             next_sample = self._next_sample()
             try:
@@ -170,6 +176,8 @@ class Runner:
                 self._write_summary("blew-up", str(err))
                 raise RunFailed(f"{err}; the last good state (t = {self.diagnostics[-1]['time_s']:.6g} s) is in {self.out / CHECKPOINT}") from None
             s["steps"] += 1
+            if self.slump is not None:
+                self.slump.watch_edge(sim.t, sim.state.x[sim.state.kind == FLUID])
             s["dt_min_s"] = min(s["dt_min_s"], info.dt)
             s["dt_max_s"] = max(s["dt_max_s"], info.dt)
             s["dt_sum_s"] += info.dt
@@ -195,9 +203,21 @@ class Runner:
                 last_print = now
                 self._progress(info, now - start_wall, t_start)
         s["wall_time_s"] = wall_before + time.perf_counter() - start_wall
-        self._write_summary("finished")
-        print(f"finished: t = {sim.t:.6g} s in {s['steps']} steps, {s['wall_time_s']:.1f} s wall; output in {self.out}", file=self.stream)
+        ended = self._left_plate()
+        self._write_summary("finished", ended)
+        print(f"finished: t = {sim.t:.6g} s in {s['steps']} steps, {s['wall_time_s']:.1f} s wall" + (f" ({ended})" if ended else "")
+              + f"; output in {self.out}", file=self.stream)
         return s
+
+    def _left_plate(self):
+        """Why the slump-flow test is over before its end time, or None: concrete beyond the plate's edge (EN 12350-8's
+        plate must hold the spread; the particle would go on to leave the domain, a blow-up that is not the step's)."""
+        edge = self.slump.left_plate if self.slump is not None else None
+        if edge is None:
+            return None
+        x, y = edge["xy_m"]
+        return (f"the concrete left the plate at t = {edge['t_s']:.6g} s: a fluid particle at (x, y) = ({x:.3f}, {y:.3f}) m, "
+                f"beyond the edge of the {2 * self.slump.plate_half_width:g} m plate; the slump-flow test ends there")
 
     def _next_frame(self, every):
         """Simulated time of the next frame: the first multiple of ``every`` after the last frame (s)."""

@@ -18,7 +18,10 @@ Robustness rules (why): SPH throws off the odd particle at a splashing front.
   pair or triple is ignored.
 
 ``SlumpRecorder`` is fed (t, x, r0) at every output and accumulates the series;
-its ``summary()`` is the slump part of summary.json.
+its ``summary()`` is the slump part of summary.json. Given the plate's half-width
+it also notes when concrete first lies beyond the plate's edge: EN 12350-8's
+plate must hold the spread, and a test whose concrete runs off it is over
+(``left_plate``, which a run loop ends the run on).
 """
 from bisect import bisect_left
 from typing import NamedTuple
@@ -200,6 +203,16 @@ def footprint_diameter(x, r0, centre=(0.0, 0.0), z_base=0.0, band=2.0):
     return float(2 * np.sqrt((area + 0.5 * r0 * boundary) / np.pi))
 
 
+def beyond_plate(x, half_width, centre=(0.0, 0.0)):
+    """Index of the particle of x (N, 3) m farthest beyond the edge of the square plate of half-width ``half_width``
+    (m) about ``centre``, or None if every particle lies over the plate (any height: one that ran off and fell counts)."""
+    if not len(x):
+        return None
+    out = np.max(np.abs(x[:, :2] - np.asarray(centre, dtype=float)), axis=1) - half_width
+    i = int(np.argmax(out))
+    return i if out[i] > 0.0 else None
+
+
 def height_profile(x, r0, centre=(0.0, 0.0), z_base=0.0, r_max=None, n_bins=20):
     """Layer height above the plate in ``n_bins`` radial bins out to ``r_max`` (default: the front), m.
 
@@ -282,12 +295,18 @@ def detect_stop(t, r, threshold=STOP_SPEED, window=STOP_WINDOW, lift_start=0.0):
 class SlumpRecorder:
     """Accumulates the spread series; ``summary()`` is JSON-ready. A record costs ~20-50 ms at 100k particles
     (~10 ms at 24k), so feed it at the output interval (say every 0.01-0.05 s), not every step.
-    ``stopped`` is kept up to date at every record, so a run loop can end a run on it (run.until_stopped).
+    ``stopped`` is kept up to date at every record, so a run loop can end a run on it (run.until_stopped); and
+    ``left_plate``, by :meth:`watch_edge`: None while all the concrete lies over the plate of half-width
+    ``plate_half_width`` (m; inf: no edge), else the time (s) and the plate coordinates (m) of the particle farthest
+    beyond the edge when one first did not.
     """
 
-    def __init__(self, centre=(0.0, 0.0), z_base=0.0, lift_start=0.0, threshold=STOP_SPEED, window=STOP_WINDOW):
+    def __init__(self, centre=(0.0, 0.0), z_base=0.0, lift_start=0.0, threshold=STOP_SPEED, window=STOP_WINDOW,
+                 plate_half_width=np.inf):
         self.centre, self.z_base, self.lift_start = tuple(float(c) for c in centre), float(z_base), float(lift_start)
         self.threshold, self.window = float(threshold), float(window)
+        self.plate_half_width = float(plate_half_width)
+        self.left_plate = None
         self.t, self.samples = [], []
         self.front = []  # mean front radius, for the stop detection
         self.stop_time = self.detected_at = None
@@ -312,6 +331,15 @@ class SlumpRecorder:
                                                        self.threshold, self.window, self.lift_start)
             self.detected_at = self.t[-1] if self.stopped else None
         return s
+
+    def watch_edge(self, t, x):
+        """Note the first time (s) at which a particle of x (N, 3) m lies beyond the plate's edge (``left_plate``).
+        Cheap (a max over the particles): a run loop calls it every step, so that concrete running off the plate at
+        the CFL speed cannot cross the domain's margin beyond the edge between two records."""
+        if self.left_plate is None and np.isfinite(self.plate_half_width):
+            i = beyond_plate(x, self.plate_half_width, self.centre)
+            if i is not None:
+                self.left_plate = {"t_s": float(t), "xy_m": (np.asarray(x[i, :2], dtype=float) - self.centre).tolist()}
 
     def state(self):
         """JSON-ready state for a checkpoint (the last positions are not kept: :meth:`restore` takes them)."""
@@ -338,6 +366,7 @@ class SlumpRecorder:
                        "front_radius_m": col["front_radius"], "front_max_m": col["front_max"],
                        "front_roughness_m": col["roughness"]},
             "stop_detected_at_s": self.detected_at,
+            "left_plate": self.left_plate,
             "stop_threshold_m_s": self.threshold, "stop_window_s": self.window, "lift_start_s": self.lift_start,
         }
         out["height_profile"] = {"r_m": [], "h_m": []}

@@ -207,3 +207,23 @@ def test_footprint_of_a_disc_a_ring_and_a_tongue():
     # within 2 r0^2: where the tongue meets the rim, the lattice disc's boundary steps by up to r0
     assert math.pi / 4 * (with_tail**2 - without**2) == pytest.approx(20 * R0 * R0, abs=2 * R0 * R0)
     assert slump.measure_spread(np.vstack([body, tail]), R0).front_max - slump.measure_spread(body, R0).front_max > 9 * R0
+
+
+def test_concrete_beyond_the_plate_edge():
+    # a disc of R = 0.2 m on a square plate of half-width 0.25 m lies over it; a particle 1 mm past the edge
+    # along y (and below the plate's top, as one that ran off and fell) is beyond it, in plate coordinates
+    centre = (0.45, 0.45)
+    p = disc(0.2) + [*centre, 0.0]
+    assert slump.beyond_plate(p, 0.25, centre) is None
+    off = np.vstack([p, [[0.45 + 0.1, 0.45 - 0.251, -0.003]]])
+    assert slump.beyond_plate(off, 0.25, centre) == len(p)
+    rec = slump.SlumpRecorder(centre=centre, plate_half_width=0.25)
+    rec.watch_edge(0.1, p)
+    assert rec.left_plate is None
+    rec.watch_edge(0.2, off)
+    rec.watch_edge(0.3, off + [0.01, 0.0, 0.0])  # the first time is kept
+    assert rec.left_plate["t_s"] == 0.2 and rec.left_plate["xy_m"] == pytest.approx([0.1, -0.251])
+    # without a plate's half-width there is no edge
+    free = slump.SlumpRecorder(centre=centre)
+    free.watch_edge(0.2, off)
+    assert free.left_plate is None

@@ -5,14 +5,19 @@ plate, Mix 1's density, viscosity and yield stress, coarse (about 1,500
 particles). References: the filled volume pi H (R^2 + R r + r^2) / 3 =
 5.498e-3 m^3; at rest in a cone that does not move (a lift speed of 1e-9 m/s)
 the concrete stays inside its walls and comes to rest; leaving out the dummy
-particles out of reach changes nothing. (The spread and the volume through a
+particles out of reach changes nothing; concrete that runs off the plate ends
+the run, whose test is then over, before it leaves the domain. (The spread and the volume through a
 run: validation/test_coarse_slump.py.)
 """
+import io
+import json
+
 import numpy as np
 import pytest
 
 from solver import abrams, scene
 from solver.particles import FLUID
+from solver.run import Runner
 from solver.scene import SceneError
 from solver.simulation import Simulation
 
@@ -76,6 +81,21 @@ def test_cone_is_taken_away_after_its_lift_height():
         sim.step(dt_cap=0.02 - sim.t)
     assert not (sim.state.wall == 1).any()
     assert _scene()["wall"][1]["travel"] == 0.3  # by default the cone's height
+
+
+def test_concrete_running_off_the_plate_ends_the_run(tmp_path):
+    # lifted at 1 m/s from a 0.4 m plate with frictionless walls, the concrete crosses the 100 mm between the
+    # cone's base and the plate's edge in a few tenths of a second; the run ends there, before its end time, as a
+    # finished test whose diagnosis says why, not as a blow-up when the particle leaves the domain 20 mm further
+    # out (5 % of the plate beyond its edge, solver/abrams.py). 700 particles: the event, not the flow, is tested
+    sc = _scene(walls={"base": "free-slip", "cone": "free-slip"}, cone={"lift_speed": 1.0},
+                run={"end_time": 0.5}, resolution={"particles": 700})
+    Runner(sc, tmp_path, stream=io.StringIO()).run()
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["status"] == "finished" and "left the plate" in summary["diagnosis"]
+    edge = summary["left_plate"]
+    assert edge["t_s"] == summary["time_s"] < 0.5
+    assert 0.2 < np.abs(edge["xy_m"]).max() < sc["domain"]["hi"][0]
 
 
 @pytest.mark.slow
