@@ -101,12 +101,43 @@ start too fast (t500 above) and a friction, read as a traction, that lets
 the plug slide further in 17 s than the paper's did; `case_mix1_flow.py`
 has the run's numbers.
 
-**Mix 1 at 1 m/s** (2026-12-18, the run stored to 1.4 s): t500 0.26 s, the
-fast lift letting the column fall free (`case_mix1_flow.py`); the same
-inertial collapse as at 0.15 m/s, with the cone no longer holding it.
+**Mix 1 at 1 m/s**: the run of 2026-12-18, stored then to 1.4 s, gave t500
+0.26 s, the fast lift letting the column fall free (`case_mix1_flow.py`);
+the same inertial collapse as at 0.15 m/s, with the cone no longer holding
+it. That store is gone, and its rerun (2026-12-23) is on the page as far as
+it is stored.
 
-**Mix 4 at 1 m/s** (2026-12-18): t500 2.02 s against 3 s, outside the half
-second, where the same mix at 0.15 m/s gives 2.89 s. The spread diameters
+**Mix 2** (both lifts to 17 s; `case_mix2_flow.py`). Lifted at 0.15 m/s it
+first touches the circle at 2.60 s and its diameter reaches 500 mm at
+2.89 s: within Table 1's half second of 3 s, with nothing fitted to Mix 2.
+At 1 m/s it touches at 1.44 s, outside it. At 17 s the two lifts are at 652
+and 658 mm, the fronts still moving at 2.8 and 2.4 mm/s, towards Table 1's
+final 760 mm: no final spread, the runs ending at the paper's 17 s.
+
+**Mix 3**, which the paper did not simulate (`case_mix3_flow.py`; stored to
+16.5 s at 0.15 m/s and 12.3 s at 1 m/s): t500 0.52 and 0.24 s against
+Table 1's 3 s, both outside the half second. With Mix 1's yield stress, a
+plastic viscosity 3.2 times lower (3.1 against 9.77 Pa s) and a density 9 %
+lower, it runs a little ahead of Mix 1 (578 against 555 mm at 3 s at
+0.15 m/s), where the laboratory has it behind (t500 3 s against 2.2 s).
+
+**Across the mixes.** At 0.15 m/s the t500 of the two fibre mixes agrees
+with Table 1 (2.60 and 2.90 s) and that of the two mixes with the lowest
+plastic viscosity does not (Mix 1 0.64 s, Mix 3 0.52 s). The runs order
+the mixes by their plastic viscosity (3.1, 9.77, 42.1 and 54.3 Pa s for
+Mixes 3, 1, 2 and 4): at 1 s, 545, 513, 428 and 417 mm. Table 1 orders
+them otherwise (Mix 1 fastest, the other three alike at 3 s). With one
+yield stress for every mix (the paper's 200 Pa, which it takes to be
+"nearly constant over a wide range of plastic viscosities") and Table 1's
+plastic viscosities, this model does not give Table 1's t500
+across the mixes, and the paper, which simulated Mixes 1, 2 and 4, does
+not say which of its parameters made its t500 "match exactly" for each: for
+Mix 1 it names the friction, fitted with its velocity smoothing on (above).
+
+**Mix 4 at 1 m/s** (the run of 2026-12-18 to 17 s, which kept no record;
+its rerun, stored to 10.2 s, agrees with it within a millimetre so far):
+t500 2.02 s against 3 s, outside the half second, where the same mix at
+0.15 m/s gives 2.90 s (2.89 s in the run of 2026-12-18). The spread diameters
 of the two lift speeds differ by 112 mm at 0.2 s, 41 mm at 1 s, 26 mm at
 2.2 s and 24 mm at 3 s, and are within a millimetre from 10 s on (648 and
 647 mm at 17 s). When the fast lift's concrete first touches the circle,
