@@ -99,7 +99,10 @@ at 10 s and 22 mm at 17 s: the fast start, fading, on top of a plug that is
 itself 49 mm past the paper's number at 17 s. So the run's excess is a
 start too fast (t500 above) and a friction, read as a traction, that lets
 the plug slide further in 17 s than the paper's did; `case_mix1_flow.py`
-has the run's numbers.
+has the run's numbers. With the paper's velocity smoothing on
+(`case_smoothing.py`, to 17 s on 2026-12-23) the EN reading is 738 mm at
+17 s, but that front has grown lobes: by the plate area it covers the
+smoothed spread is a disc of 652 mm, 52 mm past the paper's 600 mm.
 
 **Mix 1 at 1 m/s**: the run of 2026-12-18, stored then to 1.4 s, gave t500
 0.26 s, the fast lift letting the column fall free (`case_mix1_flow.py`);

@@ -70,7 +70,8 @@ the full level measures it where the paper ran.
 
 **What the full level shows** (the paper's resolution and lift speed; the
 smoothed run again on 2026-12-23, on the model revision of 2026-12-18,
-stored to 13.6 s, one thread, beside other runs for most of its 9,349 s; in brackets
+to the paper's 17 s, one thread, beside other runs for most of its 15,532 s and
+continued from its checkpoint in three sessions; in brackets
 the run of 2026-12-18, to 3 s, alone on the machine, 983 s, which came
 before that revision and before that morning's two Picard commits, as the
 sensitivity runs did: validation/case_sensitivity.py). With the smoothing,
@@ -81,8 +82,9 @@ the spread is slower to 3 s: 358, 461, 487, 518 and 540 mm (350, 453,
 reading, overtakes (by the area it covers it catches up and no more: the
 last paragraph): 583
 against 582 mm at 5 s, 637 against 613 at 8 s, 672 against 629 at 10 s and
-714 against 653 at 13.6 s, its front rougher (a mean of 9.3 against 4.0 mm
-from 3 to 13.6 s; 13.9 against 4.5 mm at 13.6 s). At 3 s its
+714 against 653 at 13.6 s and 738 against 671 at 17 s, its front rougher (a
+mean of 10.7 against 4.2 mm from 3 to 17 s; 18.0 against 4.9 mm at 17 s).
+At 3 s its
 sheet beyond r = 0.2 m slides faster, 9.7 against 6.3 mm/s, at the same
 speed in every layer in both runs (each slides as a block on the friction
 plate); what that and the overtake come from is the last paragraph's. The
@@ -105,8 +107,8 @@ to 0.5 s the front's roughness peaks at 4.6 mm (0.75 r0) without it and at
 from 1.5 to 3 s the smoothed front is the rougher, 4.6 against 3.6 mm on
 average (3.1 and 3.0 mm before), and over the 3 s its mean roughness is 1.10
 of the other's (0.82 before). Its front never receded. It took 1,064 steps
-to 3 s (1,032) against the figure run's 1,109, and its own cost is 9.8 ms a
-step, 0.3 % of the run's wall time to 13.6 s, whose late steps' viscous
+to 3 s (1,032) against the figure run's 1,109, and its own cost is 10.0 ms a
+step, 0.2 % of the run's wall time to 17 s, whose late steps' viscous
 solves cost the more (4.7 ms and 0.5 % to 3 s alone
 on the machine):
 what the paper found it added to its computing time, this kernel, which
@@ -146,7 +148,17 @@ as its roughness grows from 5.0 mm at 4 s to 10.6 mm at 9 s (the figure run's
 run's at 5 s (561 against 569 mm, the EN readings 583 and 582) and at 7 s
 (585 against 589; 619 and 603), and within half a spacing of it at 9 s (603
 against 606 mm; 660 and 620): what the EN reading shows as a lead of 40 mm
-is, by area, a spread that has caught up and no more.
+is, by area, a spread that has caught up and no more. The smoothed front
+goes on growing lobes to 17 s: its footprint is 0.89 of its EN reading at
+13 s and 0.88 at 17 s, 652 mm where the EN reading is 738 mm. The figure
+run's frames after 9 s are not stored (its record is a summary); had its
+ratio stayed at 0.98, its footprint would be about 657 mm at 17 s, and the
+two spreads would be within 5 mm by area where their EN readings differ by
+67 mm: an estimate, not a measurement.
+Neither run stops by 17 s: over the last second the mean front radius
+grows at 2.7 mm/s without the smoothing and 4.7 mm/s with it, above the stop
+rule's 1 mm/s (`slump.stop_speed`), so there is no final spread to compare,
+as in the paper, which stopped its runs there too.
 At 3 s the smoothed sheet is also the thicker (its column tops over the
 central 0.15 m 5.6 against 5.0 spacings; 540 against 554 mm spread), which
 drives the faster slide on a plate whose friction is a Navier slip with no
