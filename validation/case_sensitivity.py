@@ -156,15 +156,30 @@ free-slip run has no particle below the plate's surface at 0.1, 0.2 and 0.3 s
 the free fall from the cone's top gives 2.4), the CFL step at 0.3 s is 0.27
 ms (0.14 before), and it first touches 500 mm at 0.21 s (0.19 before) and
 spreads 627 mm by 0.3 s. At 0.27 ms a step it would take about 2.5 h to 3 s,
-and it is stopped at 0.3 s again. Run on (2026-12-23, one thread, 1,799 s)
-it spreads 850 mm by 0.4 s and 1,072 mm by 0.5 s, and stops at 0.507 s,
-step 1,669, when a particle leaves the domain: one that ran ahead of the
-front off the 1.5 m plate's edge (at r = 1.03 m, 3 mm below the plate's top,
-moving at 2.3 m/s). That is the page's FAIL for this run: the plate is too
-small for a spread that grows at about 2 m/s in diameter, not a failure of
-the step. A plate that held it to 3 s would be some metres wide, with
-millions of dummy particles at this spacing; the free-slip limit is read
-here to 0.5 s. The no-slip run on it (2026-12-23) has no
+and it is stopped at 0.3 s again. Run on (2026-12-23, one thread, 1,597 s)
+it spreads 850 mm by 0.4 s, and at 0.469 s (step 1,523) concrete first lies
+beyond the 1.5 m plate's edge, a particle ahead of the front at (x, y) =
+(-0.750, 0.564) m: the run ends there, the slump-flow test over
+(solver/run.py: EN 12350-8's plate must hold the spread). Before that rule,
+earlier the same day, the run went on to 1,072 mm at 0.5 s and stopped at
+0.507 s as blown up, when that particle left the domain. The plate is too
+small for a spread that grows at about 2 m/s in diameter; a plate that held
+it to 3 s would be some metres wide, with millions of dummy particles at
+this spacing, so the free-slip limit is read here to 0.47 s.
+Its check fails: at its last frame (0.4 s) one concrete particle is 64 mm
+(10.4 spacings) above the cone's initial top. It is not concrete that the
+cone lifted. That particle (pid 2896) started at the bottom of the cone
+next to its wall, was squeezed out under the lifting cone's lower edge by
+0.1 s (r = 0.11 m, 3 mm above the plate), and by 0.2 s was inside the
+cone's dummy layers (r = 0.083 m, where at its height they span 0.077 to
+0.097 m), rising through them at 0.9-1.0 m/s, unslowed by gravity, with no
+fluid neighbour from 0.3 s on, out over the cone's top at 0.4 s. A fluid
+particle that enters a moving wall's dummy layers through their open end is
+not pushed back out: a defect of the wall contact (solver/boundaries.py),
+found here and not fixed (a fix changes the model revision, and so every
+stored run). In the four runs with friction or no-slip walls no concrete is
+above 0.3 m in any frame to 2 s, when the cone is taken away (frames 0.1 s
+apart). The no-slip run on it (2026-12-23) has no
 concrete particle below the plate's surface at 3 s (117 before, 23 of them
 deeper than 1 mm), its lowest particle 2.9 mm above it (2.7 mm in the figure
 run), and it stops 7 mm wider, at 494 mm.
@@ -178,7 +193,9 @@ time at which the diameter reading reaches 500 mm (the paper's wording,
 **Checks.** With both walls free-slip nothing but the pressure acts on the
 concrete from the cone, and a cone lifted from a conical wall that widens
 downwards moves away from the concrete: no concrete may rise above its
-initial top by more than a spacing (the fill's own noise). With both walls
+initial top by more than a spacing (the fill's own noise), read at the
+study's end or, for a run whose concrete left the plate before it, at its
+last frame. With both walls
 no-slip nothing slides, and the yield stress alone must stop the spread
 where Roussel & Coussot's pancake on a no-slip plate ends (461 mm for Mix 1,
 `case_final_spread.py`): its spread at 3 s against that, within EN
@@ -253,6 +270,12 @@ def run(level):
                 held = 2.0 * yield_radius(m["yield_stress"], m["density"], cone_volume(s["scene"]))
                 res.check(f"{label}: abs(spread at {end:g} s minus the yield pancake's on a no-slip plate, {1000 * held:.0f} mm) (m)",
                           abs(sweep.spread_at(s, end) - held), slumpcase.EN_DIAMETERS)
+        elif s.get("left_plate") and w[1]["condition"] == "free-slip":
+            # ended when its concrete ran off the plate (solver/run.py): what the cone did to it is read at its last frame
+            last = s["diagnostics"][-1]["time_s"]
+            top = lifted(s, last)[1]
+            res.check(f"{label}: highest concrete particle above the cone's initial top at its last frame, t = {last:.2f} s (spacings)",
+                      (top - HEIGHT) / s["spacing_m"], 1.0)
         friction = w[0]["condition"] == "friction"  # the coefficient acts on friction walls only
         lines.append(f"| {label} | base {w[0]['condition']}, cone {w[1]['condition']} | "
                      f"{format(w[0]['friction_coefficient'], '.4g') if friction else '—'} | "
