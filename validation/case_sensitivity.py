@@ -173,9 +173,15 @@ next to its wall, was squeezed out under the lifting cone's lower edge by
 0.1 s (r = 0.11 m, 3 mm above the plate), and by 0.2 s was inside the
 cone's dummy layers (r = 0.083 m, where at its height they span 0.077 to
 0.097 m), rising through them at 0.9-1.0 m/s, unslowed by gravity, with no
-fluid neighbour from 0.3 s on, out over the cone's top at 0.4 s. A fluid
+fluid neighbour from 0.3 s on, out over the cone's top at 0.4 s. Why its
+weight does not slow it is, likely, the wall's ghost pressure: a particle
+whose neighbours are all dummies has the ghosts' pressure gradient alone,
+the hydrostatic rho g along the wall (solver/projection.py, for rows next to
+a free surface) and a normal term that holds its normal velocity to the
+wall's, and together they carry its weight (not checked by a test). A fluid
 particle that enters a moving wall's dummy layers through their open end is
-not pushed back out: a defect of the wall contact (solver/boundaries.py),
+not pushed back out: a defect of the wall contact (solver/boundaries.py,
+solver/projection.py),
 found here and not fixed (a fix changes the model revision, and so every
 stored run). In the four runs with friction or no-slip walls no concrete is
 above 0.3 m in any frame to 2 s, when the cone is taken away (frames 0.1 s
