@@ -178,7 +178,11 @@ weight does not slow it is, likely, the wall's ghost pressure: a particle
 whose neighbours are all dummies has the ghosts' pressure gradient alone,
 the hydrostatic rho g along the wall (solver/projection.py, for rows next to
 a free surface) and a normal term that holds its normal velocity to the
-wall's, and together they carry its weight (not checked by a test). A fluid
+wall's, and together they carry its weight. Stepped on from the run's last
+checkpoint (0.4 s), its vertical velocity changes by +1e-6 to +4e-6 m/s a
+step, where its weight alone takes 2.6e-3 m/s off it, at a pressure of 0:
+its weight is carried exactly, as that reading has it; which term carries
+it was not isolated. A fluid
 particle that enters a moving wall's dummy layers through their open end is
 not pushed back out: a defect of the wall contact (solver/boundaries.py,
 solver/projection.py),
