@@ -182,14 +182,13 @@ wall's, and together they carry its weight. Stepped on from the run's last
 checkpoint (0.4 s), its vertical velocity changes by +1e-6 to +4e-6 m/s a
 step, where its weight alone takes 2.6e-3 m/s off it, at a pressure of 0:
 its weight is carried exactly, as that reading has it; which term carries
-it was not isolated. A fluid
-particle that enters a moving wall's dummy layers through their open end is
-not pushed back out: a defect of the wall contact (solver/boundaries.py,
-solver/projection.py),
-found here and not fixed (a fix changes the model revision, and so every
-stored run). In the four runs with friction or no-slip walls no concrete is
-above 0.3 m in any frame to 2 s, when the cone is taken away (frames 0.1 s
-apart). The no-slip run on it (2026-12-23) has no
+it was not isolated. A fluid particle that enters a moving wall's dummy
+layers through their open end is not pushed back out: a defect of the wall
+contact (solver/boundaries.py, solver/projection.py), found here and not
+fixed (a fix changes the model revision, and so every stored run). In the
+four runs with friction or no-slip walls no concrete is above 0.3 m in any
+frame to 2 s, when the cone is taken away (frames 0.1 s apart).
+On the model revision of 2026-12-18 the no-slip run (2026-12-23) has no
 concrete particle below the plate's surface at 3 s (117 before, 23 of them
 deeper than 1 mm), its lowest particle 2.9 mm above it (2.7 mm in the figure
 run), and it stops 7 mm wider, at 494 mm.
