@@ -173,19 +173,25 @@ next to its wall, was squeezed out under the lifting cone's lower edge by
 0.1 s (r = 0.11 m, 3 mm above the plate), and by 0.2 s was inside the
 cone's dummy layers (r = 0.083 m, where at its height they span 0.077 to
 0.097 m), rising through them at 0.9-1.0 m/s, unslowed by gravity, with no
-fluid neighbour from 0.3 s on, out over the cone's top at 0.4 s. Why its
-weight does not slow it is, likely, the wall's ghost pressure: a particle
-whose neighbours are all dummies has the ghosts' pressure gradient alone,
-the hydrostatic rho g along the wall (solver/projection.py, for rows next to
-a free surface) and a normal term that holds its normal velocity to the
-wall's, and together they carry its weight. Stepped on from the run's last
-checkpoint (0.4 s), its vertical velocity changes by +1e-6 to +4e-6 m/s a
-step, where its weight alone takes 2.6e-3 m/s off it, at a pressure of 0:
-its weight is carried exactly, as that reading has it; which term carries
-it was not isolated. A fluid particle that enters a moving wall's dummy
-layers through their open end is not pushed back out: a defect of the wall
-contact (solver/boundaries.py, solver/projection.py), found here and not
-fixed (a fix changes the model revision, and so every stored run). In the
+fluid neighbour from 0.3 s on, out over the cone's top at 0.4 s. What
+carries its weight was measured by stepping on from the run's last
+checkpoint (0.4 s; three steps of 0.27 ms, a one-off script, not
+committed): a free-surface particle at P = 0, its 23 or 24 neighbours all
+the cone's dummies, whose weight takes 2.645e-3 m/s off its vertical
+velocity a step while the projection gives 2.653e-3 m/s back. Split into
+the two terms of the ghost pressure (solver/projection.py, `_ghost`): the
+tangential continuation gives 2.595e-3 m/s of it, within 1 % of gravity's
+component along the cone's wall there, and the normal term 5.8e-5 m/s,
+holding its normal velocity to the wall's (-0.025 m/s, both). For a row
+next to a free surface the continued gradient is the hydrostatic rho g,
+the pressure gradient of concrete resting against a wall; a lone particle
+at P = 0 has no concrete above it, yet inside a full support of dummies the
+corrected gradient of that continuation is rho g along the wall exactly,
+so gravity along the wall is cancelled and the particle keeps the
+0.9 m/s it had, while the cone rises at 0.15 m/s. A fluid particle that
+enters a moving wall's dummy layers through their open end is not pushed
+back out: a defect of the wall contact (solver/boundaries.py,
+solver/projection.py's ghost continuation), found here and not fixed (a fix changes the model revision, and so every stored run). In the
 four runs with friction or no-slip walls no concrete is above 0.3 m in any
 frame to 2 s, when the cone is taken away (frames 0.1 s apart).
 On the model revision of 2026-12-18 the no-slip run (2026-12-23) has no
