@@ -260,6 +260,13 @@ def lifted(summary, t):
     return float(np.mean(z > HEIGHT)), float(z.max())
 
 
+def cone_let_go(res, label, summary, top, when=""):
+    """A free-slip cone holds no concrete: none rises with it by more than a spacing above its initial top (``top``,
+    the highest concrete particle, m)."""
+    res.check(f"{label}: highest concrete particle above the cone's initial top{when} (spacings)",
+              (top - HEIGHT) / summary["spacing_m"], 1.0)
+
+
 def run(level):
     from verification.framework import Result
 
@@ -279,7 +286,7 @@ def run(level):
             cells = f"{1000 * sweep.spread_at(s, end):.0f} | {frac:.3f} | {top:.3f}"
             res.check(f"{label}: fraction of the concrete above the cone's initial top at t = {end:g} s", frac)
             if w[1]["condition"] == "free-slip":
-                res.check(f"{label}: highest concrete particle above the cone's initial top (spacings)", (top - HEIGHT) / s["spacing_m"], 1.0)
+                cone_let_go(res, label, s, top)
             if w[0]["condition"] == w[1]["condition"] == "no-slip":
                 m = s["scene"]["material"]
                 held = 2.0 * yield_radius(m["yield_stress"], m["density"], cone_volume(s["scene"]))
@@ -288,9 +295,7 @@ def run(level):
         elif s.get("left_plate") and w[1]["condition"] == "free-slip":
             # ended when its concrete ran off the plate (solver/run.py): what the cone did to it is read at its last frame
             last = s["diagnostics"][-1]["time_s"]
-            top = lifted(s, last)[1]
-            res.check(f"{label}: highest concrete particle above the cone's initial top at its last frame, t = {last:.2f} s (spacings)",
-                      (top - HEIGHT) / s["spacing_m"], 1.0)
+            cone_let_go(res, label, s, lifted(s, last)[1], f" at its last frame, t = {last:.2f} s")
         friction = w[0]["condition"] == "friction"  # the coefficient acts on friction walls only
         lines.append(f"| {label} | base {w[0]['condition']}, cone {w[1]['condition']} | "
                      f"{format(w[0]['friction_coefficient'], '.4g') if friction else '—'} | "
