@@ -140,13 +140,14 @@ across the mixes, and the paper, which simulated Mixes 1, 2 and 4, does
 not say which of its parameters made its t500 "match exactly" for each: for
 Mix 1 it names the friction, fitted with its velocity smoothing on (above).
 
-**Mix 4 at 1 m/s** (the run of 2026-12-18 to 17 s, which kept no record;
-its rerun, stored to 10.2 s, agrees with it within a millimetre so far):
+**Mix 4 at 1 m/s** (the run of 2026-12-24 to 17 s, which repeats the run
+of 2026-12-18, kept without a record, to the millimetre, 648 mm at 17 s,
+and the rerun of 2026-12-21 step for step, 1,900 steps to 10.2 s in both):
 t500 2.02 s against 3 s, outside the half second, where the same mix at
 0.15 m/s gives 2.90 s (2.89 s in the run of 2026-12-18). The spread diameters
 of the two lift speeds differ by 112 mm at 0.2 s, 41 mm at 1 s, 26 mm at
-2.2 s and 24 mm at 3 s, and are within a millimetre from 10 s on (648 and
-647 mm at 17 s). When the fast lift's concrete first touches the circle,
+2.2 s, 25 mm at 3 s and 21 mm at 5 s, and by 1.8 to 2.3 mm from 10 s on (648
+against 646 mm at 17 s). When the fast lift's concrete first touches the circle,
 the slow lift's diameter is about 30 mm behind and grows by about 30 mm/s:
 0.9 s later it touches too. t500 reads a slowly moving front and magnifies
 a difference in diameter that the paper calls negligible ("the difference
@@ -156,7 +157,13 @@ both rates were run, with no t500 for each; Table 1's 3 s is a
 laboratory reading, whose cone is lifted in 1 to 3 s (EN 12350-8), about
 the slow lift's 2 s rather than the fast one's 0.3 s. The check compares
 both speeds with Table 1, as declared before the runs, and the 1 m/s run
-misses it.
+misses it. Its cost, 192 s per simulated second against the slow lift's
+580 s, is the machines', not the lift's: it ran on the two vCPUs of a
+machine (alone but for three minutes of a test) that took its 1,900 steps
+to 10.2 s in 1,455 s of wall time, where
+the rerun of 2026-12-21 took 5,782 s (4.0 times as long) for the same steps.
+The records of the other rows come from that slower machine; 75 % of the
+3,262 s (2,920 steps) went into the viscous solve.
 """
 import math
 
