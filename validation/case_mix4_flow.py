@@ -12,28 +12,30 @@ fibres homogeneous at all times, the lift speed visible at 0.2 s only).
 has 25 fibres. With five times Mix 2's fibres the homogeneity check has five
 times the ends, and so a KS critical value sqrt(5) smaller.
 
-**What the runs show** (model revision of 2026-12-18; at 0.15 m/s the run of
-2026-12-21 to the paper's 17 s, which repeats the one of 2026-12-18 to
-within 4 mm at every figure time). The front first touches the
-500 mm circle (EN 12350-8's t500) at 2.90 s, and the diameter reading is
+**What the runs show** (model revision of 2026-12-18; both lift speeds run
+again on 2026-12-24 to the paper's 17 s and drawn here). At 0.15 m/s the run
+repeats the one of 2026-12-18 step for step (3,098 steps, t500 2.89 s, the
+same bottom-layer speeds below) and the one of 2026-12-21 (3,108 steps) to
+within 3.3 mm at every figure time. The front first touches the
+500 mm circle (EN 12350-8's t500) at 2.89 s, and the diameter reading is
 497 mm at 3 s, where the paper and the laboratory have t500 = 3 s. Nothing is
 fitted to Mix 4: the walls have the friction the paper gives for every mix
 (0.55 N s/m per particle, mapped to a traction as in solver/friction.py), and
 the yield stress is the paper's 200 Pa. The same model spreads Mix 1 (the
 same yield stress, a plastic viscosity 5.6 times lower) to 500 mm in 0.64 s
 against its 2.2 s (results.md), so the agreement here is not a model that
-matches the paper's timing across the mixes. The spread goes on: 536 mm at
-5 s, 599 mm at 10 s and 646 mm at 17 s (Fig. 16a; the paper gives no number
+matches the paper's timing across the mixes. The spread goes on: 540 mm at
+5 s, 600 mm at 10 s and 647 mm at 17 s (Fig. 16a; the paper gives no number
 for it), the front still moving at 2.7 mm/s then, towards Table 1's final
 850 mm. At 17 s the layer is 4.4 spacings (27 mm) deep at most, 3.6 at half
 the front radius and 1.8 at 0.9 of it: the outer tenth of the spread is one
 or two particles deep, where a spacing is a third of the layer, and the
-plate's bottom particles move vertically at up to 15 mm/s (99th percentile
-4.3 mm/s; 25 and 5.9 mm/s in the run of 2026-12-18), faster than the front
+plate's bottom particles move vertically at up to 25 mm/s (99th percentile
+5.9 mm/s; 15 and 4.3 mm/s in the run of 2026-12-21), faster than the front
 (the chatter of reports/validation/mix1_flow.md). The fibre ends are no more
 segregated than at the start: the KS distance against the matrix fell by
 0.077 from t = 0 to 3 s (the cone's wall thins them at the start) and by
-0.078 to 17 s, and the fibres lie flat, A_zz = 0.022 at 3 s and 0.0099 at
+0.076 to 17 s, and the fibres lie flat, A_zz = 0.022 at 3 s and 0.0098 at
 17 s against the isotropic 1/3 (the paper does not quantify it). Cost, from
 the run of 2026-12-18: 1,189 s of wall time to 3 s (998 steps), against the paper's 65 h (234,000 s) on one core of 2 GHz, 197
 times less; the fibres' projection took 1.2 s of it (0.1 %), the viscous
@@ -42,27 +44,23 @@ solve 720 s (61 %), the pressure 248 s. To 17 s, 5,895 s (3,098 steps; from
 product in registers", the same bits), 77 % of it in the viscous solve: 11.6
 Picard iterates and 1,960 PCG iterations a step on average, rising from 4
 and 110-160 in the first second to 17 and 4,200 after 13 s as the flow
-slows. The run of 2026-12-21 took 3,108 steps (11.7 Picard iterates and
-1,990 PCG iterations a step, 80 % of the time in the viscous solve) and
-9,855 s of wall time, for part of its first 14 s beside another run on the
-two vCPUs: not a cost figure.
-The run at 1 m/s is on the page as far as it is stored (the page is partial
-until it ends): its run of 2026-12-18, to 17 s, kept no record, and its
-rerun of 2026-12-21 is stored to 10.2 s (a checkpoint the sweep resumes
-from) and agrees with it within a millimetre so far (332, 522, 557 and
-602 mm at 0.2, 3, 5 and 10 s, t500 2.02 s). Lifted at 1 m/s, the concrete
-is at 332 mm by 0.2 s against 220 mm, first touches 500 mm at 2.02 s, and
-spreads 522 mm by 3 s against 497 mm and 557 against 536 mm at 5 s; at
-10.2 s the two lift speeds are 2.2 mm apart, and in the runs of 2026-12-18
-they were within a millimetre from 10 s on (601 against 600 mm at 10 s, 648
-against 647 mm at 17 s). The paper sees the lift speed at 0.2 s only; here
-it is gone by 10 s. The fibres at 1 m/s lie as flat (A_zz = 0.0058 at
-10.2 s; 0.0050 at 17 s in the run of 2026-12-18) and are no more segregated
-(the KS distance fell by 0.019 from t = 0 to 10.2 s; by 0.020 to 17 s then).
-Wall time of the run of 2026-12-18: 6,012 s (from 3 s on with the faster
-PCG); the rerun took 5,782 s to 10.2 s (1,900 steps), alone on the two
-vCPUs, its late steps slower than that (0.3-0.5 s of flow per 300 s after
-8 s, 1,860 viscous PCG iterations a step at 9.2 s): not investigated.
+slows. The run drawn here took the same 3,098 steps in 2,778 s (341 s to
+3 s; 74 % in the viscous solve) alone on the two vCPUs of a faster machine:
+the one on which the 1 m/s run below took its first 1,900 steps in 1,455 s
+against 5,782 s for the same steps on 2026-12-21.
+Lifted at 1 m/s (the run of 2026-12-24, which repeats the run of
+2026-12-18 to the millimetre, 648 mm at 17 s, and that of 2026-12-21,
+stored to 10.2 s, step for step), the concrete is at 332 mm by 0.2 s against
+220 mm, first touches 500 mm at 2.02 s, and spreads 522 mm by 3 s against
+497 mm and 557 against 540 mm at 5 s; from 10 s on the two lift speeds are
+within 2 mm (601 against 600 mm at 10 s, 648 against 647 mm at 17 s). The
+paper sees the lift speed at 0.2 s only; here it is gone by 10 s. At 17 s
+the fast lift's layer is 4.0 spacings deep at most, 3.6 at half the front
+radius and 1.8 at 0.9 of it, its front moving at 2.6 mm/s, as the slow
+lift's. Its fibres lie flatter (A_zz = 0.0094 at 3 s, 0.0050 at 17 s) and
+are no more segregated (the KS distance fell by 0.014 from t = 0 to 3 s and
+by 0.020 to 17 s). Wall time: 3,265 s to 17 s (2,920 steps, 75 % in the
+viscous solve) on the faster machine; 6,012 s in the run of 2026-12-18.
 """
 
 from . import slumpcase

@@ -128,10 +128,10 @@ lower, it runs a little ahead of Mix 1 (578 against 555 mm at 3 s at
 0.15 m/s), where the laboratory has it behind (t500 3 s against 2.2 s).
 
 **Across the mixes.** At 0.15 m/s the t500 of the two fibre mixes agrees
-with Table 1 (2.60 and 2.90 s) and that of the two mixes with the lowest
+with Table 1 (2.60 and 2.89 s) and that of the two mixes with the lowest
 plastic viscosity does not (Mix 1 0.64 s, Mix 3 0.52 s). The runs order
 the mixes by their plastic viscosity (3.1, 9.77, 42.1 and 54.3 Pa s for
-Mixes 3, 1, 2 and 4): at 1 s, 545, 513, 428 and 417 mm. Table 1 orders
+Mixes 3, 1, 2 and 4): at 1 s, 545, 513, 428 and 418 mm. Table 1 orders
 them otherwise (Mix 1 fastest, the other three alike at 3 s). With one
 yield stress for every mix (the paper's 200 Pa, which it takes to be
 "nearly constant over a wide range of plastic viscosities") and Table 1's
@@ -144,10 +144,11 @@ Mix 1 it names the friction, fitted with its velocity smoothing on (above).
 of 2026-12-18, kept without a record, to the millimetre, 648 mm at 17 s,
 and the rerun of 2026-12-21 step for step, 1,900 steps to 10.2 s in both):
 t500 2.02 s against 3 s, outside the half second, where the same mix at
-0.15 m/s gives 2.90 s (2.89 s in the run of 2026-12-18). The spread diameters
+0.15 m/s gives 2.89 s (its run of 2026-12-24, which repeats that of
+2026-12-18 step for step; 2.90 s in that of 2026-12-21). The spread diameters
 of the two lift speeds differ by 112 mm at 0.2 s, 41 mm at 1 s, 26 mm at
-2.2 s, 25 mm at 3 s and 21 mm at 5 s, and by 1.8 to 2.3 mm from 10 s on (648
-against 646 mm at 17 s). When the fast lift's concrete first touches the circle,
+2.2 s, 24 mm at 3 s and 17 mm at 5 s, and by 0.8 to 1.6 mm from 10 s on (648
+against 647 mm at 17 s). When the fast lift's concrete first touches the circle,
 the slow lift's diameter is about 30 mm behind and grows by about 30 mm/s:
 0.9 s later it touches too. t500 reads a slowly moving front and magnifies
 a difference in diameter that the paper calls negligible ("the difference
@@ -157,13 +158,14 @@ both rates were run, with no t500 for each; Table 1's 3 s is a
 laboratory reading, whose cone is lifted in 1 to 3 s (EN 12350-8), about
 the slow lift's 2 s rather than the fast one's 0.3 s. The check compares
 both speeds with Table 1, as declared before the runs, and the 1 m/s run
-misses it. Its cost, 192 s per simulated second against the slow lift's
-580 s, is the machines', not the lift's: it ran on the two vCPUs of a
-machine (alone but for three minutes of a test) that took its 1,900 steps
-to 10.2 s in 1,455 s of wall time, where
-the rerun of 2026-12-21 took 5,782 s (4.0 times as long) for the same steps.
-The records of the other rows come from that slower machine; 75 % of the
-3,262 s (2,920 steps) went into the viscous solve.
+misses it. The two Mix 4 rows cost 192 and 163 s per simulated second
+(1 and 0.15 m/s; 3,265 and 2,778 s of wall time, 75 and 74 % of it in the
+viscous solve): they ran one after the other on the two vCPUs of a machine
+that took the fast lift's first 1,900 steps to 10.2 s in 1,455 s, where the
+rerun of 2026-12-21 took 5,782 s for the same steps, 4.0 times as long. The
+records of the other rows come from that slower machine, most of them run
+two at a time: across rows the cost column compares machines as much as
+runs.
 """
 import math
 
