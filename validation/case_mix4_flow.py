@@ -45,9 +45,10 @@ product in registers", the same bits), 77 % of it in the viscous solve: 11.6
 Picard iterates and 1,960 PCG iterations a step on average, rising from 4
 and 110-160 in the first second to 17 and 4,200 after 13 s as the flow
 slows. The run drawn here took the same 3,098 steps in 2,778 s (341 s to
-3 s; 74 % in the viscous solve) alone on the two vCPUs of a faster machine:
-the one on which the 1 m/s run below took its first 1,900 steps in 1,455 s
-against 5,782 s for the same steps on 2026-12-21.
+3 s; 74 % in the viscous solve), alone on the two vCPUs with two threads;
+on the same machine the 1 m/s run below took its first 1,900 steps in
+1,455 s against 5,782 s for the same steps on 2026-12-21 (on how many
+threads and beside what, that record does not say).
 Lifted at 1 m/s (the run of 2026-12-24, which repeats the run of
 2026-12-18 to the millimetre, 648 mm at 17 s, and that of 2026-12-21,
 stored to 10.2 s, step for step), the concrete is at 332 mm by 0.2 s against
@@ -60,7 +61,7 @@ radius and 1.8 at 0.9 of it, its front moving at 2.6 mm/s, as the slow
 lift's. Its fibres lie flatter (A_zz = 0.0094 at 3 s, 0.0050 at 17 s) and
 are no more segregated (the KS distance fell by 0.014 from t = 0 to 3 s and
 by 0.020 to 17 s). Wall time: 3,265 s to 17 s (2,920 steps, 75 % in the
-viscous solve) on the faster machine; 6,012 s in the run of 2026-12-18.
+viscous solve), alone on two threads; 6,012 s in the run of 2026-12-18.
 """
 
 from . import slumpcase

@@ -160,12 +160,13 @@ the slow lift's 2 s rather than the fast one's 0.3 s. The check compares
 both speeds with Table 1, as declared before the runs, and the 1 m/s run
 misses it. The two Mix 4 rows cost 192 and 163 s per simulated second
 (1 and 0.15 m/s; 3,265 and 2,778 s of wall time, 75 and 74 % of it in the
-viscous solve): they ran one after the other on the two vCPUs of a machine
-that took the fast lift's first 1,900 steps to 10.2 s in 1,455 s, where the
-rerun of 2026-12-21 took 5,782 s for the same steps, 4.0 times as long. The
-records of the other rows come from that slower machine, most of them run
-two at a time: across rows the cost column compares machines as much as
-runs.
+viscous solve): they ran one after the other, each alone on the two vCPUs
+with two threads, and the fast lift took its first 1,900 steps to 10.2 s in
+1,455 s, where the rerun of 2026-12-21 took 5,782 s for the same steps, 4.0
+times as long. That rerun's record does not say on how many threads it ran
+or beside what (the sweep runs two at a time on one thread each), nor do
+the records of the other rows: across rows the cost column compares
+machines and their sharing as much as runs.
 """
 import math
 
