@@ -3,7 +3,8 @@
 Files in the output folder (all written atomically, see :mod:`solver.io`):
   particles.vtkhdf   every frame (all particles in pid order): ParaView reads it;
   checkpoint.npz     the state at the last frame, from which ``--resume`` goes on;
-  summary.json       the resolved scene, counts, step statistics, per frame the diagnostics and the cost to it;
+  summary.json       the resolved scene, counts, step statistics, per frame the diagnostics and the cost to it,
+                     and where each part of the run was computed (``segments``: what its wall time measures);
   report.md/.png     a readable page of the same, when the run ends or stops.
 
 A slump-flow run (``template = "slump"``) also ends, finished, when concrete
@@ -23,7 +24,10 @@ without a key to show it) is refused. (Every particle
 sum runs sequentially inside one particle's loop and the sort is stable, so the
 two runs agree to round-off; in practice bit for bit.)
 """
+import datetime
 import math
+import os
+import platform
 import sys
 import time
 from pathlib import Path
@@ -63,6 +67,31 @@ def _frame(sim):
         "pid": st.pid[order],
     }
     return st.x[order], data
+
+
+def segment(step, time_s, wall_time_s):
+    """Where the part of a run that starts now is computed, for reading its wall time: a run resumed on another
+    machine, on other threads or beside other work is a different measure of cost. ``step``, ``time_s`` (s) and
+    ``wall_time_s`` (s) are the run's at the start; the load is the 1-minute load average then (another run on the
+    same CPUs shows there)."""
+    import numba
+
+    return {"from_step": step, "from_time_s": time_s, "from_wall_time_s": wall_time_s,
+            "started_utc": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M:%S"),
+            "host": platform.node(), "cpu": _cpu_name(), "cpus": os.cpu_count(), "threads": numba.get_num_threads(),
+            "load_1min": os.getloadavg()[0] if hasattr(os, "getloadavg") else None}
+
+
+def _cpu_name():
+    """The CPU's model name (Linux: /proc/cpuinfo), else what platform knows."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
 
 
 class Runner:
@@ -147,6 +176,7 @@ class Runner:
             "effects_max": s.get("effects_max", {}),
             "effects_total": s.get("effects_total", {}),  # sums over the steps: the mean is total / steps
             "time_split_s": s.get("time_split_s", {}),  # wall seconds per part of the step over the run, and the frames' output
+            "segments": s.get("segments", []),  # one per start or resume: the machine, threads and load each part ran on
             "diagnostics": self.diagnostics,
             "files": {"series": SERIES, "checkpoint": CHECKPOINT},
         }
@@ -158,6 +188,7 @@ class Runner:
 
     def run(self):
         sim, s = self.sim, self.stats
+        s.setdefault("segments", []).append(segment(s["steps"], sim.t, s["wall_time_s"]))
         end, every = self.scene["run"]["end_time"], self.scene["output"]["every"]
         progress_every = self.scene["output"]["progress_every"]
         start_wall = time.perf_counter()

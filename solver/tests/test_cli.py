@@ -5,6 +5,7 @@ a small free-falling block, so the file runs in seconds once numba has compiled.
 ``main()`` is called in-process; only the killed run is a real subprocess.
 """
 import json
+import os
 import re
 import shutil
 import signal
@@ -13,6 +14,7 @@ import sys
 import time
 from pathlib import Path
 
+import numba
 import numpy as np
 import pytest
 
@@ -326,6 +328,12 @@ def test_resume_with_a_later_end_time_extends_a_finished_run_to_where_the_longer
     times_a, times_b = (io.VTKHDFSeries(f / "particles.vtkhdf").times() for f in (a, b))
     np.testing.assert_allclose(times_b, times_a, rtol=0, atol=1e-12)
     assert summary(b)["steps"] == summary(a)["steps"]
+    # where each part ran: one segment uninterrupted, two extended, the second from the first's end, on this process's threads
+    short = summary(b)["segments"]
+    assert len(summary(a)["segments"]) == 1 and len(short) == 2
+    assert short[0]["from_step"] == 0 and short[1]["from_time_s"] == pytest.approx(0.1, abs=1e-12)
+    assert 0 < short[1]["from_step"] < summary(b)["steps"] and short[1]["from_wall_time_s"] > 0
+    assert short[1]["threads"] == numba.get_num_threads() and short[1]["cpus"] == os.cpu_count()
 
 
 def test_resume_with_a_new_frame_interval_writes_the_new_frames_on_its_multiples(tmp_path, capsys):
