@@ -32,6 +32,7 @@ import sys
 import time
 from pathlib import Path
 
+import numba
 import numpy as np
 
 from . import abrams, io, report
@@ -74,8 +75,6 @@ def segment(step, time_s, wall_time_s):
     machine, on other threads or beside other work is a different measure of cost. ``step``, ``time_s`` (s) and
     ``wall_time_s`` (s) are the run's at the start; the load is the 1-minute load average then (another run on the
     same CPUs shows there)."""
-    import numba
-
     return {"from_step": step, "from_time_s": time_s, "from_wall_time_s": wall_time_s,
             "started_utc": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M:%S"),
             "host": platform.node(), "cpu": _cpu_name(), "cpus": os.cpu_count(), "threads": numba.get_num_threads(),
