@@ -107,10 +107,11 @@ smoothed spread is a disc of 652 mm, 52 mm past the paper's 600 mm.
 **Mix 1 at 1 m/s**: the run of 2026-12-18, stored then to 1.4 s, gave t500
 0.26 s, the fast lift letting the column fall free (`case_mix1_flow.py`);
 the same inertial collapse as at 0.15 m/s, with the cone no longer holding
-it. That store is gone; its rerun (2026-12-23, stored to 9.7 s) repeats it
-(407 mm at 0.2 s, t500 0.26 s, 621 mm at 1 s) and is on the page as far as
+it. That store is gone; its reruns (2026-12-23 to 9.7 s, and 2026-12-24
+afresh to 10 s, 2,034 steps in 2,187 s on two threads) repeat it (407 mm at
+0.2 s, t500 0.26 s, 621 mm at 1 s) and the longer is on the page as far as
 it is stored. Its lead over the slow lift shrinks slowly: 108 mm at 1 s,
-83 at 3 s, 75 at 5 s and 72 mm at 7 s (675 against 604 mm), where the
+83 at 3 s, 75 at 5 s, 72 mm at 7 s and 69 mm at 10 s (698 against 629 mm), where the
 paper saw the lift speed's effect diminish "after a few seconds".
 
 **Mix 2** (both lifts to 17 s; `case_mix2_flow.py`). Lifted at 0.15 m/s it
