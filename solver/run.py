@@ -70,7 +70,7 @@ def _frame(sim):
     return st.x[order], data
 
 
-def segment(step, time_s, wall_time_s):
+def _segment(step, time_s, wall_time_s):
     """Where the part of a run that starts now is computed, for reading its wall time: a run resumed on another
     machine, on other threads or beside other work is a different measure of cost. ``step``, ``time_s`` (s) and
     ``wall_time_s`` (s) are the run's at the start; the load is the 1-minute load average then (another run on the
@@ -187,7 +187,7 @@ class Runner:
 
     def run(self):
         sim, s = self.sim, self.stats
-        s.setdefault("segments", []).append(segment(s["steps"], sim.t, s["wall_time_s"]))
+        s.setdefault("segments", []).append(_segment(s["steps"], sim.t, s["wall_time_s"]))
         end, every = self.scene["run"]["end_time"], self.scene["output"]["every"]
         progress_every = self.scene["output"]["progress_every"]
         start_wall = time.perf_counter()
