@@ -195,7 +195,7 @@ class Runner:
         last_print = -math.inf
         t_start = sim.t
         until_stopped = self.scene["run"]["until_stopped"] and self.slump is not None
-        while sim.t < end * (1 - 1e-12) and s["steps"] < self.scene["run"]["max_steps"] and not (until_stopped and self.slump.stopped) \
+        while sim.t < end * (1 - 1e-12) and s["steps"] < self.scene["run"]["max_steps"] and not (until_stopped and self.slump.settled) \
                 and self._left_plate() is None:
             next_frame = min(end, self._next_frame(every))
             next_sample = self._next_sample()

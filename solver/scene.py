@@ -166,7 +166,7 @@ CORE_KEYS = (
     Key("projection", "surface_threshold", Number(0.0, 1.0, lo_open=True), 0.8, "-", "free-surface candidates where div r < threshold x its full-support value (then the scan of Marrone et al. 2010: solver/projection.py)"),
     Key("run", "end_time", positive, REQUIRED, "s", "simulated time at which the run ends"),
     Key("run", "max_steps", Number(1, integer=True), 10_000_000, "-", "step limit (a safety cap)"),
-    Key("run", "until_stopped", Boolean(), False, "-", "slump template: end the run when the flow stops (run.end_time is then a cap)"),
+    Key("run", "until_stopped", Boolean(), False, "-", "slump template: end the run when the flow has stopped and stayed stopped for a further 0.5 s (the window of the stop rule, solver/slump.py), so that a pause does not end it (run.end_time is then a cap)"),
     Key("output", "every", positive, None, "s", "simulated time between frames and checkpoints (default run.end_time / 20)"),
     Key("output", "progress_every", positive, 5.0, "s", "wall time between progress lines"),
 )

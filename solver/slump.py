@@ -281,21 +281,27 @@ def _stop_step(t, r, k, started, threshold, window, lift_start):
 
 
 def detect_stop(t, r, threshold=STOP_SPEED, window=STOP_WINDOW, lift_start=0.0):
-    """(stop_time, detected_at) in s, or (None, None): stop_time is the first window's mean time whose front speed
-    is below ``threshold`` (m/s) once the flow has started (a window above it: before the lift or while the
-    concrete is still in the cone the front does not move, which is no stop); detected_at its last sample."""
-    started = False
+    """(stop_time, detected_at) in s, or (None, None): stop_time is the mean time of the first window whose front
+    speed is below ``threshold`` (m/s) once the flow has started (a window above it: before the lift or while the
+    concrete is still in the cone the front does not move, which is no stop), with no window above it after it;
+    detected_at its last sample. A quiet stretch followed by a window above the threshold is a pause, not a stop
+    (a Mix 1 run at 1 m/s, paper resolution: quiet from 14.80 to 15.16 s, then 2 mm/s to 17 s)."""
+    started, stop = False, (None, None)
     for k in range(len(t)):
-        started, stop = _stop_step(t, r, k, started, threshold, window, lift_start)
-        if stop is not None:
-            return stop, float(t[k])
-    return None, None
+        started, quiet = _stop_step(t, r, k, started, threshold, window, lift_start)
+        if quiet is None:
+            stop = (None, None)
+        elif stop[0] is None:
+            stop = (quiet, float(t[k]))
+    return stop
 
 
 class SlumpRecorder:
     """Accumulates the spread series; ``summary()`` is JSON-ready. A record costs ~20-50 ms at 100k particles
     (~10 ms at 24k), so feed it at the output interval (say every 0.01-0.05 s), not every step.
-    ``stopped`` is kept up to date at every record, so a run loop can end a run on it (run.until_stopped); and
+    ``stopped`` is kept up to date at every record (a stop that the front moves on from is revoked and kept in
+    ``pauses``), and ``settled`` once a stop has held for a further window, so a run loop can end a run on it
+    (run.until_stopped) without ending it on a pause; and
     ``left_plate``, by :meth:`watch_edge`: None while all the concrete lies over the plate of half-width
     ``plate_half_width`` (m; inf: no edge), else the time (s) and the plate coordinates (m) of the particle farthest
     beyond the edge when one first did not.
@@ -310,12 +316,18 @@ class SlumpRecorder:
         self.t, self.samples = [], []
         self.front = []  # mean front radius, for the stop detection
         self.stop_time = self.detected_at = None
+        self.pauses = []  # [stop_time, resumed_at] (s) of the stops that the front moved on from
         self._started = False
         self._last = None
 
     @property
     def stopped(self):
         return self.stop_time is not None
+
+    @property
+    def settled(self):
+        """A stop that has held for a window after its detection (the Mix 1 pause above lasted 0.36 s)."""
+        return self.stopped and self.t[-1] - self.detected_at >= self.window
 
     def record(self, t, x, r0):
         """Append the spread at time t (s) of fluid positions x (N, 3) m with spacing r0 (m); returns the Spread."""
@@ -326,10 +338,14 @@ class SlumpRecorder:
         self.samples.append(s)
         self.front.append(s.front_radius)
         self._last = (np.array(x, dtype=float), float(r0))  # the height profile is computed once, in summary()
-        if not self.stopped:
-            self._started, self.stop_time = _stop_step(self.t, self.front, len(self.t) - 1, self._started,
-                                                       self.threshold, self.window, self.lift_start)
-            self.detected_at = self.t[-1] if self.stopped else None
+        self._started, quiet = _stop_step(self.t, self.front, len(self.t) - 1, self._started, self.threshold,
+                                          self.window, self.lift_start)
+        if quiet is None:  # as detect_stop: the front moves, so an earlier stop was a pause
+            if self.stopped:
+                self.pauses.append([self.stop_time, self.t[-1]])
+            self.stop_time = self.detected_at = None
+        elif not self.stopped:
+            self.stop_time, self.detected_at = quiet, self.t[-1]
         return s
 
     def watch_edge(self, t, x):
@@ -344,13 +360,15 @@ class SlumpRecorder:
     def state(self):
         """JSON-ready state for a checkpoint (the last positions are not kept: :meth:`restore` takes them)."""
         return {"t": self.t, "samples": [[float(v) for v in s] for s in self.samples], "front": self.front,
-                "stop_time": self.stop_time, "detected_at": self.detected_at, "started": self._started}
+                "stop_time": self.stop_time, "detected_at": self.detected_at, "started": self._started,
+                "pauses": self.pauses}
 
     def restore(self, state, x, r0):
         """Continue from :meth:`state` of a checkpoint, with the checkpoint's fluid positions x and spacing r0."""
         self.t, self.front = list(state["t"]), list(state["front"])
         self.samples = [Spread(*s) for s in state["samples"]]
         self.stop_time, self.detected_at, self._started = state["stop_time"], state["detected_at"], state["started"]
+        self.pauses = [list(p) for p in state.get("pauses", [])]  # checkpoints from before pauses were kept have none
         self._last = (np.array(x, dtype=float), float(r0))
 
     def summary(self):
@@ -366,6 +384,7 @@ class SlumpRecorder:
                        "front_radius_m": col["front_radius"], "front_max_m": col["front_max"],
                        "front_roughness_m": col["roughness"]},
             "stop_detected_at_s": self.detected_at,
+            "stop_pauses_s": [list(p) for p in self.pauses],
             "left_plate": self.left_plate,
             "stop_threshold_m_s": self.threshold, "stop_window_s": self.window, "lift_start_s": self.lift_start,
         }

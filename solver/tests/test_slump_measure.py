@@ -135,6 +135,36 @@ def test_recorder_detects_the_stop_of_a_spreading_disc():
         rec.record(1.0, p0, r0)
 
 
+def test_a_pause_is_not_a_stop():
+    # a front at 10 mm/s that halts for 0.8 s at t = 5 s (windows wholly inside the halt are quiet), moves on
+    # until 8 s and then rests: the halt is a pause, revoked when the front moves again, and only the rest is a stop;
+    # the run loop's ``settled`` (run.until_stopped) waits a further window, which the pause never lasts.
+    def radius(t):
+        return 0.3 + 0.01 * (min(t, 5.0) + max(min(t, 8.0) - 5.8, 0.0))
+
+    t = np.arange(0.0, 10.0, 0.02)
+    r = np.array([radius(ti) for ti in t])
+    stop, detected = slump.detect_stop(t, r)
+    assert 8.0 - slump.STOP_WINDOW <= stop <= 8.0 + slump.STOP_WINDOW / 2 and detected <= 8.0 + slump.STOP_WINDOW
+    assert slump.detect_stop(t[t < 7.0], r[t < 7.0]) == (None, None)
+    r0 = 0.01
+    p0 = disc(0.3, r0)
+    rec, seen_stopped, settled_at = slump.SlumpRecorder(), False, None
+    for ti in t:
+        p = p0.copy()
+        p[:, :2] *= radius(ti) / 0.3
+        rec.record(ti, p, r0)
+        seen_stopped |= 5.0 < ti < 6.0 and rec.stopped
+        assert not (ti < 8.0 and rec.settled)
+        if settled_at is None and rec.settled:
+            settled_at = ti
+    assert seen_stopped and rec.stopped and rec.stop_time == pytest.approx(stop, abs=0.05)
+    (paused, resumed), = rec.pauses
+    assert 5.0 <= paused <= 5.8 and 5.8 <= resumed <= 5.8 + slump.STOP_WINDOW
+    assert settled_at == pytest.approx(rec.detected_at + slump.STOP_WINDOW, abs=0.03)
+    assert rec.summary()["stop_pauses_s"] == [[paused, resumed]]
+
+
 def test_height_profile_of_a_cylinder_and_a_cone():
     # off-axis and on a raised plate, so that the centre and z_base are used
     centre, z_base, R, H = (0.02, -0.01), 0.1, 0.1, 0.05
