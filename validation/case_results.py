@@ -107,12 +107,20 @@ smoothed spread is a disc of 652 mm, 52 mm past the paper's 600 mm.
 **Mix 1 at 1 m/s**: the run of 2026-12-18, stored then to 1.4 s, gave t500
 0.26 s, the fast lift letting the column fall free (`case_mix1_flow.py`);
 the same inertial collapse as at 0.15 m/s, with the cone no longer holding
-it. That store is gone; its reruns (2026-12-23 to 9.7 s, and 2026-12-24
-afresh to 10 s, 2,034 steps in 2,187 s on two threads) repeat it (407 mm at
-0.2 s, t500 0.26 s, 621 mm at 1 s) and the longer is on the page as far as
-it is stored. Its lead over the slow lift shrinks slowly: 108 mm at 1 s,
-83 at 3 s, 75 at 5 s, 72 mm at 7 s and 69 mm at 10 s (698 against 629 mm), where the
-paper saw the lift speed's effect diminish "after a few seconds".
+it. That store is gone; its rerun of 2026-12-24 (afresh, to 17 s: 3,086
+steps in 5,611 s on two threads, 89 % of it in the viscous solve) repeats it
+(407 mm at 0.2 s, t500 0.26 s, 621 mm at 1 s) and spreads **738 mm at 17 s**,
+138 mm past the paper's 600 mm. Its lead over the slow lift shrinks for ten
+seconds and then holds: 108 mm at 1 s, 83 at 3 s, 75 at 5 s, 72 at 7 s,
+69 at 10 s, 67 at 12 s and 68 mm at 17 s (738 against 671 mm), the two
+diameters growing at 5.3 and 5.2 mm/s over the last second, where the paper
+saw the lift speed's effect diminish "after a few seconds". Its front paused
+once: from 14.3 to 14.8 s the mean front radius grew 0.3 mm, below the stop
+rule's 1 mm/s over 0.5 s, and from 15.2 s it moved on at about 2 mm/s. The
+stop rule of the run latched that pause as a stop at 14.55 s; the rule now
+revokes a stop that the front moves on from (solver/slump.py), and the
+record's stop fields were re-derived by it from the run's own spread series:
+no stop, one pause (14.55 to 15.16 s). So it has no final spread either.
 
 **Mix 2** (both lifts to 17 s; `case_mix2_flow.py`). Lifted at 0.15 m/s it
 first touches the circle at 2.60 s and its diameter reaches 500 mm at
@@ -166,8 +174,10 @@ with two threads, and the fast lift took its first 1,900 steps to 10.2 s in
 1,455 s, where the rerun of 2026-12-21 took 5,782 s for the same steps, 4.0
 times as long. That rerun's record does not say on how many threads it ran
 or beside what (the sweep runs two at a time on one thread each), nor do
-the records of the other rows: across rows the cost column compares
-machines and their sharing as much as runs.
+the records of the other rows but one: Mix 1 at 1 m/s (330 s per simulated
+second) ran alone on two threads of the same machine in both its parts, to
+10 s and on to 17 s, as its record's segments say. Across the other rows the
+cost column compares machines and their sharing as much as runs.
 """
 import math
 
