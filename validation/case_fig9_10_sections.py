@@ -32,7 +32,8 @@ sections of the axisymmetric flow, which must agree (the same Holm-adjusted
 1 % level).
 
 **What the full level shows** (2026-12-18, the first Mix 1 run to 17 s of
-model revision 2026-12-18). No settlement and no sorting: 162 to 178
+model revision 2026-12-18; redrawn on 2026-12-24 from its rerun, which
+repeats it step for step and gives the same numbers and figure). No settlement and no sorting: 162 to 178
 aggregates per section, and none of the six tests against the paste of the
 same slab rejects (the smallest Holm-adjusted p-value 0.99; unadjusted, 0.17
 to 0.70); the three sections agree with each other (aggregates: p = 1.0 for

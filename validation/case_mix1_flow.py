@@ -41,33 +41,54 @@ paper's (walls.friction_coefficient, reports/validation/ and
 `reports/verification/wall_friction.md` for how 0.55 N s/m maps to it).
 
 **What the full level shows** (model revision 2026-12-18, the paper's
-resolution; the 0.15 m/s run of 2026-12-21 drawn here and recorded in
-`reports/validation/runs/full/`, which repeats the run of 2026-12-18 to within
-a millimetre at every figure time). At 0.15 m/s the concrete first touches
+resolution; the 0.15 m/s run of 2026-12-24 drawn here and recorded in
+`reports/validation/runs/full/`, which repeats the run of 2026-12-18 step for
+step, 3,213 steps, and the run of 2026-12-21 to within 1.2 mm at every
+figure time). At 0.15 m/s the concrete first touches
 the 500 mm circle at 0.64 s and the diameter reading reaches 500 mm at 0.69 s,
 against the paper's 2.2 s (the results page says why: the collapse is gravity
 against inertia, and the paper's smoothing, Eq. (21), which this scene leaves
-out, slows it). Then 542 mm at 2.2 s, 555 at 3 s, 582 at 5 s, 629 at 10 s and
+out, slows it). Then 541 mm at 2.2 s, 554 at 3 s, 582 at 5 s, 628 at 10 s and
 **671 mm at 17 s**, against the paper's "just over 600 mm", the front still
-moving at 2.6 mm/s. The excess is what is left of the fast start: the
+moving at 2.7 mm/s. The excess is what is left of the fast start: the
 closed-form plug sliding on the paper's friction (`case_final_spread.py`,
 which has no inertial collapse) spreads 461, 594 and 649 mm at 2.2, 10 and
-17 s, so this run leads it by 81, 35 and 22 mm, a lead that shrinks as the
+17 s, so this run leads it by 80, 34 and 22 mm, a lead that shrinks as the
 sliding plug forgets its start; and that plug is itself 49 mm past the
 paper's 600 mm at 17 s. The run of 2026-12-18 took 7,388 s of wall time to
 17 s (3,213 steps; 80 % of it in the viscous solve), 657 s of them to the
 paper's 2.2 s with nothing else on the machine (the paper: 40 h); the run
-drawn here took 3,209 steps and 14,083 s, most of them beside another run on
-the two vCPUs and paused for a while, 88 % of it in the viscous solve (12.4
-million viscous PCG iterations, 3,860 a step on average).
-The run at 1 m/s is not in this checkout's store (the table says "not run";
-its run of 2026-12-18 was stored to 1.4 s and kept no record), and it
-collapsed much faster: 407 mm at 0.2 s against 251 mm, the circle touched at
-0.26 s, 615 mm at 0.5 s and 621 mm at 1 s against 512 mm (the paper: "a
-slightly larger flow diameter" at 0.2 s). At 1 m/s the cone clears the
-concrete's 0.3 m in 0.3 s, about the free-fall time of the column (0.25 s),
-so the column falls free; at 0.15 m/s the cone takes 2 s and lets it out
-from below.
+drawn here took the same 3,213 steps in 3,914 s on two threads, beside the
+test suite at the lowest priority, 81 % of it in the viscous solve (10.1
+million viscous PCG iterations, 3,130 a step on average; the 1 m/s run
+below, 6,760 a step).
+The run at 1 m/s (2026-12-24, afresh to 17 s: 3,086 steps, 5,611 s alone
+on two threads, 89 % of it in the viscous solve; its run of 2026-12-18 was
+stored to 1.4 s and kept no record) collapsed much faster: 407 mm at 0.2 s
+against 251 mm, the circle touched at 0.26 s, 615 mm at 0.5 s and 621 mm at
+1 s against 512 mm (the paper: "a slightly larger flow diameter" at 0.2 s).
+At 1 m/s the cone clears the concrete's 0.3 m in 0.3 s, about the free-fall
+time of the column (0.25 s), so the column falls free; at 0.15 m/s the cone
+takes 2 s and lets it out from below. The lead does not fade as the paper
+says it does: 108 mm at 1 s, 83 at 3 s, 69 at 10 s and **68 mm at 17 s**
+(738 against 671 mm), so the check of the two lifts within 50 mm at 17 s
+fails. From 10 s on the lead holds, both diameters growing at 5.2-5.3 mm/s
+over the last second, though the fast lift's layer is the thinner (at 17 s
+19.9 mm deep at most and 17.3 mm at half the front radius, against 23.2 and
+20.5 mm): a free fall in the first second puts the concrete 100 mm further
+out, and the creep that follows on the paper's friction does not give it
+back in 16 s. Its front is also the more lobed (perpendicular diameters 758
+and 718 mm at 17 s) and paused once, from 14.3 to 14.8 s, before moving on
+at 2 mm/s: a pause, not a stop (solver/slump.py; the results page). The
+same event fails the check that the mean front never recedes by 1 mm
+(1.24 mm between 14.74 and 14.76 s), and it is the measurement's: the tip
+of a lobe, one particle 384 mm from the axis, 34 mm ahead of the mean
+front, lay at 154.99 degrees at 14.7 s and at 155.01 degrees at 14.8 s,
+0.5 mm further out, on the edge between two of the 72 five-degree sectors;
+it crossed into the sector whose front was already as far out, and the one
+it left fell back 47 mm to its next particle, 0.66 mm on the mean radius of the
+72. A front read as a per-sector maximum jumps so whenever a lobe's tip
+crosses a sector edge; the check is kept as declared, and fails on it.
 
 **The layer against the spacing.** The cone's 5.5 litres spread to 600 mm
 make a layer 19 mm thick on average, three of the paper's 6.15 mm spacings;
