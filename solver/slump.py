@@ -286,14 +286,22 @@ def detect_stop(t, r, threshold=STOP_SPEED, window=STOP_WINDOW, lift_start=0.0):
     concrete is still in the cone the front does not move, which is no stop), with no window above it after it;
     detected_at its last sample. A quiet stretch followed by a window above the threshold is a pause, not a stop
     (a Mix 1 run at 1 m/s, paper resolution: quiet from 14.80 to 15.16 s, then 2 mm/s to 17 s)."""
-    started, stop = False, (None, None)
+    started, stop = False, None
     for k in range(len(t)):
         started, quiet = _stop_step(t, r, k, started, threshold, window, lift_start)
-        if quiet is None:
-            stop = (None, None)
-        elif stop[0] is None:
-            stop = (quiet, float(t[k]))
-    return stop
+        stop = _next_stop(stop, quiet, float(t[k]), pauses=[])
+    return stop or (None, None)
+
+
+def _next_stop(stop, quiet, t_k, pauses):
+    """The stop (stop_time, detected_at) or None after the window ending at sample time t_k (s), whose mean time is
+    ``quiet`` if its front speed is below the threshold, else None: the front moves, and an earlier stop was a
+    pause, appended to ``pauses`` as [stop_time, resumed_at]."""
+    if quiet is None:
+        if stop is not None:
+            pauses.append([stop[0], t_k])
+        return None
+    return stop or (quiet, t_k)
 
 
 class SlumpRecorder:
@@ -340,12 +348,8 @@ class SlumpRecorder:
         self._last = (np.array(x, dtype=float), float(r0))  # the height profile is computed once, in summary()
         self._started, quiet = _stop_step(self.t, self.front, len(self.t) - 1, self._started, self.threshold,
                                           self.window, self.lift_start)
-        if quiet is None:  # as detect_stop: the front moves, so an earlier stop was a pause
-            if self.stopped:
-                self.pauses.append([self.stop_time, self.t[-1]])
-            self.stop_time = self.detected_at = None
-        elif not self.stopped:
-            self.stop_time, self.detected_at = quiet, self.t[-1]
+        stop = _next_stop((self.stop_time, self.detected_at) if self.stopped else None, quiet, self.t[-1], self.pauses)
+        self.stop_time, self.detected_at = stop or (None, None)
         return s
 
     def watch_edge(self, t, x):
