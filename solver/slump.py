@@ -286,10 +286,10 @@ def detect_stop(t, r, threshold=STOP_SPEED, window=STOP_WINDOW, lift_start=0.0):
     concrete is still in the cone the front does not move, which is no stop), with no window above it after it;
     detected_at its last sample. A quiet stretch followed by a window above the threshold is a pause, not a stop
     (a Mix 1 run at 1 m/s, paper resolution: quiet from 14.80 to 15.16 s, then 2 mm/s to 17 s)."""
-    started, stop = False, None
+    started, stop, pauses = False, None, []
     for k in range(len(t)):
         started, quiet = _stop_step(t, r, k, started, threshold, window, lift_start)
-        stop = _next_stop(stop, quiet, float(t[k]), pauses=[])
+        stop = _next_stop(stop, quiet, float(t[k]), pauses)
     return stop or (None, None)
 
 
