@@ -11,12 +11,16 @@ and mix4.toml as they read when they run:
   test_mix1_to_stop     until the flow stops (run.until_stopped, run.end_time = 120 s
                         a cap: a plug sliding on the paper's friction plate slows to
                         slump.stop_speed after about 68 s, reports/validation/
-                        final_spread.md): what a run to the end costs against its
-                        first seconds.
-                        It is the paper run extended: where that one has finished,
-                        this one starts from a copy of its folder and resumes it with
-                        its own run and output keys (solver.run), so its wall time
-                        is the paper run's plus the rest to the stop.
+                        final_spread.md; the figure run's front, slowing as t^-0.57,
+                        near 95 s): what a run to the end costs against its first
+                        seconds.
+                        It is a run of the validation store (validation/sweep.py),
+                        so it goes on from the longest finished run of the same
+                        physics there, the Mix 1 figure run below at 17 s: a copy
+                        of its folder resumed with its own run and output keys
+                        (solver.run). Its wall time is the figure run's plus the
+                        rest to the stop, and an interrupted run resumes in the
+                        store, which outlives a session where runs/ is kept.
   test_mix1_figure_run  the validation figure run of Mix 1 (validation/slumpcase.py:
                         0.15 m/s, to the paper's 17 s), shared with make validate:
                         read where stored, run or resumed here where not. Its cost
@@ -51,9 +55,10 @@ OUT = ROOT / "runs" / "headline"
 RUNS = {  # name: (scene file, overrides)
     "mix1_paper_run": ("mix1.toml", ["run.end_time=2.2", "output.every=0.1"]),
     "mix4_paper_run": ("mix4.toml", ["run.end_time=3", "output.every=0.1"]),
+}
+STORE_RUNS = {  # name: (scene file, overrides) of runs kept in the validation store, which extends them (sweep.run_one)
     "mix1_to_stop": ("mix1.toml", ["run.end_time=120", "run.until_stopped=true", "output.every=0.5"]),
 }
-EXTENDS = {"mix1_to_stop": "mix1_paper_run"}  # a run that goes on from where another one finished
 FIGURE_RUN = "mix1_figure_run"
 
 pytestmark = pytest.mark.skipif(os.environ.get("SCC_HEADLINE") != "1", reason="hours: run with make bench-headline (SCC_HEADLINE=1)")
@@ -67,12 +72,7 @@ def _of_this_model(folder):
 
 def _run(name):
     out = OUT / name
-    first = OUT / EXTENDS.get(name, name)
-    _of_this_model(first)
     _of_this_model(out)
-    if not (out / CHECKPOINT).exists() and first != out and (first / SUMMARY).exists() \
-            and json.loads((first / SUMMARY).read_text())["status"] == "finished":
-        sweep.copy_to_resume(first, out)
     resume = (out / CHECKPOINT).exists()
     with open(OUT / f"{name}.log", "a") as log:
         file, overrides = RUNS[name]
@@ -80,22 +80,35 @@ def _run(name):
     return json.loads((out / SUMMARY).read_text())
 
 
-def _figure_run():
-    """The Mix 1 figure run in the validation store (validation/sweep.py), run or resumed there if not finished."""
-    r = slumpcase.runs("mix1.toml", "full")[0]
+def _store_run(r):
+    """The summary of the sweep.Run ``r`` of the validation store (validation/sweep.py), run or resumed there if not
+    finished; a new one goes on from the longest finished run of its physics stored there."""
     folder = r.folder("full")
     sweep.run_one(sweep.SCENES / r.scene, r.overrides, folder)
     return json.loads((folder / SUMMARY).read_text()) | {"overrides": list(r.overrides)}
 
 
-@pytest.mark.parametrize("name", sorted(RUNS) + [FIGURE_RUN])
+def _figure_run():
+    """The Mix 1 figure run (0.15 m/s, to 17 s), run first since the run to stop goes on from it."""
+    return _store_run(slumpcase.runs("mix1.toml", "full")[0])
+
+
+def _headline(name):
+    if name == FIGURE_RUN:
+        return _figure_run()
+    if name in STORE_RUNS:
+        _figure_run()
+        return _store_run(sweep.Run(name, STORE_RUNS[name][0], tuple(STORE_RUNS[name][1])))
+    return _run(name)
+
+
+@pytest.mark.parametrize("name", sorted(RUNS) + sorted(STORE_RUNS) + [FIGURE_RUN])
 def test_headline(benchmark, name):
     OUT.mkdir(parents=True, exist_ok=True)
-    summary = benchmark.pedantic(_figure_run if name == FIGURE_RUN else _run, args=() if name == FIGURE_RUN else (name,),
-                                 rounds=1, iterations=1)
+    summary = benchmark.pedantic(_headline, args=(name,), rounds=1, iterations=1)
     wall = summary["wall_time_s"]
     benchmark.extra_info.update({
-        "scene": RUNS[name][0] if name in RUNS else "mix1.toml",
+        "scene": (RUNS | STORE_RUNS).get(name, ("mix1.toml",))[0],
         "overrides": summary.get("overrides", RUNS[name][1] if name in RUNS else None),
         "cost_to_2.2_s": sweep.cost_to(summary, 2.2),  # (steps, wall s) at the paper's 2.2 s, where the frame holds it
         "model_revision": summary.get("model_revision"),  # the page marks a run of an earlier model
