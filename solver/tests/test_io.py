@@ -284,3 +284,33 @@ def test_check_writable_creates_folder_and_leaves_no_probe(tmp_path):
     assert folder.is_dir() and os.listdir(folder) == []
     check_writable(folder)  # an existing folder is fine too
     assert os.listdir(folder) == []
+
+
+def test_figure_is_written_in_a_palette_that_does_not_show(tmp_path):
+    """write_figure_atomic keeps 256 colours: on a figure with more than that (a 256-level colour map, six
+    antialiased lines, a translucent scatter of random colours), the mean error is under one level of 255 (the
+    eye sees about two) and 99 % of the pixels are within 20 levels, the rest on the edges of antialiased lines."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from io import BytesIO
+
+    from PIL import Image
+
+    fig, ax = plt.subplots(1, 2, figsize=(6, 3))
+    rng = np.random.default_rng(1)
+    ax[0].imshow(np.linspace(0, 1, 256)[None, :] * np.ones((64, 1)), cmap="viridis", aspect="auto")
+    for k in range(6):
+        ax[1].plot(np.sin(np.linspace(0, 6, 200) + k), lw=1.5)
+    ax[1].scatter(rng.random(300) * 200, rng.random(300) * 2 - 1, c=rng.random(300), s=8, alpha=0.5)
+    rendered = BytesIO()
+    fig.savefig(rendered, format="png", dpi=110)
+    full = np.asarray(Image.open(rendered).convert("RGB")).astype(int)
+    io.write_figure_atomic(tmp_path / "f.png", fig)
+    plt.close(fig)
+    written = Image.open(tmp_path / "f.png")
+    error = np.abs(np.asarray(written.convert("RGB")).astype(int) - full)
+    assert written.mode == "P" and len(np.unique(full.reshape(-1, 3), axis=0)) > 256
+    assert error.mean() < 1.0 and np.percentile(error, 99) <= 20
+    assert sorted(os.listdir(tmp_path)) == ["f.png"]
