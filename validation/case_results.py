@@ -129,12 +129,14 @@ At 1 m/s it touches at 1.44 s, outside it. At 17 s the two lifts are at 652
 and 658 mm, the fronts still moving at 2.8 and 2.4 mm/s, towards Table 1's
 final 760 mm: no final spread, the runs ending at the paper's 17 s.
 
-**Mix 3**, which the paper did not simulate (`case_mix3_flow.py`; stored to
-16.5 s at 0.15 m/s and 12.3 s at 1 m/s): t500 0.52 and 0.24 s against
-Table 1's 3 s, both outside the half second. With Mix 1's yield stress, a
-plastic viscosity 3.2 times lower (3.1 against 9.77 Pa s) and a density 9 %
-lower, it runs a little ahead of Mix 1 (578 against 555 mm at 3 s at
-0.15 m/s), where the laboratory has it behind (t500 3 s against 2.2 s).
+**Mix 3**, which the paper did not simulate (`case_mix3_flow.py`; both
+lifts to 17 s): t500 0.52 and 0.24 s against Table 1's 3 s, both outside
+the half second. With Mix 1's yield stress, a plastic viscosity 3.2 times
+lower (3.1 against 9.77 Pa s) and a density 9 % lower, it runs a little
+ahead of Mix 1 (578 against 554 mm at 3 s and 682 against 671 mm at 17 s
+at 0.15 m/s), where the laboratory has it behind (t500 3 s against 2.2 s).
+At 17 s the two lifts are at 682 and 751 mm, the fronts still moving at
+2.4 and 1.5 mm/s, towards Table 1's final 910 mm: no final spread.
 
 **Across the mixes.** At 0.15 m/s the t500 of the two fibre mixes agrees
 with Table 1 (2.60 and 2.89 s) and that of the two mixes with the lowest
