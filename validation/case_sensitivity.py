@@ -82,11 +82,15 @@ highest concrete 0.049 m above the plate against 0.187 m, and free-slip
 walls give 503 mm; the 5,000-particle run reaches 496 mm at 1 s, with t500
 0.88 s, in 479 steps against 558.
 
-**What the full level shows so far** (the paper's resolution and lift speed,
+**What the full level shows** (the paper's resolution and lift speed,
 to 3 s: a tenth and ten times the paper's friction and both walls no-slip
-beside the figure run, all run again on 2026-12-23 on the model revision of
-2026-12-18, two at a time on one thread each; free-slip walls to 0.3 s,
-below). The runs of 2026-12-18 in brackets: they came before that revision
+beside the figure run, read at 3 s of its 17, all run again on 2026-12-23 on
+the model revision of 2026-12-18, two at a time on one thread each; free-slip
+walls until the concrete leaves the plate, below). Each of the four was run
+once more on 2026-12-24, in a store that had lost them, and repeated every
+number of the page (t500, the 500 mm times, the spreads to the millimetre,
+the free-slip run's end at 0.468626 s on the same particle). The runs of
+2026-12-18 in brackets: they came before that revision
 (solver/boundaries.py: the kinematic condition moved out of the friction
 effect, after all the step's velocity corrections, and onto every wall) and
 before that morning's two Picard commits.
@@ -156,7 +160,7 @@ free-slip run has no particle below the plate's surface at 0.1, 0.2 and 0.3 s
 the free fall from the cone's top gives 2.4), the CFL step at 0.3 s is 0.27
 ms (0.14 before), and it first touches 500 mm at 0.21 s (0.19 before) and
 spreads 627 mm by 0.3 s. At 0.27 ms a step it would take about 2.5 h to 3 s,
-and it is stopped at 0.3 s again. Run on (2026-12-23, one thread, 1,597 s)
+and it is stopped at 0.3 s again. Run on (2026-12-23, one thread, 1,597 s; 754 s on 2026-12-24's AMD EPYC host)
 it spreads 850 mm by 0.4 s, and at 0.469 s (step 1,523) concrete first lies
 beyond the 1.5 m plate's edge, a particle ahead of the front at (x, y) =
 (-0.750, 0.564) m: the run ends there, the slump-flow test over
