@@ -44,11 +44,14 @@ Solvers (``viscosity.solver``):
             aggregation AMG V-cycle (pyamg, the default) or Jacobi, whose CG
             runs the three components in lockstep (solver.sparse.block_pcg:
             each product reads the matrix once for the three). Jacobi is the
-            cheaper per step in every state measured (the Mix 1 and Mix 4
+            cheaper per step on two threads in every state measured (the Mix 1 and Mix 4
             slump steps, the Bingham column at dt = 1, 7 and 30 ms, where it
             took about 50, 80 and 100 iterations per solve against AMG's 8 to
-            12), but to the same residual tolerance (1e-5 in the mix scenes)
-            the Mix 1 headline run blew up with it at 0.57 s, twice, and went
+            12; the creeping Mix 1 sheet at 19.5 s, 600 against 73 an
+            iterate, Jacobi 1.3 times as fast, but AMG a sixth faster on one
+            thread beside other work: pyamg's Gauss-Seidel is serial), but
+            to the same residual tolerance (1e-5 in the mix scenes) the Mix 1
+            headline run blew up with it at 0.57 s, twice, and went
             on with AMG from the same checkpoint (pressures of 1e8 Pa,
             hundreds of particles above 1 m/s near the lifting cone's rim:
             benchmarks/README.md). It happened where the bilateral wall
