@@ -12,6 +12,12 @@ first lies beyond the plate's edge: the test is over there (EN 12350-8's plate
 must hold the spread), and the summary's ``diagnosis`` and ``left_plate`` say
 when and where; it would otherwise go on until the particle left the domain.
 
+Progress: a line every ``output.progress_every`` s of wall time with the
+simulated time, step, dt, solver iterations, what each effect reports and an
+ETA to ``run.end_time``; a slump run adds its spread (EN 12350-8's diameter)
+and the front speed that the stop rule reads, so a run to the stop
+(``run.until_stopped``, whose ETA is then a bound) shows how far it is from it.
+
 Time steps are shortened so that every frame falls exactly on a multiple of
 ``output.every``; a resumed run starts from the checkpoint's state, with the
 same step sequence, and so ends where an uninterrupted run ends. A resume may
@@ -273,11 +279,27 @@ class Runner:
         done = (sim.t - t_start) / max(end - t_start, 1e-300)
         eta = wall * (1 - done) / done if done > 0 else math.inf
         extra = "".join(f"  {k} {v:.3g}" for k, v in info.effects.items())
+        until_stopped = self.scene["run"]["until_stopped"] and self.slump is not None
         print(
             f"t = {sim.t:.4f}/{end:g} s  step {sim.steps}  dt = {info.dt:.2e} s  PCG {info.pcg_iterations} it  "
-            f"surface {info.surface}{extra}  wall {wall:.0f} s  ETA {eta:.0f} s",
+            f"surface {info.surface}{extra}{self._spread_progress(until_stopped)}  wall {wall:.0f} s  "
+            # a run to the stop ends when the front does: its end time is a bound, and so is the ETA to it
+            + (f"ETA <= {eta:.0f} s" if until_stopped else f"ETA {eta:.0f} s"),
             file=self.stream, flush=True,
         )
+
+    def _spread_progress(self, until_stopped):
+        """The slump test's spread (EN 12350-8's diameter, mm) and front speed (mm/s) for the progress line, and the
+        speed at which a run to the stop ends; empty without the slump template."""
+        if self.slump is None or not self.slump.samples:
+            return ""
+        text = f"  spread {1000 * self.slump.samples[-1].diameter:.1f} mm"
+        speed = self.slump.front_speed()
+        if speed is not None:
+            text += f"  front {1000 * speed:.2f} mm/s"
+            if until_stopped:
+                text += f" (stops below {1000 * self.slump.threshold:g})"
+        return text
 
 
 def _physics(scene):

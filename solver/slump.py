@@ -352,6 +352,12 @@ class SlumpRecorder:
         self.stop_time, self.detected_at = stop or (None, None)
         return s
 
+    def front_speed(self):
+        """The mean front radius's speed (m/s) over the latest window, the one the stop rule reads; None before a
+        window fits after the lift start."""
+        w = window_speed(self.t, self.front, len(self.t) - 1, self.window, self.lift_start) if self.t else None
+        return None if w is None else w[0]
+
     def watch_edge(self, t, x):
         """Note the first time (s) at which a particle of x (N, 3) m lies beyond the plate's edge (``left_plate``).
         Cheap (a max over the particles): a run loop calls it every step, so that concrete running off the plate at

@@ -135,6 +135,27 @@ def test_recorder_detects_the_stop_of_a_spreading_disc():
         rec.record(1.0, p0, r0)
 
 
+def test_front_speed_is_the_slope_the_stop_rule_reads():
+    # the disc above, scaled by R(t) / 0.3 with R(t) = 0.3 + 0.05 (1 - exp(-t)), sampled every 0.05 s. Its measured
+    # front is the outermost centres (per sector, scaled) + r0/2, so it moves at (R_f - r0/2) / 0.3 dR/dt, R_f the
+    # front of the unscaled disc. The speed the recorder reports (the progress line's) is that at the mean time of
+    # the latest 0.5 s window (its samples' mean time, about t - 0.25 s), within 1 %: the least-squares slope's own
+    # error is a^2/10 = 0.6 % of f'''/f' (a = 0.25 s, the half-window; f'''/f' = 1 here)
+    r0 = 0.01
+    p0 = disc(0.3, r0)
+    lever = (slump.measure_spread(p0, r0).front_radius - 0.5 * r0) / 0.3
+    rec = slump.SlumpRecorder()
+    for t in np.arange(0.0, 3.0, 0.05):
+        p = p0.copy()
+        p[:, :2] *= (0.3 + 0.05 * (1 - math.exp(-t))) / 0.3
+        rec.record(t, p, r0)
+        if t < slump.STOP_WINDOW - 1e-9:
+            assert rec.front_speed() is None  # no window yet
+        else:
+            mean = np.mean([ti for ti in rec.t if ti >= t - slump.STOP_WINDOW])
+            assert rec.front_speed() == pytest.approx(lever * 0.05 * math.exp(-mean), rel=0.01)
+
+
 def test_a_pause_is_not_a_stop():
     # a front at 10 mm/s that halts for 0.8 s at t = 5 s (windows wholly inside the halt are quiet), moves on
     # until 8 s and then rests: the halt is a pause, revoked when the front moves again, and only the rest is a stop;

@@ -11,6 +11,7 @@ run: validation/test_coarse_slump.py.)
 """
 import io
 import json
+import re
 
 import numpy as np
 import pytest
@@ -89,10 +90,15 @@ def test_concrete_running_off_the_plate_ends_the_run(tmp_path):
     # finished test whose diagnosis says why, not as a blow-up when the particle leaves the domain 20 mm further
     # out (5 % of the plate beyond its edge, solver/abrams.py). 700 particles: the event, not the flow, is tested
     sc = _scene(walls={"base": "free-slip", "cone": "free-slip"}, cone={"lift_speed": 1.0},
-                run={"end_time": 0.5}, resolution={"particles": 700})
-    Runner(sc, tmp_path, stream=io.StringIO()).run()
+                run={"end_time": 0.5}, resolution={"particles": 700}, output={"progress_every": 1e-9})
+    log = io.StringIO()
+    Runner(sc, tmp_path, stream=log).run()
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["status"] == "finished" and "left the plate" in summary["diagnosis"]
+    # the progress line (one a step here) shows the spread the recorder measured, EN's diameter in mm
+    shown = [float(v) for v in re.findall(r"spread ([0-9.]+) mm", log.getvalue())]
+    assert len(shown) >= summary["steps"] - 1
+    assert set(shown) <= {round(1000 * d, 1) for d in summary["spread"]["diameter_m"]}
     edge = summary["left_plate"]
     assert edge["t_s"] == summary["time_s"] < 0.5
     assert 0.2 < np.abs(edge["xy_m"]).max() < sc["domain"]["hi"][0]
