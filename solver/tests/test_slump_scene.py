@@ -99,6 +99,10 @@ def test_concrete_running_off_the_plate_ends_the_run(tmp_path):
     shown = [float(v) for v in re.findall(r"spread ([0-9.]+) mm", log.getvalue())]
     assert len(shown) >= summary["steps"] - 1
     assert set(shown) <= {round(1000 * d, 1) for d in summary["spread"]["diameter_m"]}
+    # and the run's page its test's readings
+    page = (tmp_path / "report.md").read_text()
+    assert summary["t500_s"] is None and "500 mm circle) | never |" in page  # a 0.4 m plate holds no 500 mm spread
+    assert f"| {1000 * summary['final_spread_m']:.0f} mm (" in page
     edge = summary["left_plate"]
     assert edge["t_s"] == summary["time_s"] < 0.5
     assert 0.2 < np.abs(edge["xy_m"]).max() < sc["domain"]["hi"][0]
