@@ -356,7 +356,8 @@ def test_pressure(benchmark, case):
 
 
 def test_output(benchmark, case, tmp_path):
-    """One frame of every particle written to a VTKHDF series, as solver.run writes it: the series' first frame.
+    """One frame written to a VTKHDF series, as solver.run writes it (the fluid and the moving walls; the still walls
+    go once to a file of their own): the series' first frame.
 
     (An append rewrites the file so far, solver/io.py, so a run's later frames cost more: this is the least.)
     """

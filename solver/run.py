@@ -1,7 +1,8 @@
 """Running a scene to its end: frames, checkpoints, summary, progress, resume.
 
 Files in the output folder (all written atomically, see :mod:`solver.io`):
-  particles.vtkhdf   every frame (all particles in pid order): ParaView reads it;
+  particles.vtkhdf   every frame: the fluid and the particles of moving walls (a lifted cone), in pid order;
+  walls.vtkhdf       the particles of the walls that do not move (a plate, a tank), once: open both in ParaView;
   checkpoint.npz     the state at the last frame, from which ``--resume`` goes on;
   summary.json       the resolved scene, counts, step statistics, per frame the diagnostics and the cost to it,
                      and where each part of the run was computed (``segments``: what its wall time measures);
@@ -49,6 +50,7 @@ from .slump import SlumpRecorder
 from .simulation import BlowUp, Simulation
 
 SERIES = "particles.vtkhdf"
+WALLS = "walls.vtkhdf"
 CHECKPOINT = "checkpoint.npz"
 EXTENDABLE = ("run", "output")  # scene sections that a resume may change: when to stop and what to write
 # The discrete model's revision: changed with every change of what the solver computes that no scene key
@@ -63,9 +65,19 @@ class RunFailed(RuntimeError):
     """The simulation blew up or a solver failed; the message is the diagnosis."""
 
 
-def _frame(sim):
+def _still(sim):
+    """Mask of the particles of walls that do not move (wall.velocity zero): the same in every frame."""
     st = sim.state
-    order = np.argsort(st.pid, kind="stable")
+    return (st.kind != FLUID) & ~np.isin(st.wall, sim.moving_walls)
+
+
+def _frame(sim, still=False):
+    """Points (m) and point arrays, in pid order, of the particles a frame holds: the fluid and the moving walls'
+    (``still`` False), or the still walls' (``still`` True). The still walls are written once (``WALLS``): in every
+    frame they were four fifths of a slump run's frames (the plate's dummies), 1.9 GB over 17 s of Mix 1."""
+    st = sim.state
+    mine = np.nonzero(_still(sim) == still)[0]
+    order = mine[np.argsort(st.pid[mine], kind="stable")]
     data = {
         "velocity": st.v[order],
         "pressure": st.p[order],
@@ -123,6 +135,7 @@ class Runner:
             self.frames = 0
             self.series.truncate(0)
             self._measure()
+            self._write_walls()
             self._write_frame()
 
     def _resume(self):
@@ -140,9 +153,19 @@ class Runner:
         self.sim.max_acceleration = meta["max_acceleration"]
         self.stats, self.diagnostics, self.frames = meta["stats"], meta["diagnostics"], meta["frames"]
         self.series.truncate(self.frames)
+        if not (self.out / WALLS).exists():  # a run from before the still walls had a file of their own, or copied without it
+            self._write_walls()
         if self.slump is not None:
             st = self.sim.state
             self.slump.restore(meta["slump"], st.x[st.kind == FLUID], self.sim.dx)
+
+    def _write_walls(self):
+        """The still walls, once, as a one-step series at the current time (none: no file)."""
+        path = self.out / WALLS
+        io.VTKHDFSeries(path).truncate(0)
+        points, data = _frame(self.sim, still=True)
+        if len(points):
+            io.VTKHDFSeries(path).append(self.sim.t, points, data)
 
     def _write_frame(self):
         sim = self.sim

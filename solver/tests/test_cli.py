@@ -20,6 +20,7 @@ import pytest
 
 from solver import io, scene
 from solver.cli import main
+from solver.particles import FLUID
 from solver.run import MODEL_REVISION
 
 REPO = Path(__file__).resolve().parents[2]
@@ -317,6 +318,7 @@ def test_resume_with_a_later_end_time_extends_a_finished_run_to_where_the_longer
     b = tmp_path / "B"
     assert cli(capsys, "run", path, "--out", b, "--set", "run.end_time=0.1")[0] == 0
     assert summary(b)["status"] == "finished" and summary(b)["time_s"] == pytest.approx(0.1, abs=1e-12)
+    (b / "walls.vtkhdf").unlink()  # as a run from before the still walls had a file of their own
 
     rc, _, err = cli(capsys, "run", path, "--resume", b)  # the file's run.end_time, 0.2 s
 
@@ -328,6 +330,8 @@ def test_resume_with_a_later_end_time_extends_a_finished_run_to_where_the_longer
     times_a, times_b = (io.VTKHDFSeries(f / "particles.vtkhdf").times() for f in (a, b))
     np.testing.assert_allclose(times_b, times_a, rtol=0, atol=1e-12)
     assert summary(b)["steps"] == summary(a)["steps"]
+    (_, walls_a, _), (_, walls_b, _) = (io.VTKHDFSeries(f / "walls.vtkhdf").read(0) for f in (a, b))
+    np.testing.assert_array_equal(walls_b, walls_a)  # written again on the resume
     # where each part ran: one segment uninterrupted, two extended, the second from the first's end, on this process's threads
     short = summary(b)["segments"]
     assert len(summary(a)["segments"]) == 1 and len(short) == 2
@@ -462,11 +466,14 @@ def test_keys_equals_committed_reference(capsys):
 
 # --- output readable -----------------------------------------------------------------------
 
-def test_pyvista_reads_the_series_with_every_particle(uninterrupted):
+def test_pyvista_reads_the_series_and_the_still_walls_with_every_particle(uninterrupted):
+    # the tank does not move: its particles are in walls.vtkhdf, once, and each frame holds the fluid
     pyvista = pytest.importorskip("pyvista")
     _, a = uninterrupted
     counts = summary(a)["particles"]
 
-    mesh = pyvista.read(a / "particles.vtkhdf")
+    frame, walls = pyvista.read(a / "particles.vtkhdf"), pyvista.read(a / "walls.vtkhdf")
 
-    assert mesh.n_points == counts["fluid"] + counts["wall"] == 512 + 2972
+    assert (frame.n_points, walls.n_points) == (counts["fluid"], counts["wall"]) == (512, 2972)
+    assert (frame["kind"] == FLUID).all() and (walls["kind"] != FLUID).all()
+    assert sorted(np.concatenate([frame["pid"], walls["pid"]])) == list(range(512 + 2972))

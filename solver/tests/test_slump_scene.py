@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from solver import abrams, scene
+from solver.io import VTKHDFSeries
 from solver.particles import FLUID
 from solver.run import Runner
 from solver.scene import SceneError
@@ -99,6 +100,13 @@ def test_concrete_running_off_the_plate_ends_the_run(tmp_path):
     shown = [float(v) for v in re.findall(r"spread ([0-9.]+) mm", log.getvalue())]
     assert len(shown) >= summary["steps"] - 1
     assert set(shown) <= {round(1000 * d, 1) for d in summary["spread"]["diameter_m"]}
+    # the plate is written once (walls.vtkhdf), the lifted cone in the frames with the concrete (it has left the
+    # scene by the end, clear of the concrete: the walls left then are the plate's)
+    _, _, first = VTKHDFSeries(tmp_path / "particles.vtkhdf").read(0)
+    _, plate_x, plate = VTKHDFSeries(tmp_path / "walls.vtkhdf").read(0)
+    assert np.count_nonzero(first["kind"] != FLUID) > 0 and np.count_nonzero(first["kind"] == FLUID) == summary["particles"]["fluid"]
+    assert (plate["kind"] != FLUID).all() and len(plate_x) == summary["particles"]["wall"]
+    assert (plate_x[:, 2] < 0).all()  # the plate's dummies, below its surface
     # and the run's page its test's readings
     page = (tmp_path / "report.md").read_text()
     assert summary["t500_s"] is None and "500 mm circle) | never |" in page  # a 0.4 m plate holds no 500 mm spread
