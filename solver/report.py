@@ -69,8 +69,8 @@ def write(folder, summary):
             f"| {d['time_s']:.4g} | {d.get('step', '—')} | {wall} | {d['kinetic_energy_J']:.4g} | "
             f"{d['max_speed_m_s']:.4g} | {d['density_error_mean']:.2e} / {d['density_error_max']:.2e} | {d['max_pressure_Pa']:.4g} |"
         )
-    lines += ["", "The data: `particles.vtkhdf` (the frames; ParaView, pyvista), `walls.vtkhdf` (the walls that do not move), "
-              "`summary.json`, `checkpoint.npz`.", ""]
+    walls = " `walls.vtkhdf` (the walls that do not move)," if (folder / "walls.vtkhdf").exists() else ""
+    lines += ["", f"The data: `particles.vtkhdf` (the frames; ParaView, pyvista),{walls} `summary.json`, `checkpoint.npz`.", ""]
     io.write_text_atomic(folder / "report.md", "\n".join(lines))
 
 

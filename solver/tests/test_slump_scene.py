@@ -110,7 +110,7 @@ def test_concrete_running_off_the_plate_ends_the_run(tmp_path):
     # and the run's page its test's readings
     page = (tmp_path / "report.md").read_text()
     assert summary["t500_s"] is None and "500 mm circle) | never |" in page  # a 0.4 m plate holds no 500 mm spread
-    assert f"| {1000 * summary['final_spread_m']:.0f} mm (" in page
+    assert f"| {1000 * summary['final_spread_m']:.0f} mm (" in page and "`walls.vtkhdf`" in page
     edge = summary["left_plate"]
     assert edge["t_s"] == summary["time_s"] < 0.5
     assert 0.2 < np.abs(edge["xy_m"]).max() < sc["domain"]["hi"][0]
