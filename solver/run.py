@@ -161,11 +161,11 @@ class Runner:
 
     def _write_walls(self):
         """The still walls, once, as a one-step series at the current time (none: no file)."""
-        path = self.out / WALLS
-        io.VTKHDFSeries(path).truncate(0)
+        walls = io.VTKHDFSeries(self.out / WALLS)
+        walls.truncate(0)
         points, data = _frame(self.sim, still=True)
         if len(points):
-            io.VTKHDFSeries(path).append(self.sim.t, points, data)
+            walls.append(self.sim.t, points, data)
 
     def _write_frame(self):
         sim = self.sim
