@@ -56,9 +56,9 @@ def write(folder, summary):
         f"| wall time | {s['wall_time_s']:.1f} s |",
         f"| time step min / mean / max | {_g(s['dt_s']['min'])} / {_g(s['dt_s']['mean'])} / {_g(s['dt_s']['max'])} s |",
         f"| PCG iterations mean / max | {_g(s['pcg_iterations']['mean'])} / {s['pcg_iterations']['max']} |",
-        *_slump_rows(s),
+        *(_slump_rows(s) if spread else []),
         "",
-        f"![kinetic energy, maximum speed{', density error and spread' if _spread(s) else ' and density error'} against time](report.png)",
+        f"![kinetic energy, maximum speed{', density error and spread' if spread else ' and density error'} against time](report.png)",
         "",
         "| t (s) | step | wall time (s) | kinetic energy (J) | max speed (m/s) | density error mean / max | max pressure (Pa) |",
         "|---|---|---|---|---|---|---|",
@@ -81,9 +81,7 @@ def _spread(summary):
 
 
 def _slump_rows(s):
-    """The slump-flow test's readings of a summary: none for another scene."""
-    if not _spread(s):
-        return []
+    """The slump-flow test's readings of a slump run's summary."""
     d1, d2, t500 = s.get("final_d1_m"), s.get("final_d2_m"), s["t500_s"]
     stop = (f"at {s['stop_time_s']:.3g} s (front below {1000 * s['stop_threshold_m_s']:g} mm/s)" if s["stopped"]
             else f"no (front speed threshold {1000 * s['stop_threshold_m_s']:g} mm/s)")
