@@ -8,12 +8,12 @@ and mix4.toml as they read when they run:
   test_mix1_paper_run   2.2 s, the paper's 40 h run (target: under 10 minutes on
                         the 2-core machine, issue 4)
   test_mix4_paper_run   3 s of Mix 4 (590 fibres, Table 3), the paper's 65 h run
-  test_mix1_to_stop     until the flow stops (run.until_stopped, run.end_time = 120 s
-                        a cap: a plug sliding on the paper's friction plate slows to
-                        slump.stop_speed after about 68 s, reports/validation/
-                        final_spread.md; the figure run's front, slowing as t^-0.57,
-                        near 95 s): what a run to the end costs against its first
-                        seconds.
+  test_mix1_to_stop     until the flow stops (validation/slumpcase.TO_STOP:
+                        run.until_stopped, run.end_time = 120 s a cap: a plug
+                        sliding on the paper's friction plate slows to
+                        slump.stop_speed after about 68 s, and reports/validation/
+                        final_spread.md sets the run's front against it): what a
+                        run to the end costs against its first seconds.
                         It is a run of the validation store (validation/sweep.py),
                         so it goes on from the longest finished run of the same
                         physics there, the Mix 1 figure run below at 17 s: a copy
@@ -56,8 +56,8 @@ RUNS = {  # name: (scene file, overrides)
     "mix1_paper_run": ("mix1.toml", ["run.end_time=2.2", "output.every=0.1"]),
     "mix4_paper_run": ("mix4.toml", ["run.end_time=3", "output.every=0.1"]),
 }
-STORE_RUNS = {  # name: (scene file, overrides) of runs kept in the validation store, which extends them (sweep.run_one)
-    "mix1_to_stop": ("mix1.toml", ["run.end_time=120", "run.until_stopped=true", "output.every=0.5"]),
+STORE_RUNS = {  # name: sweep.Run of the validation store, which extends them (sweep.run_one)
+    slumpcase.TO_STOP.label: slumpcase.TO_STOP,
 }
 FIGURE_RUN = "mix1_figure_run"
 
@@ -98,7 +98,7 @@ def _headline(name):
         return _figure_run()
     if name in STORE_RUNS:
         _figure_run()
-        return _store_run(sweep.Run(name, STORE_RUNS[name][0], tuple(STORE_RUNS[name][1])))
+        return _store_run(STORE_RUNS[name])
     return _run(name)
 
 
@@ -108,7 +108,7 @@ def test_headline(benchmark, name):
     summary = benchmark.pedantic(_headline, args=(name,), rounds=1, iterations=1)
     wall = summary["wall_time_s"]
     benchmark.extra_info.update({
-        "scene": (RUNS | STORE_RUNS).get(name, ("mix1.toml",))[0],
+        "scene": RUNS[name][0] if name in RUNS else STORE_RUNS[name].scene if name in STORE_RUNS else "mix1.toml",
         "overrides": summary.get("overrides", RUNS[name][1] if name in RUNS else None),
         "cost_to_2.2_s": sweep.cost_to(summary, 2.2),  # (steps, wall s) at the paper's 2.2 s, where the frame holds it
         "model_revision": summary.get("model_revision"),  # the page marks a run of an earlier model

@@ -36,13 +36,36 @@ must still thin, and that deformation costs a stress of order tau0 through
 its depth), the lift of the cone and inertia: it is an upper bound on what
 the friction lets the late flow reach, not a description of its first
 second. Where the paper's tau0 stops a sliding pancake, if it does, is for
-the run to stop to show (benchmarks/test_headline.py).
+the run to stop to show.
+
+**3. The run to stop against the slip model.** The paper-resolution Mix 1
+run until the flow stops (validation/slumpcase.TO_STOP, the headline
+benchmark's; at the full level only: a run of a minute of flow) is set
+against model 2 at the same front radius, not at the same time: the model
+starts from a point at t = 0, the run from the full cone, and the model's
+front speed at a radius,
+
+    dR/dt = BETA R / t(R)  proportional to R^-5,
+
+does not depend on that origin. The run's front speed is the stop rule's:
+the least-squares slope of the mean front radius over the latest 0.5 s
+(solver.slump.window_speed, STOP_WINDOW). While the run has not
+stopped, the page forecasts where it will: a front that keeps a constant
+fraction f of the model's speed, f c R^-5, slows to `slump.stop_speed` v at
+R* = (f c / v)^(1/5), a further (R*^6 - R^6) / (6 V R^5) s after the
+front's radius R and speed V now.
 
 **Comparison.** The page checks the two closed forms numerically (the
 volume of each profile by quadrature, and the Barenblatt profile against the
-equation by finite differences) and reports, next to the paper and Table 1,
-what each model gives. Our own runs enter the figure from the headline
-records (benchmarks/results/, the spread at their last time).
+equation by finite differences), and the comparison of a run with the model
+on fronts whose answer is known: the model's own front sampled as a run is
+sampled (ratio 1), and a front at 0.8 of its speed (the forecast stop time
+is that front's). It reports, next to the paper and Table 1, what each model
+gives, and the run to stop's front against model 2 (reported, not checked:
+the model leaves out the yield stress within the plug and the first
+seconds, so it is no prediction to hold the run to). Our own runs enter the
+figure from the headline records (benchmarks/results/, the spread at their
+last time) and the run to stop's spread series.
 """
 import json
 import math
@@ -53,7 +76,8 @@ import numpy as np
 from scipy import integrate
 
 from solver import scene
-from validation import mixes
+from solver.slump import STOP_WINDOW, window_speed
+from validation import mixes, slumpcase
 from verification.framework import Result
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -61,7 +85,11 @@ SCENE = ROOT / "validation" / "scenes" / "mix1.toml"
 G = 9.81  # m/s^2
 PAPER_17S = (17.0, 0.600)  # section 9.1: "just over 600 mm" after 17 s, Mix 1
 PAPER_T500 = (2.2, 0.500)  # section 9.1: 500 mm at 2.2 s
-CAP_S = 120.0  # run.end_time of the headline run to stop (benchmarks/test_headline.py)
+# The run to stop against the slip model: its table's times (s); the slump sampling of the checks' fronts that are sampled
+# as a run's (slump.sample_every), and the fraction of the model's speed of the second.
+COMPARE_TIMES = (3.0, 5.0, 10.0, 17.0, 20.0, 25.0, 30.0, 40.0, 50.0, 60.0, 80.0, 100.0)
+SAMPLE_EVERY = 0.02
+SLOWER = 0.8
 
 # The Barenblatt solution of u_t = lap(u^m) in d dimensions (time rescaled by D = rho g / (3 c)):
 M, DIM = 3, 2
@@ -110,10 +138,100 @@ class SlipSpread:
         """Front speed dR/dt (m/s)."""
         return BETA * self.front(t) / t
 
+    def speed_at(self, radius):
+        """Front speed (m/s) when the front is at ``radius`` (m; scalar or array): BETA R / t(R), proportional to R^-5."""
+        return BETA * radius * self.d / (radius / math.sqrt(self.C / K)) ** (1 / BETA)
+
+    def radius_at_speed(self, v):
+        """The front radius (m) at which the front has slowed to v (m/s)."""
+        return (BETA * self.d * math.sqrt(self.C / K) ** (1 / BETA) / v) ** (1 / (1 / BETA - 1))
+
     def time_at_speed(self, v):
         """The time (s) at which the front has slowed to v (m/s)."""
         # dR/dt = BETA sqrt(C/K) d^BETA t^(BETA - 1)
         return (v / (BETA * math.sqrt(self.C / K) * self.d**BETA)) ** (1 / (BETA - 1))
+
+
+def front_against_slip(summary, slip):
+    """The run's front against ``slip`` (a SlipSpread) at the same radius, at every slump sample of ``summary`` (a
+    run's summary.json) whose stop window fits: arrays of the window's mean time (s), the mean front radius then (m),
+    the run's front speed (m/s, the stop rule's slope over the window) and the model's at that radius (m/s)."""
+    t, r = summary["spread"]["t"], summary["spread"]["front_radius_m"]
+    fits = (window_speed(t, r, k, summary["stop_window_s"], summary["lift_start_s"]) for k in range(len(t)))
+    w = np.array([f for f in fits if f is not None], dtype=float).reshape(-1, 2)
+    radius = np.interp(w[:, 1], t, r)
+    return w[:, 1], radius, w[:, 0], slip.speed_at(radius)
+
+
+def stop_forecast(t, radius, speed, slip, stop):
+    """(radius m, time s) at which a front at ``radius`` (m) and time ``t`` (s), moving at ``speed`` (m/s), slows to
+    ``stop`` (m/s) if it keeps its fraction f of ``slip``'s speed, f c R^-5: R* = (f c / stop)^(1/5), reached after
+    (R*^6 - R^6) / (6 speed R^5)."""
+    f = speed / slip.speed_at(radius)
+    r_stop = slip.radius_at_speed(stop / f)
+    return r_stop, t + (r_stop**6 - radius**6) / (6 * speed * radius**5)
+
+
+def _model_front(slip, end, slower=1.0):
+    """A summary whose front is ``slip``'s at ``slower`` times its speed (R(t) = front(slower t)), sampled as a run's
+    slump is to ``end`` (s), with the stop rule's window."""
+    t = np.arange(1, round(end / SAMPLE_EVERY) + 1) * SAMPLE_EVERY
+    return {"spread": {"t": t.tolist(), "front_radius_m": [slip.front(slower * x) for x in t]},
+            "stop_window_s": STOP_WINDOW, "lift_start_s": 0.0}
+
+
+def RUNS(level):
+    """The run to stop (slumpcase.TO_STOP) at the full level; none at the quick level, whose 1,000 particles on a
+    0.5 m plate would leave it before a minute of creeping flow."""
+    return [slumpcase.TO_STOP] if level == "full" else []
+
+
+def _against_run(res, label, s, slip, stop):
+    """The run ``label`` (summary ``s``) against the slip model at the same radius: rows on ``res``, and the page's
+    table and reading (markdown)."""
+    t, radius, v, vm = front_against_slip(s, slip)
+    ratio = v / vm
+    at = {x: int(np.argmin(np.abs(t - x))) for x in COMPARE_TIMES if x <= t[-1]}
+    sp = s["spread"]
+    lines = [f"**The run to stop against the slip model** (`{label}`, {s['particles']['fluid']:,} particles, "
+             f"{'stopped at %.2f s' % s['stop_time_s'] if s['stopped'] else 'not stopped: stored to %.2f s' % s['time_s']}; "
+             "t is the mean time of the stop rule's window, the spread read there):", "",
+             "| t (s) | spread, EN (mm) | mean front diameter (mm) | front speed (mm/s) | slip model at that radius (mm/s) | "
+             "ratio | slip model's spread at t (mm) |", "|---|---|---|---|---|---|---|"]
+    for k in sorted(set(at.values()) | {len(t) - 1}):
+        lines.append(f"| {t[k]:.2f} | {1000 * np.interp(t[k], sp['t'], sp['diameter_m']):.0f} | {2000 * radius[k]:.0f} | "
+                     f"{1000 * v[k]:.2f} | {1000 * vm[k]:.2f} | {ratio[k]:.2f} | {2000 * slip.front(t[k]):.0f} |")
+    res.check(f"{label}: simulated to (s)", s["time_s"])
+    for x in (5.0, PAPER_17S[0]):
+        if x in at:
+            res.check(f"{label}: front speed / slip model's at the same radius, t = {t[at[x]]:.2f} s", ratio[at[x]])
+    res.check(f"{label}: front speed / slip model's at the same radius, last window (t = {t[-1]:.2f} s)", ratio[-1])
+    late = t >= PAPER_17S[0]
+    if late.any():
+        res.check(f"{label}: largest front speed / slip model's at the same radius from {PAPER_17S[0]:g} s", float(ratio[late].max()))
+    ratios = [f"{ratio[at[x]]:.2f} at {x:g} s" for x in (5.0, PAPER_17S[0]) if x in at] + [f"{ratio[-1]:.2f} at {t[-1]:.1f} s"]
+    text = (f"**Reading.** With no constant of its own (rho, c and the cone's volume), the slip model gives the run's front "
+            f"speed at the same radius to a ratio of {', '.join(ratios[:-1])}{' and ' if len(ratios) > 1 else ''}{ratios[-1]} "
+            f"({1000 * v[-1]:.2f} against {1000 * vm[-1]:.2f} mm/s at a mean front radius of {1000 * radius[-1]:.0f} mm). "
+            "The paper's friction, with no static threshold, is what keeps the late flow going; where the run is slower than "
+            "the model, the model leaves out the yield stress within the sliding plug and the depth profile of its velocity "
+            "(which of them slows it is not measured here).")
+    if s["stopped"]:
+        text += (f" The run stopped (front below {1000 * stop:g} mm/s) at {s['stop_time_s']:.1f} s with a spread of "
+                 f"{1000 * s['final_spread_m']:.0f} mm, against Table 1's {mixes.load()['mix1'].spread_mm:g} mm.")
+        res.check(f"{label}: stop time (s)", s["stop_time_s"])
+        res.check(f"{label}: final spread, EN (m)", s["final_spread_m"])
+    else:
+        r_star, t_star = stop_forecast(t[-1], radius[-1], v[-1], slip, stop)
+        recent = ratio[t >= t[-1] - 2.0]
+        text += (f" Over its last 2 s the ratio of each window lies between {recent.min():.2f} and {recent.max():.2f}."
+                 f" Were it to keep its last ratio, its front would slow to {1000 * stop:g} mm/s at a mean front radius of "
+                 f"{1000 * r_star:.0f} mm (a mean front diameter of {2000 * r_star:.0f} mm) near {t_star:.0f} s; the "
+                 f"model's own front does so at {1000 * slip.radius_at_speed(stop):.0f} mm. A ratio still falling brings "
+                 "the stop sooner and nearer.")
+        res.check(f"{label}: forecast at its last ratio: mean front radius at the stop (m)", r_star)
+        res.check(f"{label}: forecast at its last ratio: stop time (s)", t_star)
+    return "\n".join(lines + ["", text])
 
 
 def headline_points():
@@ -132,6 +250,7 @@ def run(level):
     sc = scene.load(SCENE)
     volume, c = cone_volume(sc), sc["walls"]["friction_coefficient"]
     stop = sc["slump"]["stop_speed"]
+    cap = slumpcase.TO_STOP.resolved()["run"]["end_time"]
     data = mixes.load()
     tau0 = data["mix1"].yield_stress
     rho1 = data["mix1"].density
@@ -159,6 +278,21 @@ def run(level):
     rhs = slip.d * (flux(r + dr / 2) - flux(r - dr / 2)) / dr / r
     # second-order differences with steps 1e-4 of the scales: truncation ~1e-7 relative
     res.check("slip spread: largest abs(dh/dt - D lap(h^3)) / largest abs(dh/dt), 5 s, 0.1-0.8 R", float(np.abs(lhs - rhs).max() / np.abs(lhs).max()), 1e-5)
+
+    # The comparison with a run, verified on fronts whose answer is known. The least-squares slope of R ~ t^BETA over a
+    # window 2a wide errs by (1 - BETA)(2 - BETA) a^2 / (10 t^2) (the cubic term; exact for a quadratic): 1.1e-3 at 3 s.
+    t_m, _, v_m, v_model = front_against_slip(_model_front(slip, COMPARE_TIMES[-1]), slip)
+    first = t_m >= COMPARE_TIMES[0]
+    slope_error = (1 - BETA) * (2 - BETA) * (STOP_WINDOW / 2) ** 2 / (10 * COMPARE_TIMES[0] ** 2)
+    res.check(f"run against the slip model, on the model's own front sampled as a run's, {COMPARE_TIMES[0]:g}-{COMPARE_TIMES[-1]:g} s: "
+              "largest abs(speed ratio at the same radius - 1)", float(np.abs(v_m[first] / v_model[first] - 1).max()), 2 * slope_error)
+    end = 30.0
+    t_s, r_s, v_s, _ = front_against_slip(_model_front(slip, end, SLOWER), slip)
+    forecast = stop_forecast(t_s[-1], r_s[-1], v_s[-1], slip, stop)[1]
+    exact = slip.time_at_speed(stop / SLOWER) / SLOWER
+    # the slope's error at 30 s, 1e-5, moves the forecast by about as much
+    res.check(f"stop forecast, on a front at {SLOWER:g} of the model's speed sampled to {end:g} s: abs(forecast stop time / "
+              f"its stop time, {exact:.1f} s, - 1)", abs(forecast / exact - 1), 1e-4)
 
     # What each model says, against the paper and Table 1.
     res.check("Mix 1, tau0 = 200 Pa, no-slip plate: final spread (m)", 2 * r1)
@@ -190,15 +324,18 @@ def run(level):
               f"stress on a plate the concrete does not slide on. Its friction law lets the concrete slide, with no static "
               f"threshold: the slip model spreads to {2000 * slip.front(17.0):.0f} mm at 17 s (the paper's run: just over "
               f"600 mm, still moving), and its front slows to {1000 * stop:g} mm/s (`slump.stop_speed`) only after "
-              f"{t_stop:.0f} s, at {2000 * slip.front(t_stop):.0f} mm ({'within' if t_stop <= CAP_S else 'beyond'} the "
-              f"{CAP_S:g} s cap of the headline run to stop). Unless the yield stress inside the sliding plug stops it first (the model leaves that out), a run "
+              f"{t_stop:.0f} s, at {2000 * slip.front(t_stop):.0f} mm ({'within' if t_stop <= cap else 'beyond'} the "
+              f"{cap:g} s cap of the headline run to stop). Unless the yield stress inside the sliding plug stops it first (the model leaves that out), a run "
               f"until the flow stops on the paper's plate is a minute of flow or more, and what ends it is the friction "
               f"coefficient, not the yield stress. On a no-slip plate (`walls.base = \"no-slip\"`) the yield stress would "
               f"hold it near {2000 * r1:.0f} mm."]
     res.markdown("\n".join(lines))
+    runs = slumpcase.stored_results(res, RUNS(level), level, frames=False)
+    for label, summary in runs.items():
+        res.markdown(_against_run(res, label, summary, slip, stop))
 
-    fig, ax = plt.subplots(figsize=(6.4, 3.8))
-    tt = np.geomspace(0.5, CAP_S * 1.2, 200)
+    fig, (ax, ax_v) = plt.subplots(1, 2, figsize=(11, 4.0))
+    tt = np.geomspace(0.5, cap * 1.2, 200)
     ax.plot(tt, [2000 * slip.front(x) for x in tt], label="slip model (paper's friction plate)")
     ax.axhline(2000 * r1, color="k", ls="--", lw=1, label=f"yield stress {tau0:g} Pa, no-slip plate")
     ax.axhline(805, color="grey", ls=":", lw=1, label="Table 1, measured")
@@ -211,7 +348,26 @@ def run(level):
     ax.set_xlabel("time (s)")
     ax.set_ylabel("spread (mm)")
     ax.set_title("Mix 1: what each mechanism lets the spread reach")
-    ax.legend(fontsize=7)
+
+    rr = np.linspace(0.25, 0.45, 100)
+    ax_v.plot(1000 * rr, 1000 * slip.speed_at(rr), label="slip model")
+    ax_v.axhline(1000 * stop, color="k", ls=":", lw=1, label="slump.stop_speed")
+    for label, summary in runs.items():
+        sp = summary["spread"]
+        ax.plot(sp["t"], 1000 * np.asarray(sp["diameter_m"]), color="C1", lw=1.2, label=f"{label} (EN spread)")
+        t_r, r_r, v_r, _ = front_against_slip(summary, slip)
+        ax_v.plot(1000 * r_r, 1000 * v_r, color="C1", lw=0.8, label=f"{label}, window slope")
+        if not summary["stopped"]:
+            r_star = stop_forecast(t_r[-1], r_r[-1], v_r[-1], slip, stop)[0]
+            ahead = np.linspace(r_r[-1], r_star, 20)
+            ax_v.plot(1000 * ahead, 1000 * v_r[-1] / slip.speed_at(r_r[-1]) * slip.speed_at(ahead), color="C1", ls="--",
+                      lw=1, label="forecast at its last ratio")
+    ax_v.set_yscale("log")
+    ax_v.set_xlabel("mean front radius (mm)")
+    ax_v.set_ylabel("front speed (mm/s)")
+    ax_v.set_title("Front speed at the same radius")
+    for a in (ax, ax_v):
+        a.legend(fontsize=7)
     fig.tight_layout()
     res.figure("final_spread.png", fig)
     return res

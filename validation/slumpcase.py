@@ -65,6 +65,12 @@ COARSE_MIX1 = sweep.Run("mix1-coarse", "mix1.toml", (
     "cone.placement=conformal", "resolution.packing=0"))
 
 
+# The run to stop (benchmarks/test_headline.py, case_final_spread.py): Mix 1 at the paper's resolution and lift speed
+# until the flow stops (run.until_stopped), 120 s a cap, a frame every 0.5 s. In the store it goes on from the Mix 1
+# figure run at 17 s (sweep.run_one: the longest finished run of the same physics).
+TO_STOP = sweep.Run("mix1_to_stop", "mix1.toml", ("run.end_time=120", "run.until_stopped=true", "output.every=0.5"))
+
+
 def runs(scene, level):
     """The two runs (0.15 and 1 m/s) of ``scene`` (a file of validation/scenes/) at ``level``."""
     from solver import scene as scenes
