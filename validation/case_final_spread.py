@@ -47,11 +47,15 @@ front speed at a radius,
 
     dR/dt = BETA R / t(R)  proportional to R^-5,
 
-does not depend on that origin. The run's front speed is the stop rule's:
+does not depend on that origin. What the model leaves out, the yield
+stress within the plug, the page estimates: a plug that slides must
+stretch, and a Bingham material at yield in equal biaxial extension has
+sigma_rr - sigma_zz = sqrt(3) tau0, so the depth-integrated balance becomes
+tau_w = |dh/dr| (rho g h - sqrt(3) tau0). The run's front speed is the stop rule's:
 the least-squares slope of the mean front radius over the latest 0.5 s
 (solver.slump.window_speed, STOP_WINDOW). While the run has not
 stopped, the page forecasts where it will: a front that keeps a constant
-fraction f of the model's speed, f c R^-5, slows to `slump.stop_speed` v at
+fraction f of the model's speed (the mean ratio of its last 2 s), f c R^-5, slows to `slump.stop_speed` v at
 R* = (f c / v)^(1/5), a further (R*^6 - R^6) / (6 V R^5) s after the
 front's radius R and speed V now.
 
@@ -90,6 +94,7 @@ PAPER_T500 = (2.2, 0.500)  # section 9.1: 500 mm at 2.2 s
 COMPARE_TIMES = (3.0, 5.0, 10.0, 17.0, 20.0, 25.0, 30.0, 40.0, 50.0, 60.0, 80.0, 100.0)
 SAMPLE_EVERY = 0.02
 SLOWER = 0.8
+RECENT_S = 2.0  # s: the forecast keeps the mean ratio of the run's windows over its last 2 s (they scatter by +-0.05)
 
 # The Barenblatt solution of u_t = lap(u^m) in d dimensions (time rescaled by D = rho g / (3 c)):
 M, DIM = 3, 2
@@ -186,26 +191,31 @@ def RUNS(level):
     return [slumpcase.TO_STOP] if level == "full" else []
 
 
-def _against_run(res, label, s, slip, stop):
+def _against_run(res, label, s, slip, stop, volume):
     """The run ``label`` (summary ``s``) against the slip model at the same radius: rows on ``res``, and the page's
-    table and reading (markdown)."""
+    table and reading (markdown), and the forecast (the ratio f it keeps, the radius in m where it stops) of a run not
+    stopped, else None; ``volume`` (m^3) the concrete's."""
     t, radius, v, vm = front_against_slip(s, slip)
     ratio = v / vm
+    depth = volume / (math.pi * radius**2)  # m, the mean depth of a sheet of that radius
+    material = s["scene"]["material"]
+    h_star = math.sqrt(3) * material["yield_stress"] / (material["density"] * G)
     at = {x: int(np.argmin(np.abs(t - x))) for x in COMPARE_TIMES if x <= t[-1]}
     sp = s["spread"]
     lines = [f"**The run to stop against the slip model** (`{label}`, {s['particles']['fluid']:,} particles, "
              f"{'stopped at %.2f s' % s['stop_time_s'] if s['stopped'] else 'not stopped: stored to %.2f s' % s['time_s']}; "
              "t is the mean time of the stop rule's window, the spread read there):", "",
-             "| t (s) | spread, EN (mm) | mean front diameter (mm) | front speed (mm/s) | slip model at that radius (mm/s) | "
-             "ratio | slip model's spread at t (mm) |", "|---|---|---|---|---|---|---|"]
+             "| t (s) | spread, EN (mm) | mean front diameter (mm) | mean depth V / (pi R^2) (mm) | front speed (mm/s) | "
+             "slip model at that radius (mm/s) | ratio | slip model's spread at t (mm) |", "|---|---|---|---|---|---|---|---|"]
     for k in sorted(set(at.values()) | {len(t) - 1}):
         lines.append(f"| {t[k]:.2f} | {1000 * np.interp(t[k], sp['t'], sp['diameter_m']):.0f} | {2000 * radius[k]:.0f} | "
-                     f"{1000 * v[k]:.2f} | {1000 * vm[k]:.2f} | {ratio[k]:.2f} | {2000 * slip.front(t[k]):.0f} |")
+                     f"{1000 * depth[k]:.1f} | {1000 * v[k]:.2f} | {1000 * vm[k]:.2f} | {ratio[k]:.2f} | {2000 * slip.front(t[k]):.0f} |")
     res.check(f"{label}: simulated to (s)", s["time_s"])
     for x in (5.0, PAPER_17S[0]):
         if x in at:
             res.check(f"{label}: front speed / slip model's at the same radius, t = {t[at[x]]:.2f} s", ratio[at[x]])
     res.check(f"{label}: front speed / slip model's at the same radius, last window (t = {t[-1]:.2f} s)", ratio[-1])
+    res.check(f"{label}: mean depth V / (pi R^2) in the last window / sqrt(3) tau0 / (rho g)", depth[-1] / h_star)
     late = t >= PAPER_17S[0]
     if late.any():
         res.check(f"{label}: largest front speed / slip model's at the same radius from {PAPER_17S[0]:g} s", float(ratio[late].max()))
@@ -213,25 +223,36 @@ def _against_run(res, label, s, slip, stop):
     text = (f"**Reading.** With no constant of its own (rho, c and the cone's volume), the slip model gives the run's front "
             f"speed at the same radius to a ratio of {', '.join(ratios[:-1])}{' and ' if len(ratios) > 1 else ''}{ratios[-1]} "
             f"({1000 * v[-1]:.2f} against {1000 * vm[-1]:.2f} mm/s at a mean front radius of {1000 * radius[-1]:.0f} mm). "
-            "The paper's friction, with no static threshold, is what keeps the late flow going; where the run is slower than "
-            "the model, the model leaves out the yield stress within the sliding plug and the depth profile of its velocity "
-            "(which of them slows it is not measured here).")
+            "The paper's friction, with no static threshold, is what keeps the late flow going. Where the run is slower, "
+            "what the model leaves out is the yield stress within the plug. A plug that slides must stretch, and a Bingham "
+            "material stretched at yield (equal biaxial extension: sigma_rr - sigma_zz = sqrt(3) tau0) turns the "
+            "depth-integrated balance into tau_w = |dh/dr| (rho g h - sqrt(3) tau0): its extension resists as much as its "
+            f"weight drives it at a depth h* = sqrt(3) tau0 / (rho g) = {1000 * h_star:.1f} mm. The run's mean depth falls from "
+            + (f"{1000 * depth[at[5.0]]:.1f} mm at 5 s " if 5.0 in at else "")
+            + f"to {1000 * depth[-1]:.1f} mm at {t[-1]:.1f} s as the ratio falls. The uniform stretch overstates the "
+            "resistance (it leaves no driving stress where the sheet is thinner than h*, and the run still moves); how the "
+            "yield stress's work divides between extension and shear over the depth, which the plug model leaves out, is "
+            f"not separated here. It is not the regularisation that lets the sheet creep: the sheet stretches at about "
+            f"(dR/dt) / R = {v[-1] / radius[-1]:.1e} 1/s, and the Papanastasiou viscosity departs from Bingham's only below "
+            f"1 / m = {1 / material['papanastasiou_m']:.0e} 1/s.")
     if s["stopped"]:
         text += (f" The run stopped (front below {1000 * stop:g} mm/s) at {s['stop_time_s']:.1f} s with a spread of "
                  f"{1000 * s['final_spread_m']:.0f} mm, against Table 1's {mixes.load()['mix1'].spread_mm:g} mm.")
         res.check(f"{label}: stop time (s)", s["stop_time_s"])
         res.check(f"{label}: final spread, EN (m)", s["final_spread_m"])
+        forecast = None
     else:
-        r_star, t_star = stop_forecast(t[-1], radius[-1], v[-1], slip, stop)
-        recent = ratio[t >= t[-1] - 2.0]
-        text += (f" Over its last 2 s the ratio of each window lies between {recent.min():.2f} and {recent.max():.2f}."
-                 f" Were it to keep its last ratio, its front would slow to {1000 * stop:g} mm/s at a mean front radius of "
+        recent = ratio[t >= t[-1] - RECENT_S]
+        r_star, t_star = stop_forecast(t[-1], radius[-1], recent.mean() * vm[-1], slip, stop)
+        text += (f" Over its last {RECENT_S:g} s the ratio of each window lies between {recent.min():.2f} and "
+                 f"{recent.max():.2f}, {recent.mean():.2f} on average. Were it to keep that mean, its front would slow to {1000 * stop:g} mm/s at a mean front radius of "
                  f"{1000 * r_star:.0f} mm (a mean front diameter of {2000 * r_star:.0f} mm) near {t_star:.0f} s; the "
                  f"model's own front does so at {1000 * slip.radius_at_speed(stop):.0f} mm. A ratio still falling brings "
                  "the stop sooner and nearer.")
-        res.check(f"{label}: forecast at its last ratio: mean front radius at the stop (m)", r_star)
-        res.check(f"{label}: forecast at its last ratio: stop time (s)", t_star)
-    return "\n".join(lines + ["", text])
+        res.check(f"{label}: forecast at the mean ratio of its last {RECENT_S:g} s: mean front radius at the stop (m)", r_star)
+        res.check(f"{label}: forecast at the mean ratio of its last {RECENT_S:g} s: stop time (s)", t_star)
+        forecast = (float(recent.mean()), r_star)
+    return "\n".join(lines + ["", text]), forecast
 
 
 def headline_points():
@@ -331,8 +352,10 @@ def run(level):
               f"hold it near {2000 * r1:.0f} mm."]
     res.markdown("\n".join(lines))
     runs = slumpcase.stored_results(res, RUNS(level), level, frames=False)
+    forecasts = {}
     for label, summary in runs.items():
-        res.markdown(_against_run(res, label, summary, slip, stop))
+        text, forecasts[label] = _against_run(res, label, summary, slip, stop, volume)
+        res.markdown(text)
 
     fig, (ax, ax_v) = plt.subplots(1, 2, figsize=(11, 4.0))
     tt = np.geomspace(0.5, cap * 1.2, 200)
@@ -357,11 +380,11 @@ def run(level):
         ax.plot(sp["t"], 1000 * np.asarray(sp["diameter_m"]), color="C1", lw=1.2, label=f"{label} (EN spread)")
         t_r, r_r, v_r, _ = front_against_slip(summary, slip)
         ax_v.plot(1000 * r_r, 1000 * v_r, color="C1", lw=0.8, label=f"{label}, window slope")
-        if not summary["stopped"]:
-            r_star = stop_forecast(t_r[-1], r_r[-1], v_r[-1], slip, stop)[0]
+        if forecasts[label] is not None:
+            f, r_star = forecasts[label]
             ahead = np.linspace(r_r[-1], r_star, 20)
-            ax_v.plot(1000 * ahead, 1000 * v_r[-1] / slip.speed_at(r_r[-1]) * slip.speed_at(ahead), color="C1", ls="--",
-                      lw=1, label="forecast at its last ratio")
+            ax_v.plot(1000 * ahead, 1000 * f * slip.speed_at(ahead), color="C1", ls="--", lw=1,
+                      label=f"forecast at its last {RECENT_S:g} s's mean ratio")
     ax_v.set_yscale("log")
     ax_v.set_xlabel("mean front radius (mm)")
     ax_v.set_ylabel("front speed (mm/s)")
