@@ -36,7 +36,7 @@ must still thin, and that deformation costs a stress of order tau0 through
 its depth), the lift of the cone and inertia: it is an upper bound on what
 the friction lets the late flow reach, not a description of its first
 second. Where the paper's tau0 stops a sliding pancake, if it does, is for
-the run to stop to show.
+the run to stop to show (3: in the paper's equations it does not).
 
 **3. The run to stop against the slip model.** The paper-resolution Mix 1
 run until the flow stops (validation/slumpcase.TO_STOP, the headline
@@ -47,11 +47,28 @@ front speed at a radius,
 
     dR/dt = BETA R / t(R)  proportional to R^-5,
 
-does not depend on that origin. What the model leaves out, the yield
-stress within the plug, the page estimates: a plug that slides must
-stretch, and a Bingham material at yield in equal biaxial extension has
-sigma_rr - sigma_zz = sqrt(3) tau0, so the depth-integrated balance becomes
-tau_w = |dh/dr| (rho g h - sqrt(3) tau0). The run's front speed is the stop rule's:
+does not depend on that origin.
+
+What model 2 leaves out, the yield stress within the plug, the paper's
+equations leave out too where the plug stretches uniformly, u = e (x, y,
+-2z), the motion the run shows (its radial velocity is the same through the
+depth and proportional to r: the page measures both on the run's last
+frame). A Bingham material at yield then has the uniform deviatoric stress
+(tau0 / sqrt(3)) diag(1, 1, -2), whose divergence in Eq. (6) vanishes. What
+would hold the plug back is the traction at its free surface: sigma . n = 0
+needs P = sigma'_zz there, and the paper's free surface has P = 0 (section
+6, Fig. 3), as the solver's has (solver/projection.py; its viscous term,
+solver/viscosity.py, is div(2 mu d) in the bulk and sums to zero for a
+linear velocity wherever a particle's neighbours surround it symmetrically). With a
+traction-free surface the depth-integrated balance would be
+tau_w = |dh/dr| (rho g h - sqrt(3) tau0), and the power of the uniform
+stretch, e (rho g int h^2 dA - 2 sqrt(3) tau0 V), would vanish at a mean
+depth of 2 sqrt(3) tau0 / (rho g kappa), kappa = int h^2 dA / (h_mean V) (1
+for a flat sheet, 9/8 for model 2's profile). So friction alone, model 2,
+is the late physics of the paper's equations, and the run is set against
+it.
+
+The run's front speed is the stop rule's:
 the least-squares slope of the mean front radius over the latest 0.5 s
 (solver.slump.window_speed, STOP_WINDOW). While the run has not
 stopped, the page forecasts where it will: a front that keeps a constant
@@ -80,6 +97,7 @@ import numpy as np
 from scipy import integrate
 
 from solver import scene
+from solver.particles import FLUID
 from solver.slump import STOP_WINDOW, window_speed
 from validation import mixes, slumpcase
 from verification.framework import Result
@@ -94,6 +112,8 @@ PAPER_T500 = (2.2, 0.500)  # section 9.1: 500 mm at 2.2 s
 COMPARE_TIMES = (3.0, 5.0, 10.0, 17.0, 20.0, 25.0, 30.0, 40.0, 50.0, 60.0, 80.0, 100.0)
 SAMPLE_EVERY = 0.02
 SLOWER = 0.8
+KAPPA_SLIP = 9 / 8  # int h^2 dA / (h_mean V) of model 2's profile h ~ sqrt(1 - r^2 / R^2)
+PLUG_BAND = 0.04  # m: the radial bands in which the run's last frame is read for the plug's velocity profile
 RECENT_S = 2.0  # s: the forecast keeps the mean ratio of the run's windows over its last 2 s (they scatter by +-0.05)
 
 # The Barenblatt solution of u_t = lap(u^m) in d dimensions (time rescaled by D = rho g / (3 c)):
@@ -185,6 +205,31 @@ def _model_front(slip, end, slower=1.0):
             "stop_window_s": STOP_WINDOW, "lift_start_s": 0.0}
 
 
+def plug_profile(summary, volume):
+    """The run's last frame as a stretched plug: (the range of the mean u_r / r over radial bands PLUG_BAND wide from
+    one band out to the front, 1/s; the largest departure of a particle layer's mean u_r from its band's, as a
+    fraction of it). Layers are the particles of one height in spacings r0 = (V / N)^(1/3), six at least."""
+    _, x, data = slumpcase.frame_near(summary, summary["time_s"])
+    fluid = data["kind"] == FLUID
+    x, v = x[fluid], data["velocity"][fluid]
+    r0 = (volume / len(x)) ** (1 / 3)
+    r = np.hypot(x[:, 0], x[:, 1])
+    ur = (x[:, 0] * v[:, 0] + x[:, 1] * v[:, 1]) / np.maximum(r, r0)
+    layer = np.round(x[:, 2] / r0 - 0.5).astype(int)
+    rates, departure = [], 0.0
+    for lo in np.arange(PLUG_BAND, r.max(), PLUG_BAND):
+        band = (r >= lo) & (r < lo + PLUG_BAND)
+        if band.sum() < 6:
+            continue
+        mean = ur[band].mean()
+        rates.append(float(np.mean(ur[band] / r[band])))
+        for k in np.unique(layer[band]):
+            one = band & (layer == k)
+            if one.sum() >= 6:
+                departure = max(departure, abs(ur[one].mean() / mean - 1))
+    return (min(rates), max(rates)), float(departure)
+
+
 def RUNS(level):
     """The run to stop (slumpcase.TO_STOP) at the full level; none at the quick level, whose 1,000 particles on a
     0.5 m plate would leave it before a minute of creeping flow."""
@@ -200,6 +245,17 @@ def _against_run(res, label, s, slip, stop, volume):
     depth = volume / (math.pi * radius**2)  # m, the mean depth of a sheet of that radius
     material = s["scene"]["material"]
     h_star = math.sqrt(3) * material["yield_stress"] / (material["density"] * G)
+    plug = ""
+    if s.get("folder"):  # the frames are there (a record stands in for the run's summary only)
+        (slow, fast), departure = plug_profile(s, volume)
+        res.check(f"{label}: last frame: largest departure of a layer's mean radial velocity from its band's (fraction)", departure)
+        res.check(f"{label}: last frame: mean u_r / r over {1000 * PLUG_BAND:.0f} mm bands, smallest (1/s)", slow)
+        res.check(f"{label}: last frame: mean u_r / r over {1000 * PLUG_BAND:.0f} mm bands, largest (1/s)", fast)
+        plug = (f"On its last frame the sheet is such a plug: each particle layer's mean radial velocity is within "
+                f"{100 * departure:.0f} % of its band's, and u_r / r is {slow:.1e} to {fast:.1e} 1/s from the centre to the "
+                "front, where the Papanastasiou viscosity departs from Bingham's only below 1 / m = "
+                f"{1 / material['papanastasiou_m']:.0e} 1/s: the material is at yield, not creeping through the "
+                "regularisation. ")
     at = {x: int(np.argmin(np.abs(t - x))) for x in COMPARE_TIMES if x <= t[-1]}
     sp = s["spread"]
     lines = [f"**The run to stop against the slip model** (`{label}`, {s['particles']['fluid']:,} particles, "
@@ -215,7 +271,7 @@ def _against_run(res, label, s, slip, stop, volume):
         if x in at:
             res.check(f"{label}: front speed / slip model's at the same radius, t = {t[at[x]]:.2f} s", ratio[at[x]])
     res.check(f"{label}: front speed / slip model's at the same radius, last window (t = {t[-1]:.2f} s)", ratio[-1])
-    res.check(f"{label}: mean depth V / (pi R^2) in the last window / sqrt(3) tau0 / (rho g)", depth[-1] / h_star)
+    res.check(f"{label}: mean depth V / (pi R^2) in the last window (m)", depth[-1])
     late = t >= PAPER_17S[0]
     if late.any():
         res.check(f"{label}: largest front speed / slip model's at the same radius from {PAPER_17S[0]:g} s", float(ratio[late].max()))
@@ -223,18 +279,17 @@ def _against_run(res, label, s, slip, stop, volume):
     text = (f"**Reading.** With no constant of its own (rho, c and the cone's volume), the slip model gives the run's front "
             f"speed at the same radius to a ratio of {', '.join(ratios[:-1])}{' and ' if len(ratios) > 1 else ''}{ratios[-1]} "
             f"({1000 * v[-1]:.2f} against {1000 * vm[-1]:.2f} mm/s at a mean front radius of {1000 * radius[-1]:.0f} mm). "
-            "The paper's friction, with no static threshold, is what keeps the late flow going. Where the run is slower, "
-            "what the model leaves out is the yield stress within the plug. A plug that slides must stretch, and a Bingham "
-            "material stretched at yield (equal biaxial extension: sigma_rr - sigma_zz = sqrt(3) tau0) turns the "
-            "depth-integrated balance into tau_w = |dh/dr| (rho g h - sqrt(3) tau0): its extension resists as much as its "
-            f"weight drives it at a depth h* = sqrt(3) tau0 / (rho g) = {1000 * h_star:.1f} mm. The run's mean depth falls from "
-            + (f"{1000 * depth[at[5.0]]:.1f} mm at 5 s " if 5.0 in at else "")
-            + f"to {1000 * depth[-1]:.1f} mm at {t[-1]:.1f} s as the ratio falls. The uniform stretch overstates the "
-            "resistance (it leaves no driving stress where the sheet is thinner than h*, and the run still moves); how the "
-            "yield stress's work divides between extension and shear over the depth, which the plug model leaves out, is "
-            f"not separated here. It is not the regularisation that lets the sheet creep: the sheet stretches at about "
-            f"(dR/dt) / R = {v[-1] / radius[-1]:.1e} 1/s, and the Papanastasiou viscosity departs from Bingham's only below "
-            f"1 / m = {1 / material['papanastasiou_m']:.0e} 1/s.")
+            "The paper's friction, with no static threshold, is what keeps the late flow going, and the yield stress "
+            "does not hold the sliding plug back (above): had the free surface been traction-free, gravity's power would "
+            f"no longer have paid for the yield stress's work in the uniform stretch below a mean depth of {1000 * 2 * h_star / KAPPA_SLIP:.1f} to {1000 * 2 * h_star:.1f} mm "
+            f"(kappa = {KAPPA_SLIP:g} to 1), a mean front diameter of {2000 * math.sqrt(volume / (math.pi * 2 * h_star)):.0f} to "
+            f"{2000 * math.sqrt(volume * KAPPA_SLIP / (math.pi * 2 * h_star)):.0f} mm, and the run's mean depth was "
+            + (f"{1000 * depth[at[5.0]]:.1f} mm at 5 s, when it moved at the model's speed, and is " if 5.0 in at else "")
+            + f"{1000 * depth[-1]:.1f} mm now. " + plug + "Where the run is slower than the model, the candidates are "
+            "the sheet's shape (model 2's profile is not the run's) and the viscous sum at the free surface, which is "
+            "one-sided there and does not vanish for a linear velocity: with mu = tau0 / gamma_dot it acts as a surface "
+            f"stress of order tau0 on a sheet {depth[-1] / (volume / s['particles']['fluid']) ** (1 / 3):.1f} spacings deep "
+            "on average; which of them it is is not separated here.")
     if s["stopped"]:
         text += (f" The run stopped (front below {1000 * stop:g} mm/s) at {s['stop_time_s']:.1f} s with a spread of "
                  f"{1000 * s['final_spread_m']:.0f} mm, against Table 1's {mixes.load()['mix1'].spread_mm:g} mm.")
@@ -346,8 +401,8 @@ def run(level):
               f"threshold: the slip model spreads to {2000 * slip.front(17.0):.0f} mm at 17 s (the paper's run: just over "
               f"600 mm, still moving), and its front slows to {1000 * stop:g} mm/s (`slump.stop_speed`) only after "
               f"{t_stop:.0f} s, at {2000 * slip.front(t_stop):.0f} mm ({'within' if t_stop <= cap else 'beyond'} the "
-              f"{cap:g} s cap of the headline run to stop). Unless the yield stress inside the sliding plug stops it first (the model leaves that out), a run "
-              f"until the flow stops on the paper's plate is a minute of flow or more, and what ends it is the friction "
+              f"{cap:g} s cap of the headline run to stop). The yield stress inside the sliding plug, which the model leaves out, does not stop it in the paper's equations "
+              f"either (the run to stop, part 3 of this page): a run until the flow stops on the paper's plate is a minute of flow or more, and what ends it is the friction "
               f"coefficient, not the yield stress. On a no-slip plate (`walls.base = \"no-slip\"`) the yield stress would "
               f"hold it near {2000 * r1:.0f} mm."]
     res.markdown("\n".join(lines))
