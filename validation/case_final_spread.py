@@ -58,23 +58,23 @@ frame). A Bingham material at yield then has the uniform deviatoric stress
 would hold the plug back is the traction at its free surface: sigma . n = 0
 needs P = sigma'_zz there, and the paper's free surface has P = 0 (section
 6, Fig. 3), as the solver's has (solver/projection.py; its viscous term,
-solver/viscosity.py, is div(2 mu d) in the bulk and sums to zero for a
-linear velocity wherever a particle's neighbours surround it symmetrically). With a
-traction-free surface the depth-integrated balance would be
-tau_w = |dh/dr| (rho g h - sqrt(3) tau0), and the power of the uniform
-stretch, e (rho g int h^2 dA - 2 sqrt(3) tau0 V), would vanish at a mean
-depth of 2 sqrt(3) tau0 / (rho g kappa), kappa = int h^2 dA / (h_mean V) (1
-for a flat sheet, 9/8 for model 2's profile). So friction alone, model 2,
-is the late physics of the paper's equations, and the run is set against
+solver/viscosity.py, is div(2 mu d) where mu is uniform and sums to zero for
+a linear velocity wherever a particle's neighbours surround it
+symmetrically). With a traction-free surface the depth-integrated balance
+would be tau_w = |dh/dr| (rho g h - sqrt(3) tau0), and the power of the
+uniform stretch, e (rho g int h^2 dA - 2 sqrt(3) tau0 V), would vanish at a
+mean depth of 2 sqrt(3) tau0 / (rho g kappa), kappa = int h^2 dA / (h_mean
+V) (1 for a flat sheet, 9/8 for model 2's profile). So friction alone, model
+2, is the late physics of the paper's equations, and the run is set against
 it.
 
-The run's front speed is the stop rule's:
-the least-squares slope of the mean front radius over the latest 0.5 s
-(solver.slump.window_speed, STOP_WINDOW). While the run has not
-stopped, the page forecasts where it will: a front that keeps a constant
-fraction f of the model's speed (the mean ratio of its last 2 s), f c R^-5, slows to `slump.stop_speed` v at
-R* = (f c / v)^(1/5), a further (R*^6 - R^6) / (6 V R^5) s after the
-front's radius R and speed V now.
+The run's front speed is the stop rule's: the least-squares slope of the
+mean front radius over the latest 0.5 s (solver.slump.window_speed,
+STOP_WINDOW). While the run has not stopped, the page forecasts where it
+will: a front that keeps a constant fraction f of the model's speed (the
+mean ratio of its last 2 s), f c R^-5, slows to `slump.stop_speed` v at R* =
+(f c / v)^(1/5), a further (R*^6 - R^6) / (6 V R^5) s after the front's
+radius R and speed V now.
 
 **Comparison.** The page checks the two closed forms numerically (the
 volume of each profile by quadrature, and the Barenblatt profile against the
@@ -83,8 +83,8 @@ on fronts whose answer is known: the model's own front sampled as a run is
 sampled (ratio 1), and a front at 0.8 of its speed (the forecast stop time
 is that front's). It reports, next to the paper and Table 1, what each model
 gives, and the run to stop's front against model 2 (reported, not checked:
-the model leaves out the yield stress within the plug and the first
-seconds, so it is no prediction to hold the run to). Our own runs enter the
+the model starts from a point, leaves out the first seconds and has a shape
+of its own, so it is no prediction to hold the run to). Our own runs enter the
 figure from the headline records (benchmarks/results/, the spread at their
 last time) and the run to stop's spread series.
 """
