@@ -22,8 +22,10 @@ diameter of 500 mm" (section 1; "the flow spread to a diameter of 500 mm in
 reading first reaches 500 mm (`slumpcase.diameter_time`). The check stays on
 EN 12350-8's t500, the observable declared before the runs. A run
 that has not stopped by 17 s has no final spread or stop time here, as in the
-paper (run.until_stopped runs on; the results of such runs are the headline
-benchmark's, benchmarks/test_headline.py). Each row says whether the run
+paper. At the full level Mix 1's run to stop (slumpcase.TO_STOP: the 0.15 m/s
+figure run continued with run.until_stopped, the headline benchmark's; set
+against a plug sliding on the friction plate in `case_final_spread.py`)
+gives Mix 1's final spread and stop time. Each row says whether the run
 smoothed the velocity with Eq. (21): the paper's runs did, the scenes here do
 not unless they declare it (`case_smoothing.py` shows what it changes).
 
@@ -194,7 +196,7 @@ PAPER_COST = {"plain": 40 * 3600 / 2.2, "fibres": 65 * 3600 / 3.0}  # s of wall 
 
 
 def RUNS(level):
-    return [r for case in FIGURE_CASES for r in case.RUNS(level)]
+    return [r for case in FIGURE_CASES for r in case.RUNS(level)] + ([slumpcase.TO_STOP] if level == "full" else [])
 
 
 def _cost(mix):
@@ -215,6 +217,7 @@ def run(level):
     lines = ["| run | particles | velocity smoothing, Eq. (21) | simulated to (s) | t500 (s) | 500 mm diameter at (s) | Table 1 t500 (s) | paper's simulated t500 (s) | spread at 17 s (mm) | "
              "paper at 17 s (mm) | final spread (mm) | Table 1 spread (mm) | stopped at (s) | wall time per simulated s | the paper's |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    to_stop = summaries.pop(slumpcase.TO_STOP.label, None)
     for label, s in summaries.items():
         mix = label.split("-")[0]
         m = table1[mix]
@@ -243,4 +246,22 @@ def run(level):
         res.check(f"lift {speed:g} m/s: spread of Mix 1 minus Mix 4 at {t:g} s (m)", sweep.spread_at(thin, t) - sweep.spread_at(thick, t),
                   0.0, op=">=")
     res.markdown("## The table\n\n" + "\n".join(lines))
+    if to_stop is not None:
+        res.markdown(_to_stop(res, to_stop, table1["mix1"]))
     return res
+
+
+def _to_stop(res, s, m):
+    """Mix 1's run to stop (summary ``s``; ``m`` Table 1's Mix 1): its rows on ``res``, and its paragraph."""
+    label = slumpcase.TO_STOP.label
+    res.check(f"{label}: simulated to (s)", s["time_s"])
+    res.check(f"{label}: wall time per simulated second (s)", s["wall_time_s"] / s["time_s"])
+    head = (f"**Mix 1 to the stop** (`{label}`, {s['particles']['fluid']:,} particles, 0.15 m/s: the figure run "
+            f"continued): {s['wall_time_s'] / 3600:.1f} h of wall time for {s['time_s']:.2f} s of flow, ")
+    if not s["stopped"]:
+        return head + (f"not stopped yet, at {1000 * s['final_spread_m']:.0f} mm (the spread at its last sample; Table 1's "
+                       f"final spread is {m.spread_mm:g} mm). `case_final_spread.py` forecasts where it stops.")
+    res.check(f"{label}: stop time (s)", s["stop_time_s"])
+    res.check(f"{label}: abs(final spread minus Table 1's {m.spread_mm:g} mm) (m)", abs(s["final_spread_m"] - m.spread), EN_DIAMETERS)
+    return head + (f"stopped (front below {1000 * s['stop_threshold_m_s']:g} mm/s) at {s['stop_time_s']:.2f} s with a final "
+                   f"spread of {1000 * s['final_spread_m']:.0f} mm against Table 1's {m.spread_mm:g} mm.")
