@@ -152,9 +152,11 @@ def status(folder):
     return "resumable" if (folder / CHECKPOINT).exists() else "new"
 
 
-def run_one(scene_file, overrides, folder, threads=None):
+def run_one(scene_file, overrides, folder, threads=None, after=None):
     """Run (or resume) one run in ``folder``; returns its status. What a Dask worker executes. A new run goes on
-    from the longest shorter finished run of the same physics in the store, where there is one (:func:`_earlier`)."""
+    from the longest shorter finished run of the same physics in the store, where there is one (:func:`_earlier`).
+    ``after`` is not read: :func:`execute` passes there the Dask future of the run this one goes on from, so that
+    Dask starts it once that run has finished."""
     if threads:
         import numba
 
@@ -197,6 +199,22 @@ def _earlier(folder, scene):
     return None if best is None else best[0]
 
 
+def _goes_on_from(folder, todo, pending):
+    """The folder of the pending run (of ``pending``, Runs by folder in ``todo``) that the new run in ``folder`` will
+    go on from once it has finished, by :func:`_earlier`'s rule (same scene file and physics, an earlier end; the
+    longest), or None."""
+    if status(folder) != "new":
+        return None
+    scene, best = todo[folder].resolved(), None
+    for other in pending:
+        stored = json.loads(json.dumps(todo[other].resolved(), default=str))  # as a summary stores it
+        if other != folder and other.name.rsplit("-", 1)[0] == folder.name.rsplit("-", 1)[0] \
+                and stored["run"]["end_time"] < scene["run"]["end_time"] and same_physics(scene, stored) \
+                and (best is None or stored["run"]["end_time"] > best[1]):
+            best = other, stored["run"]["end_time"]
+    return None if best is None else best[0]
+
+
 def copy_to_resume(earlier, folder):
     """The run in ``earlier`` copied into ``folder``, to go on from its last frame: its frames and log, its checkpoint
     last (the folder reads as resumable only once that is whole), not its summary (which says finished)."""
@@ -223,6 +241,8 @@ def execute(runs, level, scheduler=None, workers=None, fresh=False, say=print, s
     environment's SCC_DASK_SCHEDULER, else a LocalCluster of ``workers``
     single-threaded processes, one per core by default, at most one per run).
     ``fresh``: delete the folders first and run everything again.
+    A run that goes on from another run of the matrix (:func:`_earlier`: the Mix 1 run to the stop from the figure
+    run to 17 s, a figure run from a study run to 3 s) starts once that one has finished, not from t = 0 beside it.
     """
     todo = unique(runs, level, store)
     if fresh:
@@ -246,8 +266,12 @@ def execute(runs, level, scheduler=None, workers=None, fresh=False, say=print, s
     try:
         say(f"[sweep] Dask scheduler {client.scheduler.address}; each run's progress in <folder>/{LOG}")
         t0 = time.perf_counter()
-        futures = {client.submit(run_one, str(SCENES / todo[f].scene), list(todo[f].overrides), str(f), threads,
-                                 key=f"run-{f.name}", pure=False): f for f in pending}
+        futures, of_folder = {}, {}
+        for f in sorted(pending, key=lambda f: todo[f].resolved()["run"]["end_time"]):  # the run another goes on from first
+            first = _goes_on_from(f, todo, pending)
+            of_folder[f] = client.submit(run_one, str(SCENES / todo[f].scene), list(todo[f].overrides), str(f), threads,
+                                         of_folder.get(first), key=f"run-{f.name}", pure=False)
+            futures[of_folder[f]] = f
         for k, future in enumerate(as_completed(futures), 1):
             folder = futures[future]
             states[folder] = future.result()

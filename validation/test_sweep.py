@@ -136,6 +136,17 @@ def test_execute_runs_the_matrix_on_a_local_dask_cluster(tmp_path):
     assert said == ["[sweep] 2 runs: 2 done and reused, 0 to run (quick)"]
 
 
+def test_execute_starts_a_run_once_the_run_it_goes_on_from_has_finished(tmp_path):
+    """The tiny column to 0.05 s and to 0.075 s in one matrix, on two workers: the longer waits for the shorter and
+    goes on from it. Verdict: its log says it extends the shorter run, and its steps are those of a whole 0.075-s run."""
+    short, longer = tiny("short"), tiny("longer", "run.end_time=0.075")
+    states = sweep.execute([longer, short], "quick", workers=2, store=tmp_path, say=lambda text: None)
+    assert sorted(states.values()) == ["finished", "finished"]
+    assert f"extends {short.folder('quick', tmp_path).name}" in (longer.folder("quick", tmp_path) / sweep.LOG).read_text()
+    whole = sweep.results([longer], "quick", store=tmp_path / "whole")["longer"]
+    assert json.loads((longer.folder("quick", tmp_path) / SUMMARY).read_text())["steps"] == whole["steps"]
+
+
 def test_stored_only_runs_nothing_and_reads_what_is_stored(tmp_path, monkeypatch):
     """``python -m validation --stored``: an unfinished run is read to its last checkpoint, a missing one is left out.
 
