@@ -236,11 +236,11 @@ def RUNS(level):
     return [slumpcase.TO_STOP] if level == "full" else []
 
 
-def _against_run(res, label, s, slip, stop, volume):
-    """The run ``label`` (summary ``s``) against the slip model at the same radius: rows on ``res``, and the page's
-    table and reading (markdown), and the forecast (the ratio f it keeps, the radius in m where it stops) of a run not
-    stopped, else None; ``volume`` (m^3) the concrete's."""
-    t, radius, v, vm = front_against_slip(s, slip)
+def _against_run(res, label, s, front, slip, stop, volume):
+    """The run ``label`` (summary ``s``; ``front`` its front_against_slip) against the slip model at the same
+    radius: rows on ``res``, and the page's table and reading (markdown), and the forecast (the ratio f it keeps,
+    the radius in m where it stops) of a run not stopped, else None; ``volume`` (m^3) the concrete's."""
+    t, radius, v, vm = front
     ratio = v / vm
     depth = volume / (math.pi * radius**2)  # m, the mean depth of a sheet of that radius
     material = s["scene"]["material"]
@@ -407,9 +407,10 @@ def run(level):
               f"hold it near {2000 * r1:.0f} mm."]
     res.markdown("\n".join(lines))
     runs = slumpcase.stored_results(res, RUNS(level), level, frames=False)
+    fronts = {label: front_against_slip(summary, slip) for label, summary in runs.items()}
     forecasts = {}
     for label, summary in runs.items():
-        text, forecasts[label] = _against_run(res, label, summary, slip, stop, volume)
+        text, forecasts[label] = _against_run(res, label, summary, fronts[label], slip, stop, volume)
         res.markdown(text)
 
     fig, (ax, ax_v) = plt.subplots(1, 2, figsize=(11, 4.0))
@@ -433,7 +434,7 @@ def run(level):
     for label, summary in runs.items():
         sp = summary["spread"]
         ax.plot(sp["t"], 1000 * np.asarray(sp["diameter_m"]), color="C1", lw=1.2, label=f"{label} (EN spread)")
-        t_r, r_r, v_r, _ = front_against_slip(summary, slip)
+        t_r, r_r, v_r, _ = fronts[label]
         ax_v.plot(1000 * r_r, 1000 * v_r, color="C1", lw=0.8, label=f"{label}, window slope")
         if forecasts[label] is not None:
             f, r_star = forecasts[label]
