@@ -181,38 +181,44 @@ def run_one(scene_file, overrides, folder, threads=None, after=None):
     return status(folder)
 
 
+def _longest_before(scene, candidates):
+    """Of ``candidates``, (key, stored scene as JSON, the time in s it ends at) each, the key of the one a run of the
+    resolved ``scene`` goes on from: the same physics (solver.run.same_physics: all but when it stops and what it
+    writes), ending before this one's end; of several, the longest. None if there is none."""
+    best = None
+    for key, stored, ends in candidates:
+        if ends < scene["run"]["end_time"] and same_physics(scene, stored) and (best is None or ends > best[1]):
+            best = key, ends
+    return None if best is None else best[0]
+
+
 def _earlier(folder, scene):
     """The stored run that a new run in ``folder`` of the resolved ``scene`` goes on from, or None: a finished one in
-    the same store, of the same scene file, model revision and physics (solver.run.same_physics: all but when it
-    stops and what it writes), that ended before this one's end; of several, the longest. A study run to 3 s
-    extended to 17 s thus costs the 14 s it adds."""
-    end, best = scene["run"]["end_time"], None
-    for other in sorted(folder.parent.glob(f"{folder.name.rsplit('-', 1)[0]}-*")):
-        try:
-            stored = json.loads((other / SUMMARY).read_text())
-        except (OSError, ValueError):
-            continue
-        if stored["status"] == "finished" and stored.get("model_revision") == MODEL_REVISION and stored["time_s"] < end \
-                and (other / CHECKPOINT).exists() and same_physics(scene, stored["scene"]) \
-                and (best is None or stored["time_s"] > best[1]):
-            best = other, stored["time_s"]
-    return None if best is None else best[0]
+    the same store, of the same scene file and model revision, with a checkpoint (:func:`_longest_before`). A study
+    run to 3 s extended to 17 s thus costs the 14 s it adds."""
+    def finished():
+        for other in sorted(folder.parent.glob(f"{_stem(folder)}-*")):
+            try:
+                stored = json.loads((other / SUMMARY).read_text())
+            except (OSError, ValueError):
+                continue
+            if stored["status"] == "finished" and stored.get("model_revision") == MODEL_REVISION and (other / CHECKPOINT).exists():
+                yield other, stored["scene"], stored["time_s"]
+    return _longest_before(scene, finished())
 
 
-def _goes_on_from(folder, todo, pending):
-    """The folder of the pending run (of ``pending``, Runs by folder in ``todo``) that the new run in ``folder`` will
-    go on from once it has finished, by :func:`_earlier`'s rule (same scene file and physics, an earlier end; the
-    longest), or None."""
+def _stem(folder):
+    """The scene file's name in a run folder's name (``<scene>-<key>``)."""
+    return folder.name.rsplit("-", 1)[0]
+
+
+def _goes_on_from(folder, scenes_of, pending):
+    """The folder of the pending run (of ``pending``; ``scenes_of`` their resolved scenes, as JSON, by folder) that
+    the new run in ``folder`` will go on from once it has finished, by :func:`_earlier`'s rule; None if none."""
     if status(folder) != "new":
         return None
-    scene, best = todo[folder].resolved(), None
-    for other in pending:
-        stored = json.loads(json.dumps(todo[other].resolved(), default=str))  # as a summary stores it
-        if other != folder and other.name.rsplit("-", 1)[0] == folder.name.rsplit("-", 1)[0] \
-                and stored["run"]["end_time"] < scene["run"]["end_time"] and same_physics(scene, stored) \
-                and (best is None or stored["run"]["end_time"] > best[1]):
-            best = other, stored["run"]["end_time"]
-    return None if best is None else best[0]
+    return _longest_before(scenes_of[folder], ((other, scenes_of[other], scenes_of[other]["run"]["end_time"])
+                                               for other in pending if other != folder and _stem(other) == _stem(folder)))
 
 
 def copy_to_resume(earlier, folder):
@@ -267,8 +273,9 @@ def execute(runs, level, scheduler=None, workers=None, fresh=False, say=print, s
         say(f"[sweep] Dask scheduler {client.scheduler.address}; each run's progress in <folder>/{LOG}")
         t0 = time.perf_counter()
         futures, of_folder = {}, {}
-        for f in sorted(pending, key=lambda f: todo[f].resolved()["run"]["end_time"]):  # the run another goes on from first
-            first = _goes_on_from(f, todo, pending)
+        scenes_of = {f: json.loads(json.dumps(todo[f].resolved(), default=str)) for f in pending}  # as a summary has it
+        for f in sorted(pending, key=lambda f: scenes_of[f]["run"]["end_time"]):  # the run another goes on from first
+            first = _goes_on_from(f, scenes_of, pending)
             of_folder[f] = client.submit(run_one, str(SCENES / todo[f].scene), list(todo[f].overrides), str(f), threads,
                                          of_folder.get(first), key=f"run-{f.name}", pure=False)
             futures[of_folder[f]] = f
