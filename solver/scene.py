@@ -152,6 +152,9 @@ CORE_KEYS = (
     Key("timestep", "cfl", positive, 0.1, "-", "alpha_1 of Eq. (13): dt <= alpha_1 r0 / V_max"),
     Key("timestep", "viscous", positive, 0.1, "-", "alpha_2 of Eq. (13): dt <= alpha_2 r0^2 rho / eta (explicit viscosity)"),
     Key("timestep", "force", positive, 0.25, "-", "force criterion: dt <= force sqrt(h / a_max), a_max the largest gravity + viscous acceleration"),
+    Key("timestep", "force_limits_step", Boolean(), True, "-",
+        "whether the force criterion bounds the step; false: it sets only the density relaxation time (the implicit "
+        "pressure takes the body force, so the CFL criterion and the effects' limits bound the step: solver/simulation.py)"),
     Key("timestep", "max", positive, 0.01, "s", "largest time step"),
     Key("timestep", "min", positive, 1e-7, "s", "a stable time step below this stops the run as blown up"),
     Key("kernel", "correction", Boolean(), True, "-", "gradient correction of Bonet & Lok (kernel correction always on)"),
@@ -159,6 +162,9 @@ CORE_KEYS = (
     Key("projection", "tolerance", positive, 1e-8, "-", "relative residual at which the pressure PCG stops"),
     Key("projection", "max_iterations", Number(1, integer=True), 2000, "-", "PCG iteration limit; exceeding it stops the run"),
     Key("projection", "density_relaxation", Number(0.0, 1.0), 1.0, "-", "fraction gamma of the kernel-sum error removed per force time scale (0: divergence-free only)"),
+    Key("projection", "relaxation_time", positive, None, "s",
+        "time tau within which the density relaxation undoes its fraction of the kernel-sum error (default: the force "
+        "criterion's time, timestep.force sqrt(h / a_max))"),
     Key("projection", "wall_contact", one_of("unilateral", "bilateral"), "unilateral", "-",
         "walls push but do not pull: a pair whose contact pressure would be below zero releases the fluid to air "
         "(unilateral), or every wall pair holds the fluid's normal velocity to the wall's, pulling too (bilateral): "

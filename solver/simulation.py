@@ -128,6 +128,8 @@ class Simulation:
         self.moving_walls = [k for k, w in enumerate(scene["wall"]) if any(w["velocity"])]
         ts = scene["timestep"]
         self.alpha_cfl, self.alpha_force, self.dt_max, self.dt_min = ts["cfl"], ts["force"], ts["max"], ts["min"]
+        self.force_limits_step = ts["force_limits_step"]
+        self.relaxation_time = proj["relaxation_time"]
         self.max_acceleration = float(np.linalg.norm(self.body_acceleration))
         kc = scene["kernel"]
         self.correct, self.max_condition = kc["correction"], kc["max_condition"]
@@ -192,7 +194,10 @@ class Simulation:
         """Eq. (13) with a force criterion and the effects' limits (s)."""
         v = self.ctx.state.v[self.ctx.fluid]
         vmax = float(np.sqrt((v * v).sum(axis=1).max())) if len(v) else 0.0
-        limits = [self.dt_max, self.force_time()]
+        # The force criterion is an explicit scheme's; here the pressure is implicit and takes the body force (a
+        # fluid at rest under gravity has v* = g dt, which the projection removes whatever dt), so a scene may let
+        # the CFL criterion alone follow the flow (timestep.force_limits_step)
+        limits = [self.dt_max, self.force_time()] if self.force_limits_step else [self.dt_max]
         if vmax > 0.0:
             limits.append(self.alpha_cfl * self.dx / vmax)  # Eq. (13), first criterion
         limits.extend(e.dt_limit(self.ctx) for e in self.effects)
@@ -218,7 +223,7 @@ class Simulation:
         # Land on dt_cap (an output time) without a sliver of a step: when it is
         # less than two stable steps away, take it in two equal halves.
         dt = dt_cap / 2 if dt_stable < dt_cap < 2 * dt_stable else min(dt_stable, dt_cap)
-        relax_time = self.force_time()
+        relax_time = self.relaxation_time if self.relaxation_time is not None else self.force_time()
         initial = {name: getattr(st, name).copy() for name in ("x", "v", "p", "gradp")}
         attempt = 0
         while True:  # once, unless an effect iterates a constraint through the step (Effect.accept)

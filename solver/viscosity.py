@@ -222,6 +222,21 @@ def v_cycle(hierarchy, b, level=0):
     return x
 
 
+def _max_change(new, old, floor):
+    """max |new - old| over components and particles, against max(max |new|, floor)."""
+    scale = max(float(np.abs(new).max()) if len(new) else 0.0, floor)
+    return float(np.abs(new - old).max()) / scale if len(new) else 0.0
+
+
+def _rms_change(new, old, floor):
+    """rms over particles of |new - old| (m/s), against max(rms |new|, floor)."""
+    if not len(new):
+        return 0.0
+    scale = max(float(np.sqrt((new * new).sum(axis=1).mean())), floor)
+    d = new - old
+    return float(np.sqrt((d * d).sum(axis=1).mean())) / scale
+
+
 class Anderson:
     """Anderson acceleration of a damped fixed-point iteration u = F(u) (Walker & Ni 2011), over ``depth`` earlier iterates.
 
@@ -276,6 +291,12 @@ class Viscosity(Effect):
         Key("viscosity", "nonlinear_max_iterations", Number(1, integer=True), 30, "-", "Picard: iteration limit per step (the last iterate is kept)"),
         Key("viscosity", "nonlinear_damping", Number(0.0, 1.0, lo_open=True), 0.5, "-",
             "Picard: u_k+1 = u_k + omega (F(u_k) - u_k), omega from 1 times this each time the change grows (1: plain Picard)"),
+        Key("viscosity", "nonlinear_start", one_of("projected", "previous"), "projected", "-",
+            "Picard: the first iterate u_0, whose viscosity the first solve uses: the projected velocity v** or the "
+            "velocity at the step's start (the previous step's answer; a flow that changes slowly then converges in one solve)"),
+        Key("viscosity", "nonlinear_norm", one_of("max", "rms"), "max", "-",
+            "Picard: the change that stops the iteration, over the fluid particles: the largest |F(u) - u| against the "
+            "largest |F(u)|, or the root mean square of |F(u) - u| against that of |F(u)|"),
         Key("viscosity", "nonlinear_velocity_floor", positive, 1e-6, "m/s",
             "Picard: the change is measured against the largest speed or this, whichever is larger (a stopped flow converges too)"),
         Key("viscosity", "nonlinear_history", Number(0, integer=True), 0, "-",
@@ -301,6 +322,8 @@ class Viscosity(Effect):
         self.damping = sec["nonlinear_damping"]
         self.history = sec["nonlinear_history"]
         self.forcing = sec["nonlinear_forcing"]
+        self.start_previous = sec["nonlinear_start"] == "previous"
+        self._change = _rms_change if sec["nonlinear_norm"] == "rms" else _max_change
         self.max_condition = scene["kernel"]["max_condition"]
         self.kappa = context.kappa
         self.r0 = context.dx
@@ -454,6 +477,8 @@ class Viscosity(Effect):
         reuse = {}  # the first iterate's AMG aggregation serves the step's others (same rows, same pattern)
         anderson = Anderson(self.history)
         corrector = self._corrector(ctx)
+        if self.start_previous:  # u_0 = v_n: the first solve takes the viscosity of the step's start, and starts there
+            vstar[ctx.fluid] = st.v[ctx.fluid]
         for k in range(self.nonlinear_max_iterations):
             mu, _ = self._viscosity(ctx, vstar, corrector)
             previous = vstar[ctx.fluid].copy()
@@ -462,8 +487,7 @@ class Viscosity(Effect):
             converged_looking = change <= self.nonlinear_tolerance
             tolerance = self.tolerance if converged_looking else max(self.tolerance, self.forcing * min(change, 1.0))
             iterations += self._linear_solve(ctx, load, mu, vstar, dt, row_of, drag(mu), reuse, tolerance)
-            scale = max(float(np.abs(vstar[ctx.fluid]).max()) if ctx.fluid.any() else 0.0, self.nonlinear_floor)
-            change = float(np.abs(vstar[ctx.fluid] - previous).max()) / scale  # the fixed-point residual |F(u_k) - u_k|
+            change = self._change(vstar[ctx.fluid], previous, self.nonlinear_floor)  # the fixed-point residual |F(u_k) - u_k|
             if change <= self.nonlinear_tolerance and tolerance == self.tolerance:
                 break  # keeping F(u_k), the newer iterate
             if change < best_change:

@@ -369,3 +369,45 @@ def test_a_stalled_inexact_picard_step_solves_from_its_best_iterate_exactly(tmp_
     tolerances, _ = scripted_tolerances(tmp_path, [0.5, 0.1, 0.01] + [0.02 * k for k in range(1, 20)])
     assert len(tolerances) == 3 + STALLED + 1
     assert tolerances[2] > 1e-6 and tolerances[-1] == 1e-6
+
+
+def test_the_rms_change_reads_the_whole_field_and_the_max_change_its_worst_particle():
+    # 1,000 particles at 1 m/s along x, one of them changed by 0.1 m/s: the largest change is 0.1 of the largest
+    # speed, the rms change 0.1 / sqrt(1000) of the rms speed
+    from solver.viscosity import _max_change, _rms_change
+
+    old = np.zeros((1000, 3))
+    old[:, 0] = 1.0
+    new = old.copy()
+    new[7, 0] += 0.1
+    assert _max_change(new, old, 1e-6) == pytest.approx(0.1 / 1.1)
+    rms_new = math.sqrt((999 + 1.1**2) / 1000)
+    assert _rms_change(new, old, 1e-6) == pytest.approx(0.1 / math.sqrt(1000) / rms_new)
+    assert _rms_change(np.zeros((3, 3)), np.zeros((3, 3)), 1e-6) == 0.0  # at rest: the floor, no division by zero
+
+
+def test_picard_from_the_previous_velocity_starts_its_first_solve_there(tmp_path):
+    # nonlinear_start = "previous": u_0 is the velocity at the step's start, so the first solve starts from it
+    # (its viscosity is that velocity's); "projected": from v**. Scripted solves record their start.
+    path = tmp_path / "wave.toml"
+    path.write_text(WAVE)
+    starts = {}
+    for start in ("projected", "previous"):
+        sim = Simulation(scene.load(path, ["viscosity.model=bingham", "viscosity.solver=implicit", "material.yield_stress=200",
+                                           f"viscosity.nonlinear_start={start}", "effects=[\"gravity\", \"viscosity\"]"]))
+        visc = next(e for e in sim.effects if e.name == "viscosity")
+        seen = []
+
+        def scripted(ctx, load, mu, out, dt, row_of, drag, reuse, tolerance):
+            seen.append(out[ctx.fluid].copy())
+            return 1  # F(u) = u: converged at once
+
+        visc._linear_solve = scripted
+        fluid = sim.state.kind == FLUID
+        sim.state.v[fluid, 0] = 0.5 * np.sin(2 * np.pi * sim.state.x[fluid, 2] / L)
+        sim.step(dt_cap=1e-3)
+        starts[start] = seen[0]
+    # under gravity in a periodic cube the projection keeps g dt in v** (no wall takes it): the two starts
+    # differ by it along z
+    assert np.allclose(starts["previous"][:, 2], 0.0, atol=1e-12)
+    assert np.allclose(starts["projected"][:, 2], -9.81e-3, rtol=1e-6)

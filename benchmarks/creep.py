@@ -1,0 +1,107 @@
+"""The creeping Mix 1 sheet at the paper's resolution: the fixture of the creeping-flow benchmarks.
+
+Late in a Mix 1 run at 23,581 particles the concrete is a sheet about 730 mm
+across and 13 mm deep (two particle layers), a plug stretched at yield that
+spreads at 1-3 mm/s on the paper's friction plate (reports/validation/
+final_spread.md: mean depth 13.5 mm at 33 s, the layers within 5 % of one
+another). That state is what a run to stop spends its time on; reaching it
+from t = 0 costs an hour or more, so the fixture is constructed directly:
+
+1. the slump scene of validation/scenes/mix1.toml without its aggregate
+   particles, with its "cone" a cylinder of radius ``RADIUS`` = 0.365 m and
+   the cone's volume (5.498e-3 m^3, so a depth of 13.1 mm), filled in rings
+   (``cone.placement = "conformal"``) at ``resolution.particles = 23581``; the
+   cylinder's wall is taken away after the first step (``cone.lift_height``);
+2. the velocity of a plug in uniform planar extension, u_r = EPS r,
+   u_z = -2 EPS z with EPS = 4e-3 1/s (the run's u_r / r at 33 s: 3.6-4.2e-3);
+3. ``SETTLE_STEPS`` = 30 steps of the scene as it stood when the fixture was
+   made (commit in the file's provenance), after which the velocity is the
+   creeping flow's own (a Stokes flow forgets its start within a few steps:
+   the largest speed falls from 1.5 mm/s to the sheet's 2.5-2.9 mm/s at
+   the front, 10 Picard iterates a step).
+
+It is saved as single precision (positions, velocities, pressures and
+pressure gradients of the fluid, by pid) in ``FIXTURE``; the plate is made
+again from the scene when it is loaded (:func:`load`). ``python -m
+benchmarks.creep`` makes it anew (about two minutes).
+"""
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from solver import particles, scene
+from solver.simulation import Simulation
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENE = ROOT / "validation" / "scenes" / "mix1.toml"
+FIXTURE = ROOT / "benchmarks" / "fixtures" / "creep-23581.npz"
+PARTICLES = 23_581
+RADIUS = 0.365  # m: the run's spread of about 730 mm near 33 s
+EPS = 4e-3  # 1/s: the plug's stretching rate u_r / r
+SETTLE_STEPS = 30
+CONE_VOLUME = 5.498e-3  # m^3, EN 12350-8's cone filled
+
+
+def overrides(extra=()):
+    """The scene overrides of the sheet: mix1.toml's physics, the geometry of the late sheet."""
+    depth = CONE_VOLUME / (np.pi * RADIUS**2)
+    return [f"resolution.particles={PARTICLES}", "resolution.packing=0", "cone.placement=conformal",
+            f"cone.base_radius={RADIUS}", f"cone.top_radius={RADIUS}", f"cone.height={depth:.6f}",
+            "cone.lift_speed=1.0", f"cone.lift_height={depth / 10:.6f}", 'effects=["gravity", "viscosity"]',
+            "run.end_time=1000", *extra]
+
+
+def load(extra=()):
+    """A Simulation on the fixture's state, with mix1.toml's keys plus ``extra`` overrides ("section.key=value")."""
+    data = np.load(FIXTURE)
+    sim = Simulation(scene.load(SCENE, overrides(extra)))
+    st = sim.state
+    st.keep((st.kind == particles.FLUID) | (st.wall == 0))  # the plate alone: the cylinder went after the first step
+    fl = np.nonzero(st.kind == particles.FLUID)[0]
+    if len(fl) != len(data["pid"]):
+        raise RuntimeError(f"{FIXTURE.name}: {len(data['pid'])} fluid particles, the scene now makes {len(fl)}: "
+                           "the fill changed; make the fixture anew (python -m benchmarks.creep)")
+    row = fl[np.argsort(st.pid[fl])]
+    order = np.argsort(data["pid"])
+    for name in ("x", "v", "gradp"):
+        getattr(st, name)[row] = data[name][order].astype(np.float64)
+    st.p[row] = data["p"][order].astype(np.float64)
+    sim.t, sim.steps = float(data["t"]), int(data["steps"])
+    return sim
+
+
+def make():
+    t0 = time.perf_counter()
+    sim = Simulation(scene.load(SCENE, overrides()))
+    st = sim.state
+    fl = st.kind == particles.FLUID
+    st.v[fl, 0], st.v[fl, 1], st.v[fl, 2] = EPS * st.x[fl, 0], EPS * st.x[fl, 1], -2 * EPS * st.x[fl, 2]
+    log = []
+    for k in range(SETTLE_STEPS):
+        info = sim.step()
+        log.append({"step": k, "dt_s": info.dt, "picard": info.effects.get("viscosity.nonlinear_iterations"),
+                    "viscous_iterations": info.effects.get("viscosity.viscous_iterations")})
+        print(f"settle {k + 1}/{SETTLE_STEPS}: dt {info.dt * 1e3:.2f} ms, Picard {log[-1]['picard']}, "
+              f"viscous PCG {log[-1]['viscous_iterations']}", flush=True)
+    st = sim.state
+    fl = st.kind == particles.FLUID
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True).stdout.strip()
+    provenance = {"made_by": "python -m benchmarks.creep", "commit": commit, "scene": str(SCENE.relative_to(ROOT)),
+                  "overrides": overrides(), "eps_1_s": EPS, "settle_steps": SETTLE_STEPS, "settle_log": log,
+                  "wall_s": round(time.perf_counter() - t0, 1)}
+    FIXTURE.parent.mkdir(parents=True, exist_ok=True)
+    tmp = FIXTURE.with_suffix(".tmp.npz")
+    np.savez_compressed(tmp, pid=st.pid[fl], x=st.x[fl].astype(np.float32), v=st.v[fl].astype(np.float32),
+                        p=st.p[fl].astype(np.float32), gradp=st.gradp[fl].astype(np.float32), t=sim.t, steps=sim.steps,
+                        provenance=json.dumps(provenance))
+    tmp.replace(FIXTURE)
+    print(f"{FIXTURE.relative_to(ROOT)}: {int(fl.sum())} fluid particles at t = {sim.t:.3f} s, "
+          f"{FIXTURE.stat().st_size / 2**20:.2f} MiB", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    make()
