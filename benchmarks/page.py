@@ -205,6 +205,32 @@ def headline(runs):
     return rows
 
 
+CREEP_CASES = ("scene", "previous", "rms", "lagged", "amg", "m1e3", "m1e7")
+
+
+def creep(runs):
+    """Rows (case, mean s, Picard iterates, viscous PCG, per iterate, error, run) of the latest creeping-sheet step of each case."""
+    rows = []
+    for case in CREEP_CASES:
+        run, b = latest(runs, f"test_creep_step_23581[{case}]")
+        if b is None:
+            continue
+        e = b["extra_info"]
+        picard, pcg = e["picard_iterates"][0], e["viscous_pcg_iterations"][0]
+        rows.append((case, b["stats"]["mean"], picard, pcg, pcg / picard, e["first_step_rms_error_vs_reference"], run))
+    return rows
+
+
+def creep_steps(runs):
+    """(factor, extra_info, run) of the latest creeping-sheet step study at each step factor."""
+    rows = []
+    for factor in (0.5, 1.0, 2.0):
+        run, b = latest(runs, f"test_creep_time_step_23581[{factor}]")
+        if b is not None:
+            rows.append((factor, b["extra_info"] | {"wall_s": b["stats"]["mean"]}, run))
+    return rows
+
+
 def _model(extra):
     """'current', or which earlier model revision a headline run is of."""
     rev = extra.get("model_revision")
@@ -338,6 +364,29 @@ def page(runs):
         lines += ["", "![the front of each code against Martin & Moyce](peer_front.png)"]
     else:
         lines += ["No peer run is saved yet (`make bench-peer`)."]
+    lines += ["", "## The creeping sheet (`test_creep.py`)", "",
+              "One step of the late Mix 1 sheet at the paper's resolution (benchmarks/creep.py: 23,380 particles, 730 mm "
+              "across, 13 mm deep), per candidate; the error is the first step's rms distance from a reference step "
+              "(Picard to 1e-6, PCG to 1e-8) against the rms speed. What was chosen and why: benchmarks/README.md, "
+              "\"The creeping sheet\".", ""]
+    rows = creep(runs)
+    if rows:
+        lines += ["| case | step (s) | Picard iterates | viscous PCG iterations | per iterate | error | source |",
+                  "|---|---|---|---|---|---|---|"]
+        lines += [f"| {c} | {m:.2f} | {p} | {g:,} | {g / p:.0f} | {err:.1e} | {_cite(run)} |" for c, m, p, g, _, err, run in rows]
+    else:
+        lines += ["No creeping-sheet run is saved yet (`make bench`)."]
+    steps = creep_steps(runs)
+    if steps:
+        lines += ["", "The same sheet for 0.3 s at 0.5, 1 and 2 times the force criterion's step (the density relaxation "
+                  "time held at the force criterion's): the rim's (r > 0.33 m) mean radial creep per 0.1 s. The sheet, "
+                  "13.1 mm deep, is under the depth that the yield stress holds (14.4 mm).", "",
+                  "| step | dt (ms) | steps | Picard iterates | viscous PCG | wall per simulated s | rim dr per 0.1 s (um) | source |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for factor, e, run in steps:
+            dr = ", ".join(f"{1e6 * x:+.1f}" for x in e["rim_mean_dr_m"])
+            lines.append(f"| {factor:g} x | {1e3 * factor * e['force_time_s']:.2f} | {e['steps']} | {e['picard']:,} | "
+                         f"{e['viscous_pcg']:,} | {e['wall_s'] / e['windows_s'][-1]:.0f} s | {dr} | {_cite(run)} |")
     lines += ["", "## History of the full step", "", "Each saved `test_step`, mean in s (the host's speed varies by up to two "
               "times between sessions: benchmarks/README.md).", ""]
     hist = history(runs)

@@ -20,6 +20,12 @@ Cases (``SCC_CREEP_CASES``, comma-separated, picks some; default all):
   m1e3, m1e7   the scene at papanastasiou_m = 1e3 and 1e7 (the scene's is 1e5): how the
                solve's cost grows with the viscosity contrast eta + m tau0
 
+``test_creep_time_step_23581`` takes 0.3 s of the sheet at 0.5, 1 and 2 times the
+force criterion's step (the density relaxation time held at the force
+criterion's) and records the rim's mean radial and vertical displacement per
+0.1 s: where the sheet should hold (13.1 mm deep, under the yield-stress
+depth sqrt(3) tau0 / (rho g) = 14.4 mm), what creeps is the step's error.
+
 ``make bench`` runs them with the rest; alone:
 ``.venv/bin/python -m pytest benchmarks/test_creep.py --benchmark-only``.
 """
@@ -104,3 +110,62 @@ def test_creep_step_23581(benchmark, reference, case):
     pcg = [e.get("viscosity.viscous_iterations") for e in effects]
     assert max(pcg) <= 1.1 * min(pcg)
     assert all(i.pcg_iterations > 0 for i in infos)
+
+
+STEP_FACTORS = (0.5, 1.0, 2.0)  # times the force criterion's step of the scene (0.25 sqrt(h / g) = 7.05 ms here)
+WINDOWS = (0.1, 0.2, 0.3)  # s after the fixture: the rim's motion is read per window
+RIM = 0.33  # m: the sheet's rim, r > RIM at the fixture (its radius is creep.RADIUS = 0.365 m)
+
+
+def _step_overrides(factor):
+    """Overrides that take steps of ``factor`` times the force criterion's, with the density relaxation time held at
+    the force criterion's (projection.relaxation_time), so that only the step changes."""
+    sim = creep.load()
+    force_time = sim.force_time()
+    keep = [f"projection.relaxation_time={force_time!r}"]
+    if factor <= 1.0:
+        return keep + [f"timestep.force={0.25 * factor!r}"], force_time
+    return keep + ["timestep.force_limits_step=false", f"timestep.max={factor * force_time!r}"], force_time
+
+
+@pytest.mark.parametrize("factor", STEP_FACTORS)
+def test_creep_time_step_23581(benchmark, factor):
+    """0.3 s of the creeping sheet at 0.5, 1 and 2 times the force criterion's step: what the step costs and how far
+    the rim creeps (timed: one round, the whole 0.3 s)."""
+    overrides, force_time = _step_overrides(factor)
+    sim = creep.load(overrides)
+    t0 = sim.t
+    fl = sim.state.kind == FLUID
+    pid = np.sort(sim.state.pid[fl])
+
+    def positions():
+        st = sim.state
+        f = st.kind == FLUID
+        return st.x[f][np.argsort(st.pid[f])]
+
+    snaps, counts = [positions()], {"steps": 0, "picard": 0, "viscous_pcg": 0}
+
+    def advance():
+        for end in WINDOWS:
+            while sim.t < t0 + end - 1e-9:
+                info = sim.step(dt_cap=t0 + end - sim.t)
+                counts["steps"] += 1
+                counts["picard"] += info.effects.get("viscosity.nonlinear_iterations", 1)
+                counts["viscous_pcg"] += info.effects.get("viscosity.viscous_iterations", 0)
+            snaps.append(positions())
+
+    benchmark.pedantic(advance, rounds=1, iterations=1, warmup_rounds=0)
+    radius = np.hypot(snaps[0][:, 0], snaps[0][:, 1])
+    rim = radius > RIM
+    dr, dz = [], []
+    for a, b in zip(snaps[:-1], snaps[1:]):
+        dr.append(float((np.hypot(b[rim, 0], b[rim, 1]) - np.hypot(a[rim, 0], a[rim, 1])).mean()))
+        dz.append(float((b[rim, 2] - a[rim, 2]).mean()))
+    benchmark.extra_info.update({
+        "step_factor": factor, "force_time_s": force_time, "overrides": overrides, "fluid_particles": len(pid),
+        "rim_particles": int(rim.sum()), "windows_s": list(WINDOWS),
+        "rim_mean_dr_m": dr, "rim_mean_dz_m": dz, **counts,
+        "wall_per_simulated_s": benchmark.stats.stats.mean / WINDOWS[-1] if getattr(benchmark, "stats", None) else None,
+    })
+    assert counts["steps"] >= round(WINDOWS[-1] / (factor * force_time))  # the step asked for, not a longer one
+    assert all(np.isfinite(dr)) and all(np.isfinite(dz))

@@ -3,7 +3,8 @@
 The step (paper section 4), with the effects composed once from the scene:
   1. sort particles by cell and find neighbours;
   2. kernel values, corrected kernel and corrected gradients (Eqs. (17)-(19));
-  3. time step from Eq. (13), the force criterion and each effect's limit;
+  3. time step from Eq. (13), the force criterion (unless timestep.force_limits_step
+     is false) and each effect's limit;
   4. predictor (Eq. (6)): v* = v + dt sum(effects);
   5. free surface, pressure Poisson equation (Eq. (10)) by PCG, corrector (Eq. (11)),
      the effects' velocity corrections, and every wall's kinematic condition

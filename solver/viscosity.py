@@ -393,7 +393,15 @@ class Viscosity(Effect):
         does not, it stops after ``nonlinear_max_iterations``, or once
         ``STALLED`` (5) iterates in a row have not lowered the smallest change
         so far, and keeps the F(u_k) of that smallest change (the step records
-        the iterations and that change). Before (to 2026-12-17) it kept the
+        the iterations and that change). ``nonlinear_start = "previous"``
+        starts from u_0 = v_n, the velocity at the step's start (the previous
+        step's answer), so that the first solve takes its viscosity and the
+        first change is the step's own; ``nonlinear_norm = "rms"`` measures the
+        change as the rms of |F(u_k) - u_k| over the fluid against the rms
+        speed. On the creeping sheet (benchmarks/README.md, "The creeping
+        sheet") the start saves an iterate and a quarter of the PCG work; the
+        rms rule saves an iterate and lands 2.6 times further from a converged
+        step. Before (to 2026-12-17) it kept the
         last iterate: in the slow flow of the paper-resolution Mix 1 run after
         1.1 s the change grew after 8 iterates (4.1e-3 to 6.0e-3), each growth
         halved the damping, the damping froze the iterate at a change of 1.1e-2
