@@ -16,9 +16,14 @@ from t = 0 costs an hour or more, so the fixture is constructed directly:
    u_z = -2 EPS z with EPS = 4e-3 1/s (the run's u_r / r at 33 s: 3.6-4.2e-3);
 3. ``SETTLE_STEPS`` = 30 steps of the scene as it stood when the fixture was
    made (commit in the file's provenance), after which the velocity is the
-   creeping flow's own (a Stokes flow forgets its start within a few steps:
-   the largest speed falls from 1.5 mm/s to the sheet's 2.5-2.9 mm/s at
-   the front, 10 Picard iterates a step).
+   creeping flow's own: a Stokes flow forgets its start within a few steps.
+   The largest speed, 0.39 m/s after the first step (the rim let go), is
+   2.5-2.9 mm/s at the rim from the 20th on, at 9-10 Picard iterates a step.
+
+What it is not: the lost run's sheet at 36-38 s took 17 iterates and
+19,000 viscous PCG iterations a step, this one 9 and 4,600. Its interior
+is held (u_r / r = 6e-6 1/s) and only the rim, r > 0.33 m, moves; the run's
+sheet was stretching throughout (u_r / r = 3.6-4.2e-3 1/s at 33 s).
 
 It is saved as single precision (positions, velocities, pressures and
 pressure gradients of the fluid, by pid) in ``FIXTURE``; the plate is made

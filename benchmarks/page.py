@@ -224,7 +224,7 @@ def creep(runs):
 def creep_steps(runs):
     """(factor, extra_info, run) of the latest creeping-sheet step study at each step factor."""
     rows = []
-    for factor in (0.5, 1.0, 2.0):
+    for factor in (0.25, 0.5, 1.0, 2.0):
         run, b = latest(runs, f"test_creep_time_step_23581[{factor}]")
         if b is not None:
             rows.append((factor, b["extra_info"] | {"wall_s": b["stats"]["mean"]}, run))

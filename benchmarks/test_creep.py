@@ -20,7 +20,7 @@ Cases (``SCC_CREEP_CASES``, comma-separated, picks some; default all):
   m1e3, m1e7   the scene at papanastasiou_m = 1e3 and 1e7 (the scene's is 1e5): how the
                solve's cost grows with the viscosity contrast eta + m tau0
 
-``test_creep_time_step_23581`` takes 0.3 s of the sheet at 0.5, 1 and 2 times the
+``test_creep_time_step_23581`` takes 0.3 s of the sheet at 0.25, 0.5, 1 and 2 times the
 force criterion's step (the density relaxation time held at the force
 criterion's) and records the rim's mean radial and vertical displacement per
 0.1 s: where the sheet should hold (13.1 mm deep, under the yield-stress
@@ -112,7 +112,7 @@ def test_creep_step_23581(benchmark, reference, case):
     assert all(i.pcg_iterations > 0 for i in infos)
 
 
-STEP_FACTORS = (0.5, 1.0, 2.0)  # times the force criterion's step of the scene (0.25 sqrt(h / g) = 7.05 ms here)
+STEP_FACTORS = (0.25, 0.5, 1.0, 2.0)  # times the force criterion's step of the scene (0.25 sqrt(h / g) = 7.05 ms here)
 WINDOWS = (0.1, 0.2, 0.3)  # s after the fixture: the rim's motion is read per window
 RIM = 0.33  # m: the sheet's rim, r > RIM at the fixture (its radius is creep.RADIUS = 0.365 m)
 
