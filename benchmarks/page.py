@@ -205,29 +205,33 @@ def headline(runs):
     return rows
 
 
-CREEP_CASES = ("scene", "previous", "rms", "lagged", "amg", "m1e3", "m1e7")
+def _cases(runs, prefix):
+    """The parameters of every saved benchmark named ``prefix[...]``, in the order they were first saved."""
+    seen = {}
+    for run in runs:
+        for name in run["benchmarks"]:
+            if name.startswith(prefix + "["):
+                seen.setdefault(name[len(prefix) + 1:-1], None)
+    return list(seen)
 
 
 def creep(runs):
-    """Rows (case, mean s, Picard iterates, viscous PCG, per iterate, error, run) of the latest creeping-sheet step of each case."""
+    """Rows (case, mean s, Picard iterates, viscous PCG, error, run) of the latest creeping-sheet step of each case."""
     rows = []
-    for case in CREEP_CASES:
+    for case in _cases(runs, "test_creep_step_23581"):
         run, b = latest(runs, f"test_creep_step_23581[{case}]")
-        if b is None:
-            continue
         e = b["extra_info"]
-        picard, pcg = e["picard_iterates"][0], e["viscous_pcg_iterations"][0]
-        rows.append((case, b["stats"]["mean"], picard, pcg, pcg / picard, e["first_step_rms_error_vs_reference"], run))
+        rows.append((case, b["stats"]["mean"], e["picard_iterates"][0], e["viscous_pcg_iterations"][0],
+                     e["first_step_rms_error_vs_reference"], run))
     return rows
 
 
 def creep_steps(runs):
-    """(factor, extra_info, run) of the latest creeping-sheet step study at each step factor."""
+    """(factor, extra_info, run) of the latest creeping-sheet step study at each step factor, finest first."""
     rows = []
-    for factor in (0.25, 0.5, 1.0, 2.0):
+    for factor in sorted(_cases(runs, "test_creep_time_step_23581"), key=float):
         run, b = latest(runs, f"test_creep_time_step_23581[{factor}]")
-        if b is not None:
-            rows.append((factor, b["extra_info"] | {"wall_s": b["stats"]["mean"]}, run))
+        rows.append((float(factor), b["extra_info"] | {"wall_s": b["stats"]["mean"]}, run))
     return rows
 
 
@@ -373,12 +377,12 @@ def page(runs):
     if rows:
         lines += ["| case | step (s) | Picard iterates | viscous PCG iterations | per iterate | error | source |",
                   "|---|---|---|---|---|---|---|"]
-        lines += [f"| {c} | {m:.2f} | {p} | {g:,} | {g / p:.0f} | {err:.1e} | {_cite(run)} |" for c, m, p, g, _, err, run in rows]
+        lines += [f"| {c} | {m:.2f} | {p} | {g:,} | {g / p:.0f} | {err:.1e} | {_cite(run)} |" for c, m, p, g, err, run in rows]
     else:
         lines += ["No creeping-sheet run is saved yet (`make bench`)."]
     steps = creep_steps(runs)
     if steps:
-        lines += ["", "The same sheet for 0.3 s at 0.5, 1 and 2 times the force criterion's step (the density relaxation "
+        lines += ["", "The same sheet for 0.3 s at fractions and multiples of the force criterion's step (the density relaxation "
                   "time held at the force criterion's): the rim's (r > 0.33 m) mean radial creep per 0.1 s. The sheet, "
                   "13.1 mm deep, is under the depth that the yield stress holds (14.4 mm).", "",
                   "| step | dt (ms) | steps | Picard iterates | viscous PCG | wall per simulated s | rim dr per 0.1 s (um) | source |",

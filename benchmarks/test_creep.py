@@ -30,7 +30,6 @@ depth sqrt(3) tau0 / (rho g) = 14.4 mm), what creeps is the step's error.
 ``.venv/bin/python -m pytest benchmarks/test_creep.py --benchmark-only``.
 """
 import os
-import time
 
 import numpy as np
 import pytest
@@ -79,16 +78,14 @@ def test_creep_step_23581(benchmark, reference, case):
     error = float(np.sqrt((d * d).sum(axis=1).mean() / (reference * reference).sum(axis=1).mean()))
     snapshot = {k: v.copy() for k, v in sim.state.arrays().items()}
     clock = (sim.t, sim.steps, sim.max_acceleration)
-    infos, walls = [], []
+    infos = []
 
     def restore():
         sim.state = Particles.from_arrays(snapshot)
         sim.t, sim.steps, sim.max_acceleration = clock
 
     def step():
-        t = time.perf_counter()
         infos.append(sim.step())
-        walls.append(time.perf_counter() - t)
 
     benchmark.pedantic(step, setup=restore, rounds=ROUNDS, iterations=1, warmup_rounds=0)
     effects = [i.effects for i in infos]
@@ -130,13 +127,11 @@ def _step_overrides(factor):
 
 @pytest.mark.parametrize("factor", STEP_FACTORS)
 def test_creep_time_step_23581(benchmark, factor):
-    """0.3 s of the creeping sheet at 0.5, 1 and 2 times the force criterion's step: what the step costs and how far
+    """0.3 s of the creeping sheet at STEP_FACTORS times the force criterion's step: what the step costs and how far
     the rim creeps (timed: one round, the whole 0.3 s)."""
     overrides, force_time = _step_overrides(factor)
     sim = creep.load(overrides)
     t0 = sim.t
-    fl = sim.state.kind == FLUID
-    pid = np.sort(sim.state.pid[fl])
 
     def positions():
         st = sim.state
@@ -162,10 +157,9 @@ def test_creep_time_step_23581(benchmark, factor):
         dr.append(float((np.hypot(b[rim, 0], b[rim, 1]) - np.hypot(a[rim, 0], a[rim, 1])).mean()))
         dz.append(float((b[rim, 2] - a[rim, 2]).mean()))
     benchmark.extra_info.update({
-        "step_factor": factor, "force_time_s": force_time, "overrides": overrides, "fluid_particles": len(pid),
+        "step_factor": factor, "force_time_s": force_time, "overrides": overrides, "fluid_particles": len(snaps[0]),
         "rim_particles": int(rim.sum()), "windows_s": list(WINDOWS),
         "rim_mean_dr_m": dr, "rim_mean_dz_m": dz, **counts,
-        "wall_per_simulated_s": benchmark.stats.stats.mean / WINDOWS[-1] if getattr(benchmark, "stats", None) else None,
     })
     assert counts["steps"] >= round(WINDOWS[-1] / (factor * force_time))  # the step asked for, not a longer one
     assert all(np.isfinite(dr)) and all(np.isfinite(dz))
