@@ -5,8 +5,10 @@ to the tangential velocity: no-slip holds it at the wall's, free-slip leaves it,
 friction drags it (solver.friction). None of them alone keeps the normal
 velocity out of the wall. The pressure's wall contact (solver.projection) only
 pushes once the fluid is inside the dummy layers' support, and the viscous
-solve treats free-slip and friction walls as free in every component. Without
-a kinematic condition the concrete went through the plate:
+solve treats free-slip walls as free in every component (no-slip and friction
+walls hold the normal velocity by their ghosts only as far as the lattice's
+extrapolation does). Without a kinematic condition the concrete went through
+the plate:
 - friction (before this condition, 2026-12-13): in the 5,000-particle Mix 1
   slump a ring of the bottom layer of the unyielded plug (mu = eta + m tau0 =
   2e7 Pa s) sank through the plate's dummy layers at 1-5 cm/s from 0.55 s,

@@ -51,24 +51,42 @@ A pair out of contact (``Context.detached``, released by the pressure's
 unilateral contact: the fluid leaves the wall, air between) carries no
 traction: a lifted cone does not drag the concrete that has left its wall.
 
-Impermeability. The viscous term treats a friction wall as free-slip in every
-component, the normal one included (no ghost coupling): what keeps the
-concrete out of the wall is the kinematic condition every wall has
-(solver.boundaries), applied after this effect's correction.
+Impermeability. Across the wall the pair is the no-slip ghost g_v alone:
+the concrete does not pass through the wall, u . n = v_w . n at its surface,
+and the wall resists the slip along it only through the traction. So the
+wall's pull is the block
 
-Time integration. The drag rate k_a = sum_w g_aw / (rho V_a) is about 1e3 /s
-at the paper's resolution, above 1 / dt: it is implicit. With an implicit
-viscous solve (solver.viscosity) the drag enters its matrix, rho V_a k_a dt on
-the diagonal, pulling towards the target velocity v_w + n n.(v** - v_w): the
-wall's velocity tangentially, the projected velocity's own normal component
-(a wall moving away from the fluid, the lifted cone, does not pull it along).
-It is re-evaluated with each Picard iterate's mu. Coupled there, a sliding
-plug loses c A u dt of momentum per step, as it must; applied after a viscous
-solve instead, the drag would act on the wall layer alone and saturate
-(1 - exp(-k dt) < k dt), and a plug slid 14 % too far in one e-fold
-(solver/tests/test_friction.py). Without an implicit solve the slip decays
-exactly over the step, (v - target) exp(-k dt), in ``correct_velocity``,
-with the mu of the explicit viscous update.
+    rho V_a dt (k_a (I - n n) + k_n,a n n) (v_a - v_w),
+    k_a = sum_w g_aw / (rho V_a),   k_n,a = sum_w g_v,aw / (rho V_a),
+
+tangential drag plus impermeability, rank two plus rank one: the friction
+law -c (v - v_w)_t acts along the wall only, as it is written. A drag of
+rate k_a in every component, its normal part pulled towards the projected
+velocity's normal component (the earlier discretisation), pinned the plate
+layer's vertical velocity at the projection's leftover (6 cm/s downwards
+in a settled sheet, removed afterwards by the kinematic condition) and made
+a held sheet's rim creep by the time step's error: 17, 44 and 165 um per
+0.1 s at 3.5, 7.1 and 14.1 ms. With this block it is 0.2-0.4 um at each of
+them where the Picard iteration resolves the held sheet's velocities against
+the slump's stop speed (viscosity.nonlinear_velocity_floor = 1e-3 m/s), and
+0.7, 21 and 11 um where it measures them against the default floor of
+1e-6 m/s and stalls (benchmarks/README.md, "The creeping sheet"). The kinematic condition every
+wall has (solver.boundaries) still follows this effect's correction.
+
+Time integration. k_a is about 1e3 /s at the paper's resolution, above 1 /
+dt, and k_n,a far above it: both are implicit. With an implicit viscous
+solve (solver.viscosity) the block enters its system, which couples the
+three velocity components wherever n is not along an axis (the cone): they
+are solved as one (solver.sparse.coupled_pcg). It is re-evaluated with each
+Picard iterate's mu. Coupled there, a sliding plug loses c A u dt of
+momentum per step, as it must; applied after a viscous solve instead, the
+drag would act on the wall layer alone and saturate (1 - exp(-k dt) < k
+dt), and a plug slid 14 % too far in one e-fold
+(solver/tests/test_friction.py). Without an implicit solve the tangential
+slip decays exactly over the step, (I - n n)(v - v_w) exp(-k dt), in
+``correct_velocity``, with the mu of the explicit viscous update (the
+explicit viscous term treats the wall as free-slip and the kinematic
+condition keeps the concrete out).
 """
 import numpy as np
 from numba import njit, prange
@@ -79,20 +97,22 @@ from .viscosity import MIN_HEIGHT, ghost_beta
 
 @njit(cache=True, parallel=True)
 def wall_drag(start, nbr, dx, fv, vol, kind, wall, normal, depth, v, coefficient, mu, kappa, rho, h_min, detached):
-    """Per fluid particle: drag rate k_a = sum_w g_aw / (rho V_a) (1/s), the wall normal and velocity (g-weighted) and delta_a (1/m).
+    """Per fluid particle: drag rate k_a = sum_w g_aw / (rho V_a) along the wall and k_n,a = sum_w g_v,aw / (rho V_a)
+    across it (1/s), the wall normal and velocity (g-weighted) and delta_a (1/m).
 
     ``mu`` (Pa s) the effective viscosity per particle, ``h_min`` (m) the floor of a's height above the wall in beta;
     pairs ``detached`` (out of contact, solver.projection) are skipped.
     """
     n = start.shape[0] - 1
     k_out = np.zeros(n)
+    kn_out = np.zeros(n)
     delta = np.zeros(n)
     nrm = np.zeros((n, 3))
     vw = np.zeros((n, 3))
     for a in prange(n):
         if kind[a] != 0:
             continue
-        g_sum = 0.0
+        g_sum = gv_sum = 0.0
         for k in range(start[a], start[a + 1]):
             b = nbr[k]
             if kind[b] == 0 or wall[b] < 0 or coefficient[wall[b]] == 0.0 or detached[k]:
@@ -104,22 +124,23 @@ def wall_drag(start, nbr, dx, fv, vol, kind, wall, normal, depth, v, coefficient
             g = g_t * g_v / (g_t + g_v) if g_t + g_v > 0.0 else 0.0
             delta[a] += area
             g_sum += g
+            gv_sum += g_v
             for d in range(3):
                 nrm[a, d] += g * normal[b, d]
                 vw[a, d] += g * v[b, d]
         if g_sum > 0.0:
             k_out[a] = g_sum / (rho * vol[a])
+            kn_out[a] = gv_sum / (rho * vol[a])
             norm = np.sqrt(nrm[a, 0] ** 2 + nrm[a, 1] ** 2 + nrm[a, 2] ** 2)
             for d in range(3):
                 vw[a, d] /= g_sum
                 nrm[a, d] = nrm[a, d] / norm if norm > 0.0 else 0.0
-    return k_out, nrm, vw, delta
+    return k_out, kn_out, nrm, vw, delta
 
 
-def drag_target(normal, wall_velocity, v):
-    """The velocity the drag pulls towards: the wall's tangentially, v's own normal component (m/s)."""
-    rn = np.einsum("ij,ij->i", v - wall_velocity, normal)
-    return wall_velocity + rn[:, None] * normal
+def tangential(normal, u):
+    """The part of u (n, 3) along the wall, (I - n n) u per particle."""
+    return u - np.einsum("ij,ij->i", u, normal)[:, None] * normal
 
 
 class WallSlip:
@@ -128,14 +149,16 @@ class WallSlip:
     def __init__(self, effect, ctx):
         self.effect, self.ctx = effect, ctx
 
-    def rates(self, mu, v):
-        """(k (1/s), target (m/s)) per particle for the viscosities ``mu`` (Pa s); the target's normal part is v's."""
+    def rates(self, mu):
+        """(k, k_n (1/s), n, v_w (m/s)) per particle for the viscosities ``mu`` (Pa s): the drag
+        rho V (k (I - n n) + k_n n n)(v_w - v), n the wall's unit normal and v_w its velocity: the traction in series
+        with the shear along the wall, the no-slip ghost across it (an impermeable wall)."""
         st, nb, e = self.ctx.state, self.ctx.nb, self.effect
-        k, normal, vw, delta = wall_drag(nb.start, nb.nbr, nb.dx, self.ctx.fv, st.vol, st.kind, st.wall, st.normal, st.depth,
+        k, kn, normal, vw, delta = wall_drag(nb.start, nb.nbr, nb.dx, self.ctx.fv, st.vol, st.kind, st.wall, st.normal, st.depth,
                                    st.v, e.coefficient, mu, self.ctx.kappa, e.rho, MIN_HEIGHT * self.ctx.dx, self.ctx.detached)
         # the wetted friction area (m^2): sum_a V_a delta_a
         e.last_info["friction_area_m2"] = float((st.vol * delta).sum())
-        return k, drag_target(normal, vw, v)
+        return k, kn, normal, vw
 
 
 @register
@@ -163,6 +186,6 @@ class Friction(Effect):
         if not self.active:
             return
         if not ctx.drag_applied:
-            k, target = ctx.drag.rates(ctx.mu, v)
-            v -= (1.0 - np.exp(-k * dt))[:, None] * (v - target)
+            k, _, normal, vw = ctx.drag.rates(ctx.mu)
+            v -= (1.0 - np.exp(-k * dt))[:, None] * tangential(normal, v - vw)
         ctx.drag, ctx.drag_applied = None, False

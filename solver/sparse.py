@@ -253,3 +253,113 @@ def converged(iterations, residual, tol, max_iterations):
     ten times tol (the two drift apart by round-off in stiff systems: a solve that
     converged must not stop a run for a residual of 1.0000001 tol)."""
     return residual <= tol or (iterations < max_iterations and residual <= 10.0 * tol)
+
+
+@njit(cache=True, parallel=True)
+def _coupled_product(indptr, indices, data, weight, normal_weight, normal, p, q, bounds):
+    """q = A p + (W_t (I - n n) + W_n n n) p per row for the block p (n, 3); returns p . q summed over rows and columns,
+    block by block.
+
+    ``weight``, ``normal_weight`` (n,) and ``normal`` (n, 3): the block w_i (I - n_i n_i) + w_n,i n_i n_i added to row
+    i's diagonal."""
+    part = np.zeros(bounds.shape[0] - 1)
+    for c in prange(bounds.shape[0] - 1):
+        acc = 0.0
+        for i in range(bounds[c], bounds[c + 1]):
+            q0, q1, q2 = _row_product(indptr, indices, data, p, i)
+            w = weight[i]
+            if w != 0.0 or normal_weight[i] != 0.0:
+                n0, n1, n2 = normal[i, 0], normal[i, 1], normal[i, 2]
+                pn = (normal_weight[i] - w) * (n0 * p[i, 0] + n1 * p[i, 1] + n2 * p[i, 2])
+                q0 += w * p[i, 0] + n0 * pn
+                q1 += w * p[i, 1] + n1 * pn
+                q2 += w * p[i, 2] + n2 * pn
+            q[i, 0], q[i, 1], q[i, 2] = q0, q1, q2
+            acc += p[i, 0] * q0 + p[i, 1] * q1 + p[i, 2] * q2
+        part[c] = acc
+    return part.sum()
+
+
+@njit(cache=True, parallel=True)
+def _coupled_advance(x, r, p, q, inverse, alpha, bounds):
+    """x += alpha p, r -= alpha q (one alpha for the three columns); returns (|r|^2, r . M^-1 r) over the whole block."""
+    rr, rz = np.zeros(bounds.shape[0] - 1), np.zeros(bounds.shape[0] - 1)
+    for b in prange(bounds.shape[0] - 1):
+        s_rr = s_rz = 0.0
+        for i in range(bounds[b], bounds[b + 1]):
+            for c in range(3):
+                x[i, c] += alpha * p[i, c]
+                rc = r[i, c] - alpha * q[i, c]
+                r[i, c] = rc
+                s_rr += rc * rc
+                s_rz += rc * rc * inverse[i, c]
+        rr[b], rz[b] = s_rr, s_rz
+    return rr.sum(), rz.sum()
+
+
+@njit(cache=True, parallel=True)
+def _coupled_direction(p, r, inverse, beta):
+    """p = M^-1 r + beta p (one beta for the three columns)."""
+    for i in prange(p.shape[0]):
+        for c in range(3):
+            p[i, c] = r[i, c] * inverse[i, c] + beta * p[i, c]
+
+
+@njit(cache=True)
+def coupled_pcg(indptr, indices, data, weight, normal_weight, normal, b, x, atol, max_iterations):
+    """Jacobi-PCG on (A + W_t (I - n n) + W_n n n) x = b, the three columns of the blocks b, x (n, 3) one coupled
+    system, from x.
+
+    A is the SPD CSR matrix (diagonal first in each row) acting on each column
+    alike; row i also carries the block w_i (I - n_i n_i) + w_n,i n_i n_i, n_i a
+    unit vector and w_i, w_n,i >= 0 (``weight``, ``normal_weight``, ``normal``):
+    a friction wall (solver.friction), which resists the slip along it by its
+    traction and the motion across it as an impermeable wall, and so couples
+    the columns wherever n is not along an axis. The preconditioner is the
+    diagonal of the whole operator, A_ii + w_i (1 - n_ic^2) + w_n,i n_ic^2.
+    Stops when the whole residual |b - (A + W) x| <= atol or after
+    ``max_iterations``. Returns (x, iterations per column): the one count, three
+    times, so that the sum is the column products done as in :func:`block_pcg`.
+    """
+    n = b.shape[0]
+    inverse = np.empty((n, 3))
+    for i in range(n):
+        for c in range(3):
+            nc2 = normal[i, c] * normal[i, c]
+            inverse[i, c] = 1.0 / (data[indptr[i]] + weight[i] * (1.0 - nc2) + normal_weight[i] * nc2)
+    bounds = np.linspace(0, n, min(CHUNKS, n) + 1).astype(np.int64)
+    r = np.empty_like(b)
+    _coupled_product(indptr, indices, data, weight, normal_weight, normal, x, r, bounds)
+    rr, rz = 0.0, 0.0
+    for i in range(n):
+        for c in range(3):
+            r[i, c] = b[i, c] - r[i, c]
+            rr += r[i, c] * r[i, c]
+            rz += r[i, c] * r[i, c] * inverse[i, c]
+    iterations = np.zeros(3, dtype=np.int64)
+    if np.sqrt(rr) <= atol:
+        return x, iterations
+    p = np.empty_like(b)
+    for i in range(n):
+        for c in range(3):
+            p[i, c] = r[i, c] * inverse[i, c]
+    q = np.empty_like(b)
+    it = 0
+    while True:
+        pq = _coupled_product(indptr, indices, data, weight, normal_weight, normal, p, q, bounds)
+        rr, rz_new = _coupled_advance(x, r, p, q, inverse, rz / pq, bounds)
+        it += 1
+        if np.sqrt(rr) <= atol or it >= max_iterations:
+            break
+        beta = rz_new / rz
+        rz = rz_new
+        _coupled_direction(p, r, inverse, beta)
+    iterations[:] = it
+    return x, iterations
+
+
+@njit(cache=True)
+def coupled_matmul(indptr, indices, data, weight, normal_weight, normal, x, out):
+    """out = A x + (W_t (I - n n) + W_n n n) x for the block x (n, 3) (the operator of :func:`coupled_pcg`)."""
+    bounds = np.linspace(0, x.shape[0], min(CHUNKS, x.shape[0]) + 1).astype(np.int64)
+    _coupled_product(indptr, indices, data, weight, normal_weight, normal, x, out, bounds)

@@ -69,7 +69,7 @@ from scipy.sparse import csr_matrix
 from . import correction
 from .effects import Effect, register
 from .projection import SolverDiverged
-from .sparse import block_pcg, converged, csr_pattern, matmul
+from .sparse import block_pcg, converged, coupled_matmul, coupled_pcg, csr_pattern, matmul
 from .rheology import MODELS, Rheology, shear_rate
 from .scene import Key, Number, one_of, positive
 
@@ -117,10 +117,13 @@ def explicit_increment(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v, 
 
 
 @njit(cache=True, parallel=True)
-def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wall, vstar, mu, kappa, rho, dt, h_min, row_of, drag, target, detached):
-    """CSR matrix (diagonal first in each row) and the three right-hand sides of the implicit solve.
+def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wall, vstar, mu, kappa, rho, dt, h_min, row_of,
+                      drag, drag_across, drag_normal, drag_velocity, detached):
+    """CSR matrix (diagonal first in each row), the three right-hand sides and the rows' friction-wall weights.
 
-    ``drag`` (1/s) and ``target`` (m/s) per particle add rho V k dt (u - target) (wall friction); wall pairs
+    ``drag``, ``drag_across`` (1/s), ``drag_normal`` (unit) and ``drag_velocity`` (m/s) per particle add a friction
+    wall, rho V dt (k (I - n n) + k_n n n)(u - v_w) (solver.friction): its weights rho V k dt and rho V k_n dt per
+    row are returned for the solver's wall block, its v_w part goes to the right-hand side. Wall pairs
     ``detached`` (out of contact, solver.projection) carry no ghost.
     """
     rows, indptr = csr_pattern(start, nbr, row_of)
@@ -128,13 +131,20 @@ def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wa
     indices = np.empty(indptr[nrow], dtype=np.int32)
     data = np.empty(indptr[nrow])
     rhs = np.empty((3, nrow))
+    weight = np.empty(nrow)
+    normal_weight = np.empty(nrow)
     for i in prange(nrow):
         a = rows[i]
         p = indptr[i]
-        diag = rho * vol[a] * (1.0 + drag[a] * dt)
+        diag = rho * vol[a]
+        w, wn = rho * vol[a] * drag[a] * dt, rho * vol[a] * drag_across[a] * dt
+        weight[i], normal_weight[i] = w, wn
+        vn = 0.0
+        for d in range(3):
+            vn += drag_normal[a, d] * drag_velocity[a, d]
         b3 = np.empty(3)
         for d in range(3):
-            b3[d] = rho * vol[a] * (vstar[a, d] + drag[a] * dt * target[a, d])
+            b3[d] = rho * vol[a] * vstar[a, d] + w * drag_velocity[a, d] + (wn - w) * vn * drag_normal[a, d]
         indices[p] = i
         p += 1
         for k in range(start[a], start[a + 1]):
@@ -153,7 +163,7 @@ def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wa
         data[indptr[i]] = diag
         for d in range(3):
             rhs[d, i] = b3[d]
-    return rows, indptr, indices, data, rhs
+    return rows, indptr, indices, data, rhs, weight, normal_weight
 
 
 COARSE_SOLVER = "pinv"  # pyamg's default: a dense pseudo-inverse of the coarsest level (a few rows)
@@ -470,10 +480,10 @@ class Viscosity(Effect):
         load = vstar.copy()
         wall_slip = ctx.drag  # wall friction, coupled here with each iterate's mu (solver.friction)
         ctx.drag_applied = wall_slip is not None
-        none = (np.zeros(len(st)), np.zeros((len(st), 3)))
+        none = (np.zeros(len(st)), np.zeros(len(st)), np.zeros((len(st), 3)), np.zeros((len(st), 3)))
 
         def drag(mu):
-            return wall_slip.rates(mu, load) if wall_slip is not None else none
+            return wall_slip.rates(mu) if wall_slip is not None else none
 
         if self.rheology.name == "newtonian" or not self.picard:
             mu, _ = self._viscosity(ctx, st.v)
@@ -521,27 +531,33 @@ class Viscosity(Effect):
         self.last_info["nonlinear_change"] = change
 
     def _linear_solve(self, ctx, load, mu, out, dt, row_of, drag, reuse, tolerance):
-        """Solve rho V u - dt L(mu) u + rho V k dt (u - target) = rho V load for the fluid rows into ``out`` (from its values),
-        to the relative residual ``tolerance``.
+        """Solve rho V u - dt L(mu) u + rho V k dt (I - n n)(u - v_w) = rho V load for the fluid rows into ``out``
+        (from its values), to the relative residual ``tolerance``.
 
-        ``drag`` = (k, target) per particle (wall friction, solver.friction); ``reuse`` holds a
-        preconditioner's setup from an earlier solve on the same rows (filled when empty). Returns the PCG iterations
-        (the three components' sum).
+        ``drag`` = (k, n, v_w) per particle (wall friction, solver.friction): tangential, so that it couples the
+        three components where n is off an axis, and they are solved as one system wherever a row has it.
+        ``reuse`` holds a preconditioner's setup from an earlier solve on the same rows (filled when empty).
+        Returns the PCG iterations (the three components' sum).
         """
         st, nb = ctx.state, ctx.nb
-        rows, indptr, indices, data, rhs = assemble_implicit(
+        rows, indptr, indices, data, rhs, weight, normal_weight = assemble_implicit(
             nb.start, nb.nbr, nb.dx, ctx.fv, st.vol, st.kind, st.normal, st.depth, st.noslip, st.v, load, mu,
-            self.kappa, self.rho, dt, MIN_HEIGHT * self.r0, row_of, drag[0], drag[1], ctx.detached)
+            self.kappa, self.rho, dt, MIN_HEIGHT * self.r0, row_of, *drag, ctx.detached)
         # residuals against the whole vector right-hand side: a component that
         # is round-off (no flow across a channel) cannot be solved relative to itself
         norm_ref = float(np.linalg.norm(rhs))
         b = np.ascontiguousarray(rhs.T)
         x0 = out[rows]
-        x0[:, ~b.any(axis=0)] = 0.0  # a component with no load is zero, at no iteration
         a = (indptr, indices, data)
-        x, iterations = self._solve(a, b, x0, tolerance * norm_ref, reuse)
-        ax = np.empty_like(x)
-        matmul(*a, x, ax)
+        ax = np.empty_like(x0)
+        if weight.any() or normal_weight.any():
+            wall = (weight, normal_weight, np.ascontiguousarray(drag[2][rows]))
+            x, iterations = self._solve_coupled(a, wall, b, x0, tolerance * norm_ref, reuse)
+            coupled_matmul(*a, *wall, x, ax)
+        else:
+            x0[:, ~b.any(axis=0)] = 0.0  # a component with no load is zero, at no iteration
+            x, iterations = self._solve(a, b, x0, tolerance * norm_ref, reuse)
+            matmul(*a, x, ax)
         residual = np.sqrt(((b - ax) ** 2).sum(axis=0)) / norm_ref
         for d in range(3):
             if not converged(iterations[d], residual[d], tolerance, self.max_iterations):
@@ -549,6 +565,42 @@ class Viscosity(Effect):
                                      f"(limit {self.max_iterations} iterations): relative residual {residual[d]:.2e} after {iterations[d]}")
         out[rows] = x
         return int(iterations.sum())
+
+    def _solve_coupled(self, a, wall, b, x0, atol, reuse):
+        """The three components as one system with the rows' friction-wall blocks ``wall`` = (w_t, w_n, n):
+        Jacobi-PCG (solver.sparse.coupled_pcg), or CG preconditioned by an AMG V-cycle per component on the matrix
+        with the blocks' mean diagonal (2 w_t + w_n) / 3. Returns (x, iterations per component)."""
+        if self._solve == self._solve_jacobi:
+            return coupled_pcg(*a, *wall, b, x0, atol, self.max_iterations)
+        weight, normal_weight, normal = wall
+        import scipy.sparse as sp
+        import scipy.sparse.linalg as spla
+
+        indptr, indices, data = a
+        n = len(indptr) - 1
+        matrix = csr_matrix((data, indices, indptr), shape=(n, n)) + sp.diags((2.0 * weight + normal_weight) / 3.0)
+        if "amg" not in reuse:
+            reuse["amg"] = amg_hierarchy(matrix.tocsr())
+        else:
+            regalerkin(reuse["amg"], matrix.tocsr())
+        hierarchy = reuse["amg"]
+
+        def operator(x):
+            out = np.empty((n, 3))
+            coupled_matmul(*a, *wall, np.ascontiguousarray(x.reshape(n, 3)), out)
+            return out.ravel()
+
+        def precondition(r):
+            r = r.reshape(n, 3)
+            return np.column_stack([v_cycle(hierarchy, np.ascontiguousarray(r[:, c])) for c in range(3)]).ravel()
+
+        big = spla.LinearOperator((3 * n, 3 * n), operator, dtype=float)
+        m = spla.LinearOperator((3 * n, 3 * n), precondition, dtype=float)
+        count = [0]
+        x, info = spla.cg(big, b.ravel(), x0=x0.ravel().copy(), rtol=0.0, atol=atol, maxiter=self.max_iterations, M=m,
+                          callback=lambda _: count.__setitem__(0, count[0] + 1))
+        it = self.max_iterations if info > 0 else count[0]
+        return x.reshape(n, 3), np.full(3, it, dtype=np.int64)
 
     def _solve_jacobi(self, a, b, x0, atol, reuse):
         """The three components by Jacobi-PCG in lockstep (solver.sparse.block_pcg): (x, iterations per component)."""

@@ -12,10 +12,11 @@ area decelerates it as rho h du/dt = -c u:
 Verdict: the mean velocity follows it within 3 % at t = rho h / c (one e-fold)
 at two resolutions (the friction acts over the kernel support next to the
 wall, so the plug is not exactly rigid there); the wetted area that the
-discretisation attributes to the fluid is the plate's within 1 % (to
-round-off while the layer sits on the wall's lattice: the surface delta is
-renormalised by the Laplacian's kappa, the same lattice moment; as it slides
-over the dummies, the sum changes with the offset by up to 0.8 %).
+discretisation attributes to the fluid is the plate's to 1e-3 while the layer
+sits on the wall's lattice (the surface delta is renormalised by the
+Laplacian's kappa, the same lattice moment), and within 1.5 % once it has slid
+(the sum changes with the offset over the dummies: +0.4, +1.0, +1.3 % at
+0.2, 0.35 and 0.5 spacings, measured at r0 = 5 mm).
 """
 import math
 
@@ -50,9 +51,11 @@ def _layer(r0):
 def test_sliding_plug_decays_at_the_friction_rate(r0):
     sim = _layer(r0)
     t_end = RHO * DEPTH / C
+    area = 64 * r0 * r0
+    info = sim.step(dt_cap=1e-4)  # slid 1e-5 m: on the lattice
+    assert info.effects["friction.friction_area_m2"] == pytest.approx(area, rel=1e-3)
     while sim.t < t_end * (1 - 1e-12):
         info = sim.step(dt_cap=min(t_end - sim.t, 0.002))
     fl = sim.state.kind == FLUID
-    area = 64 * r0 * r0
-    assert info.effects["friction.friction_area_m2"] == pytest.approx(area, rel=0.01)
+    assert info.effects["friction.friction_area_m2"] == pytest.approx(area, rel=0.015)
     assert sim.state.v[fl, 0].mean() / U0 == pytest.approx(math.exp(-1.0), rel=0.03)

@@ -200,6 +200,40 @@ def test_block_pcg_runs_each_column_as_cg_on_it_alone():
         assert np.abs(x[:, c] - ref).max() <= 1e-10 * np.abs(ref).max()
 
 
+def test_coupled_pcg_solves_the_tangential_wall_block_with_the_components_coupled():
+    """Setup: the plug matrix above plus, on a tenth of its rows, the friction wall's block
+    w_t (I - n n) + w_n n n with n off every axis (a cone's wall), w_t and w_n of the sizes of a
+    drag at k dt = 7 and of an unyielded ghost. Reference: scipy's sparse direct solve of the
+    assembled 3n x 3n system. Verdict: solver.sparse.coupled_pcg's solution within 1e-8 of the
+    reference's size (its tolerance 1e-10 of |b|, the system's condition about 1e3), and
+    coupled_matmul gives the operator's product to round-off."""
+    import scipy.sparse as sp
+    from scipy.sparse.linalg import spsolve
+    from solver.sparse import coupled_matmul, coupled_pcg
+
+    z = np.arange(14)[None, None, :] * np.ones((14, 14, 14))
+    a = _viscous_matrix(np.where(z < 7, 1e3, 1.0))
+    n = a.shape[0]
+    rng = np.random.default_rng(4)
+    d = a.diagonal().mean()
+    rows = rng.random(n) < 0.1
+    wt, wn = np.where(rows, 7.0 * d, 0.0), np.where(rows, 50.0 * d, 0.0)
+    normal = rng.standard_normal((n, 3))
+    normal /= np.linalg.norm(normal, axis=1)[:, None]
+    blocks = wt[:, None, None] * (np.eye(3) - normal[:, :, None] * normal[:, None, :]) \
+        + wn[:, None, None] * normal[:, :, None] * normal[:, None, :]
+    big = sp.kron(a, sp.eye(3)) + sp.block_diag(list(blocks))
+    b = rng.standard_normal((n, 3))
+    ref = spsolve(big.tocsc(), b.ravel()).reshape(n, 3)
+    csr = _diagonal_first(a)
+    x, iterations = coupled_pcg(*csr, wt, wn, normal, b.copy(), np.zeros_like(b), 1e-10 * np.linalg.norm(b), 5000)
+    assert 0 < iterations[0] < 5000 and (iterations == iterations[0]).all()
+    assert np.abs(x - ref).max() <= 1e-8 * np.abs(ref).max()
+    out = np.empty_like(b)
+    coupled_matmul(*csr, wt, wn, normal, ref, out)
+    assert np.abs(out - (big @ ref.ravel()).reshape(n, 3)).max() <= 1e-10 * np.abs(b).max()
+
+
 def test_block_pcg_gives_the_same_bits_on_one_thread_and_on_two():
     """Setup: the plug matrix above, three right-hand sides. Reference: the same solve on one Numba thread.
     Verdict: on two threads the iterations and the solution are identical to the last bit: the
