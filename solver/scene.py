@@ -36,7 +36,9 @@ class Number:
         return what
 
     def parse(self, key, value):
-        ok_type = isinstance(value, int) if self.integer else isinstance(value, (int, float))
+        # an integer may be written as a float of integer value: --set resolution.particles=1e6
+        whole = isinstance(value, float) and math.isfinite(value) and value.is_integer()
+        ok_type = (isinstance(value, int) or whole) if self.integer else isinstance(value, (int, float))
         if isinstance(value, bool) or not ok_type or not math.isfinite(value):
             raise SceneError(f"{key} = {_show(value)}: expected {self.allowed()}")
         low_bad = self.lo is not None and (value <= self.lo if self.lo_open else value < self.lo)
@@ -341,6 +343,81 @@ def resolve(raw):
     return scene
 
 
+# Keys that one choice makes of no effect: (key path, whether the resolved scene leaves it unused, why). Each is
+# read only by the code the condition switches off (solver.viscosity, solver.rheology, solver.projection,
+# solver.abrams); unused_keys reports a key here or in an undeclared effect's table when it is set off its default.
+_NEWTONIAN = 'viscosity.model = "newtonian" (mu = eta) has no yield stress; set viscosity.model = "bingham" or "herschel-bulkley"'
+_EXPLICIT = 'viscosity.solver = "explicit" solves nothing; it acts with viscosity.solver = "implicit"'
+_UNUSED_WHEN = (
+    *((f"material.{name}", lambda sc: "viscosity" not in sc["effects"],
+       'the scene declares no "viscosity" effect, so the material has no viscosity; add "viscosity" to effects')
+      for name in ("plastic_viscosity", "yield_stress", "papanastasiou_m", "flow_index")),
+    *((f"material.{name}", lambda sc: "viscosity" in sc["effects"] and sc["viscosity"]["model"] == "newtonian", _NEWTONIAN)
+      for name in ("yield_stress", "papanastasiou_m", "flow_index")),
+    ("material.flow_index", lambda sc: "viscosity" in sc["effects"] and sc["viscosity"]["model"] == "bingham",
+     'viscosity.model = "bingham" has no power law; set viscosity.model = "herschel-bulkley"'),
+    *((f"viscosity.{name}", lambda sc: sc["viscosity"]["solver"] == "explicit", _EXPLICIT)
+      for name in ("preconditioner", "tolerance", "max_iterations", "nonlinear", "nonlinear_tolerance",
+                   "nonlinear_max_iterations", "nonlinear_damping", "nonlinear_start", "nonlinear_norm",
+                   "nonlinear_velocity_floor", "nonlinear_history", "nonlinear_forcing")),
+    *((f"viscosity.{name}", lambda sc: sc["viscosity"]["solver"] == "implicit" and sc["viscosity"]["nonlinear"] == "lagged",
+       'viscosity.nonlinear = "lagged" makes one solve a step, no Picard iteration')
+      for name in ("nonlinear_tolerance", "nonlinear_max_iterations", "nonlinear_damping", "nonlinear_start",
+                   "nonlinear_norm", "nonlinear_velocity_floor", "nonlinear_history", "nonlinear_forcing")),
+    ("projection.relaxation_time", lambda sc: sc["projection"]["density_relaxation"] == 0,
+     "projection.density_relaxation = 0 relaxes nothing"),
+    ("run.until_stopped", lambda sc: sc["template"] != "slump", 'only a slump run (template = "slump") measures when the flow stops'),
+)
+
+
+def unused_keys(scene):
+    """What in the resolved ``scene`` is set off its default and yet has no effect on the run, one line each naming
+    the key, its value and why: a key of an effect the scene does not declare, a material constant of a viscosity
+    model or solver not chosen (``_UNUSED_WHEN``), a wall's friction coefficient on a wall without the friction
+    condition. The run prints them before it starts and records them in summary.json."""
+    keys = {k.path: k for k in all_keys()}
+    registry = effect_registry()
+    found = []
+    owner = {k.section: name for name, cls in registry.items() for k in cls.keys}
+
+    def off_default(path):
+        section, name = path.split(".", 1)
+        key = keys.get(path)
+        return key is not None and key.default is not REQUIRED and scene.get(section, {}).get(name) != key.default
+
+    def shown(path):
+        section, name = path.split(".", 1)
+        return f"{path} = {_show(scene[section][name])}"
+
+    said = set()
+    for path, key in keys.items():
+        effect = owner.get(key.section)
+        if effect is not None and effect not in scene["effects"] and off_default(path):
+            found.append(f'{shown(path)} has no effect: the scene does not declare the "{effect}" effect '
+                         f'(effects = [{", ".join(chr(34) + e + chr(34) for e in scene["effects"])}])')
+            said.add(path)
+    for path, unused, why in _UNUSED_WHEN:
+        if path not in said and off_default(path) and unused(scene):
+            found.append(f"{shown(path)} has no effect: {why}")
+            said.add(path)
+    for i, w in enumerate(scene["wall"]):
+        if w["condition"] != "friction" and w["friction_coefficient"] != 0.0:
+            found.append(f"wall[{i}].friction_coefficient = {_show(w['friction_coefficient'])} has no effect: "
+                         f"wall[{i}].condition = {_show(w['condition'])}; it acts with condition = \"friction\"")
+    return found
+
+
+def in_force(scene):
+    """The keys of the resolved ``scene`` set off their defaults (and required ones), as ``path = value`` lines:
+    what the run is told, besides the defaults (``scc-sph keys`` lists those)."""
+    lines = []
+    for k in all_keys():
+        table = scene if not k.section else scene.get(k.section, {})
+        if k.name in table and (k.default is REQUIRED or table[k.name] != k.default):
+            lines.append(f"{k.path} = {_show(table[k.name])}")
+    return lines
+
+
 def _set(raw, assignment):
     """Apply one ``section.key=value`` (or ``wall.1.condition=...``) override."""
     if "=" not in assignment:
@@ -373,11 +450,28 @@ def load(path, overrides=()):
             raw = tomllib.load(fh)
     except FileNotFoundError:
         raise SceneError(f"scene file {str(path)!r} does not exist") from None
+    except IsADirectoryError:
+        raise SceneError(f"scene file {str(path)!r} is a folder: name a .toml file") from None
+    except OSError as err:
+        raise SceneError(f"scene file {str(path)!r} cannot be read: {err.strerror or err}") from None
+    except UnicodeDecodeError as err:
+        raise SceneError(f"scene file {str(path)!r} is not UTF-8 text (byte {err.start}: {err.object[err.start:err.start + 1]!r}): "
+                         "a TOML file must be UTF-8") from None
     except tomllib.TOMLDecodeError as err:
         raise SceneError(f"scene file {str(path)!r} is not valid TOML: {err}") from None
     for assignment in overrides:
         _set(raw, assignment)
+        _one_resolution_key(raw, assignment)
     return resolve(raw)
+
+
+def _one_resolution_key(raw, assignment):
+    """After ``--set resolution.particles=N`` drop the file's resolution.spacing, and the other way round: the
+    scene gives one of them and the command line's choice replaces the file's."""
+    path = assignment.split("=", 1)[0].strip()
+    other = {"resolution.particles": "spacing", "resolution.spacing": "particles"}.get(path)
+    if other and isinstance(raw.get("resolution"), dict):
+        raw["resolution"].pop(other, None)
 
 
 def keys_markdown():

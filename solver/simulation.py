@@ -20,6 +20,7 @@ move with their wall. (A 900 mm slump plate at 23,581 fluid particles has about
 85,000 dummy particles, most of them far from the concrete for most of the run.)
 """
 import math
+import os
 import time
 from dataclasses import dataclass, field
 
@@ -83,6 +84,79 @@ def spacing(scene):
     return geometry.spacing_for_count(scene["fluid"], scene["wall"], dom["lo"], dom["hi"], res["particles"])
 
 
+# Memory a run takes, measured (peak RSS over three steps less the interpreter's) on a tank of Bingham fluid with
+# the implicit viscous solve, 1,000 to 22,000 fluid particles and about 1.2 wall particles each: about 20 kB per
+# fluid particle with its walls (some 70 neighbour pairs each, a dozen float64 arrays per pair), and about 120 B
+# per point of the domain's lattice, which the particle generation builds whole before it keeps the fluid's and
+# the walls' (150 B here: a margin).
+BYTES_PER_FLUID_PARTICLE = 20_000
+BYTES_PER_LATTICE_POINT = 150
+
+
+def machine_memory():
+    """Bytes of memory this process may use: the machine's physical memory, or its cgroup's limit if lower."""
+    total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    try:
+        limit = open("/sys/fs/cgroup/memory.max").read().strip()
+        if limit.isdigit():
+            total = min(total, int(limit))
+    except OSError:
+        pass
+    return total
+
+
+@dataclass
+class MemoryEstimate:
+    """The plausibility bound on a new run's memory, from the scene alone (nothing generated): its fluid particles
+    (``resolution.particles``, or the fluid's volume over spacing^3), the points of the domain's lattice at that
+    spacing, and the bytes they take by the measured costs above, against the machine's ``available`` bytes."""
+
+    key: str  # the resolution key the scene gives: resolution.particles or resolution.spacing
+    value: float
+    fluid: float
+    lattice: float
+    available: int
+    fluid_volume: float  # m^3
+    domain_volume: float  # m^3
+
+    @property
+    def bytes(self):
+        return self.fluid * BYTES_PER_FLUID_PARTICLE + self.lattice * BYTES_PER_LATTICE_POINT
+
+    def text(self):
+        return (f"{_gib(self.bytes)} for {self.fluid:.3g} fluid particles ({BYTES_PER_FLUID_PARTICLE / 1000:g} kB each with "
+                f"their walls, {BYTES_PER_LATTICE_POINT} B per domain lattice point), of this machine's {_gib(self.available)}")
+
+    def check(self):
+        """Raise SceneError, naming the resolution key, its value and what fits, if the run cannot fit in memory."""
+        if self.bytes <= self.available:
+            return
+        # both terms grow as spacing^-3, so the bytes are linear in the fluid count
+        most = self.available / (BYTES_PER_FLUID_PARTICLE + BYTES_PER_LATTICE_POINT * self.domain_volume / self.fluid_volume)
+        allowed = (f"at most about {most:.3g}" if self.key == "resolution.particles"
+                   else f"at least about {(self.fluid_volume / most) ** (1 / 3):.3g} m (about {most:.3g} fluid particles)")
+        raise SceneError(f"{self.key} = {self.value if self.key == 'resolution.particles' else format(self.value, 'g')}: the run would need about {self.text()}; allowed here: {allowed}")
+
+
+def _gib(n):
+    return f"{n / 2**30:.3g} GiB"
+
+
+def memory_estimate(scene):
+    """The :class:`MemoryEstimate` of a new run of the resolved ``scene``."""
+    res, dom = scene["resolution"], scene["domain"]
+    volume = sum(geometry.make_shape(f).volume() for f in scene["fluid"])
+    extent = np.asarray(dom["hi"], float) - np.asarray(dom["lo"], float)
+    if res["spacing"] is not None:
+        key, value, dx = "resolution.spacing", res["spacing"], res["spacing"]
+        fluid = volume / dx**3
+    else:
+        key, value, fluid = "resolution.particles", res["particles"], float(res["particles"])
+        dx = (volume / fluid) ** (1 / 3)
+    lattice = float(np.prod(np.floor(extent / dx) + 1))
+    return MemoryEstimate(key, value, fluid, lattice, machine_memory(), volume, float(np.prod(extent)))
+
+
 def minimum_fluid_particles(smoothing_ratio):
     """Lattice points in one kernel support: fewer fluid particles than this cannot form one."""
     n = math.ceil(kernels.SUPPORT * smoothing_ratio)
@@ -96,6 +170,9 @@ class Simulation:
         allocator.keep_freed_pages()  # every step allocates its pair arrays afresh: keep their pages
         blas.single_threaded()  # BLAS threads spinning after a call take the core from the Numba loops
         self.scene = scene
+        fresh = state is None
+        if fresh:  # before anything is generated: the generation alone can take more than the machine has
+            memory_estimate(scene).check()
         dom = scene["domain"]
         self.lo = np.asarray(dom["lo"], float)
         self.hi = np.asarray(dom["hi"], float)
@@ -103,7 +180,6 @@ class Simulation:
         self.dx = spacing(scene)
         self.h = scene["resolution"]["smoothing_ratio"] * self.dx
         self.rho = scene["material"]["density"]
-        fresh = state is None
         rng = np.random.default_rng(scene["resolution"]["seed"])  # one stream: random fill, then what the effects draw
         if fresh:
             state = self._initial_state(rng)
