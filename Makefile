@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 export NUMBA_CACHE_DIR := $(CURDIR)/$(VENV)/numba-cache
 
-.PHONY: demo test bench bench-compare bench-headline bench-peer bench-page docs clean verify verify-quick validate validate-quick validate-stored
+.PHONY: demo test reliability bench bench-compare bench-headline bench-peer bench-page docs clean verify verify-quick validate validate-quick validate-stored
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -20,6 +20,9 @@ demo: $(STAMP)  ## run the default scene and say where its output is
 
 test: $(STAMP)  ## the test suite (fast: CI runs this)
 	$(BIN)/python -m pytest -q
+
+reliability: $(STAMP)  ## a small run killed 20 times at random moments and resumed, and the bad inputs: reports/reliability.md
+	SCC_FAULT_KILLS=20 SCC_RELIABILITY_PAGE=reports/reliability.md $(BIN)/python -m pytest -q solver/tests/test_reliability.py
 
 verify: $(STAMP)  ## verification cases at full resolution: pages under reports/verification/
 	$(BIN)/python -m verification

@@ -3,7 +3,9 @@
 Every writer here is atomic: it writes a temporary file in the target's folder,
 fsyncs it and ``os.replace``-s it onto the target, so a process killed at any
 moment leaves either the old file or the new one, never a torn one. (A kill can
-leave a stray ``.<name>.<hex>.tmp`` beside the target; it is never read.)
+leave a stray ``.<name>.<hex>.tmp`` beside the target; it is never read, and
+:func:`remove_temporaries` deletes those of a run's files when a run starts or
+resumes.)
 
 Units are SI throughout (positions in m, times in s); arrays are stored with the
 dtype they are given, so float64 stays float64.
@@ -14,8 +16,11 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import re
 import shutil
 import uuid
+import zipfile
+import zlib
 from io import BytesIO
 from pathlib import Path
 
@@ -31,6 +36,14 @@ _META_KEY = "__meta__"  # the npz entry that holds a checkpoint's meta as JSON
 
 class OutputError(ValueError):
     """An output folder or file cannot be written; the message names it and why."""
+
+
+class CheckpointError(ValueError):
+    """A checkpoint (or the series beside it) that cannot be read or is not a scc-sph one; the message names it and why."""
+
+
+# the name _replacing gives a temporary file: "." + the target's name + "." + 32 hex digits + ".tmp"
+_TEMPORARY = re.compile(r"^\.(?P<target>.+)\.[0-9a-f]{32}\.tmp$")
 
 
 @contextlib.contextmanager
@@ -358,11 +371,43 @@ def save_checkpoint(path, arrays, meta) -> None:
 
 
 def load_checkpoint(path) -> tuple[dict[str, np.ndarray], dict]:
-    """Read a checkpoint written by ``save_checkpoint``: ``(arrays, meta)``."""
-    with np.load(path, allow_pickle=False) as npz:
-        arrays = {name: npz[name] for name in npz.files if name != _META_KEY}
-        meta = json.loads(npz[_META_KEY][()])
+    """Read a checkpoint written by ``save_checkpoint``: ``(arrays, meta)``.
+
+    Every array is read in full here, so a truncated, empty or bit-flipped file (the zip's CRC) fails now, before
+    anything is written from it: ``CheckpointError`` naming the file and what is wrong. A missing file raises
+    ``FileNotFoundError``.
+    """
+    path = Path(path)
+    try:
+        with np.load(path, allow_pickle=False) as npz:
+            if _META_KEY not in npz.files:
+                raise CheckpointError(f"checkpoint '{path}' is not a scc-sph checkpoint: it holds no {_META_KEY} entry")
+            arrays = {name: npz[name] for name in npz.files if name != _META_KEY}
+            meta = json.loads(npz[_META_KEY][()])
+    except FileNotFoundError:
+        raise
+    except CheckpointError:
+        raise
+    except (OSError, EOFError, ValueError, KeyError, zipfile.BadZipFile, zlib.error) as err:
+        raise CheckpointError(f"checkpoint '{path}' cannot be read ({type(err).__name__}: {err})") from None
+    if not isinstance(meta, dict):
+        raise CheckpointError(f"checkpoint '{path}' is not a scc-sph checkpoint: its meta is not a table")
     return arrays, meta
+
+
+def remove_temporaries(folder, targets) -> list[Path]:
+    """Delete the temporary files a killed writer left in ``folder`` beside any of the file names ``targets``
+    (``.<target>.<32 hex digits>.tmp``, see ``_replacing``); returns those deleted. Other files are left alone."""
+    removed = []
+    folder = Path(folder)
+    if not folder.is_dir():
+        return removed
+    for p in folder.iterdir():
+        m = _TEMPORARY.match(p.name)
+        if m and m["target"] in targets and p.is_file():
+            p.unlink(missing_ok=True)
+            removed.append(p)
+    return removed
 
 
 def check_writable(folder) -> None:
@@ -373,6 +418,8 @@ def check_writable(folder) -> None:
     nothing behind; on success only the (now existing) folder remains.
     """
     folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise OutputError(f"output folder '{folder}' is a file, not a folder: name a folder (new or holding a run)")
     created = []  # folders this call creates, deepest first
     for p in (folder, *folder.parents):
         if p.exists():

@@ -8,6 +8,14 @@ Files in the output folder (all written atomically, see :mod:`solver.io`):
                      and where each part of the run was computed (``segments``: what its wall time measures);
   report.md/.png     a readable page of the same, when the run ends or stops.
 
+A new run refuses a folder that holds a run (any of ``RUN_FILES``) unless told to
+overwrite it; a new or resumed run deletes the temporary files that a killed
+writer left beside its files. How a run ends is its summary's ``status`` and
+``exit_status`` (``EXIT_STATUS``): a corrupt or foreign checkpoint raises
+``io.CheckpointError`` before anything is written; SIGINT and SIGTERM under
+:class:`StopSignals` end the run after its current step ("interrupted"); a
+failed write ends it with ``io.OutputError`` ("output-failed").
+
 A slump-flow run (``template = "slump"``) also ends, finished, when concrete
 first lies beyond the plate's edge: the test is over there (EN 12350-8's plate
 must hold the spread), and the summary's ``diagnosis`` and ``left_plate`` say
@@ -24,18 +32,24 @@ Time steps are shortened so that every frame falls exactly on a multiple of
 same step sequence, and so ends where an uninterrupted run ends. A resume may
 change the ``run`` and ``output`` keys (and nothing else): that extends a run,
 finished or not, to a later ``run.end_time`` or on until the flow stops, its
-frames from then on at multiples of the new ``output.every``. A key that the
+frames from then on at multiples of the new ``output.every``; ``scc-sph run
+--resume`` passes the checkpoint's own ``run`` and ``output`` keys but for those
+given with ``--set`` (:func:`resumed_scene`), and an end time before the
+checkpoint's time is refused. A key that the
 checkpoint's scene lacks (added to the solver since) must hold its default. A
 checkpoint of another model revision (``MODEL_REVISION``: the physics changed
 without a key to show it) is refused. (Every particle
 sum runs sequentially inside one particle's loop and the sort is stable, so the
 two runs agree to round-off; in practice bit for bit.)
 """
+import contextlib
 import datetime
 import math
 import os
 import platform
+import signal
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -45,7 +59,7 @@ import numpy as np
 from . import abrams, io, report
 from .particles import FLUID, Particles
 from .projection import SolverDiverged
-from .scene import SceneError, all_keys
+from .scene import SceneError, all_keys, unused_keys
 from .slump import SlumpRecorder
 from .simulation import BlowUp, Simulation
 
@@ -59,6 +73,10 @@ EXTENDABLE = ("run", "output")  # scene sections that a resume may change: when 
 # the stamp carry none.
 MODEL_REVISION = "2026-12-18: every wall is impermeable whatever its condition (solver.boundaries), not only friction walls"
 SUMMARY = "summary.json"
+REPORT_FILES = ("report.md", "report.png")
+RUN_FILES = (SERIES, WALLS, CHECKPOINT, SUMMARY, *REPORT_FILES)  # what a run writes: a folder holding any of them holds a run
+# The exit status of each way a run ends (the CLI's, and summary.json's ``exit_status``): solver/cli.py documents them.
+EXIT_STATUS = {"finished": 0, "output-failed": 2, "blew-up": 3, "interrupted": 130}
 
 
 class RunFailed(RuntimeError):
@@ -111,14 +129,85 @@ def _cpu_name():
     return platform.processor() or platform.machine()
 
 
+def _require_checkpoint(folder):
+    if not (Path(folder) / CHECKPOINT).exists():
+        started = held_run(folder)  # a run killed before its first checkpoint: nothing to resume, something to replace
+        raise SceneError(f"--resume {str(folder)!r}: no {CHECKPOINT} there to resume from"
+                         + (f" (it holds {', '.join(started)} of a run stopped before its first checkpoint: start it "
+                            f"afresh with --out {str(folder)!r} --overwrite)" if started else ""))
+
+
+def held_run(folder):
+    """The names of a run's files (``RUN_FILES``) that ``folder`` holds: empty where it holds no run."""
+    folder = Path(folder)
+    return [name for name in RUN_FILES if (folder / name).exists()] if folder.is_dir() else []
+
+
+def resumed_scene(scene, folder, overridden=()):
+    """The scene a resume of the run in ``folder`` continues: ``scene`` with its ``run`` and ``output`` keys (its end
+    time, frame interval) those of the checkpoint's scene, the interrupted run's, but for the key paths in
+    ``overridden`` (``"run.end_time"``: what ``--set`` changes). A key the checkpoint's scene lacks keeps ``scene``'s."""
+    _require_checkpoint(folder)
+    _, meta = io.load_checkpoint(Path(folder) / CHECKPOINT)
+    then = meta.get("scene")
+    if not isinstance(then, dict):
+        raise io.CheckpointError(f"checkpoint '{Path(folder) / CHECKPOINT}' is not a scc-sph checkpoint: it holds no scene")
+    out = dict(scene)
+    for section in EXTENDABLE:
+        table, old = dict(scene[section]), then.get(section) if isinstance(then.get(section), dict) else {}
+        for name in table:
+            if f"{section}.{name}" not in overridden and name in old:
+                table[name] = old[name]
+        out[section] = table
+    return out
+
+
+class StopSignals:
+    """While in force (``with StopSignals() as stop``), SIGINT (Ctrl-C) and SIGTERM set ``stop.received`` to the
+    signal's name instead of stopping the process, and the run loop ends at the next step's end. A signal then
+    never lands inside a Numba call, where the KeyboardInterrupt it raises turns into a SystemError, nor inside a
+    file write. The earlier handlers are restored on leaving. Outside the main thread (a Dask worker) signals cannot
+    be handled and this does nothing."""
+
+    SIGNALS = ("SIGINT", "SIGTERM")
+
+    def __init__(self):
+        self.received = None
+        self._before = {}
+
+    def _handle(self, signum, frame):
+        self.received = signal.Signals(signum).name
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            for name in self.SIGNALS:
+                number = getattr(signal, name)
+                self._before[number] = signal.signal(number, self._handle)
+        return self
+
+    def __exit__(self, *exc):
+        for number, handler in self._before.items():
+            signal.signal(number, handler)
+        self._before = {}
+        return False
+
+
 class Runner:
-    def __init__(self, scene, out, resume=False, stream=None):
+    def __init__(self, scene, out, resume=False, stream=None, overwrite=False):
+        """A new run of the resolved ``scene`` into the folder ``out`` (one that holds a run is refused unless
+        ``overwrite``: then its run's files are deleted, once every check of the input has passed), or with
+        ``resume`` the run whose checkpoint is there, continued with ``scene`` (see :func:`resumed_scene`)."""
         self.scene = scene
         self.out = Path(out)
         self.stream = sys.stdout if stream is None else stream
+        self.warnings = unused_keys(scene)
+        self.status = "running"
         # Check everything that can fail on user input before anything is written.
-        if resume and not (self.out / CHECKPOINT).exists():
-            raise SceneError(f"--resume {str(self.out)!r}: no {CHECKPOINT} there to resume from")
+        if resume:
+            _require_checkpoint(self.out)
+        elif held_run(self.out) and not overwrite:
+            raise SceneError(f"--out {str(self.out)!r} holds a run ({', '.join(held_run(self.out))}): continue it with "
+                             f"--resume {str(self.out)!r}, or replace it with --overwrite (deletes it)")
         self.slump = None
         if scene["template"] == "slump":
             self.slump = SlumpRecorder(threshold=scene["slump"]["stop_speed"], plate_half_width=abrams.plate_half_width(scene))
@@ -128,7 +217,11 @@ class Runner:
         self.series = io.VTKHDFSeries(self.out / SERIES)
         if resume:
             self._resume()
+            io.remove_temporaries(self.out, RUN_FILES)
         else:
+            io.remove_temporaries(self.out, RUN_FILES)
+            for name in RUN_FILES:  # held_run was empty unless overwrite asked for this
+                (self.out / name).unlink(missing_ok=True)
             self.stats = {"steps": 0, "wall_time_s": 0.0, "dt_min_s": math.inf, "dt_max_s": 0.0, "dt_sum_s": 0.0,
                           "pcg_iterations_total": 0, "pcg_iterations_max": 0, "correction_fallbacks_max": 0}
             self.diagnostics = []
@@ -139,19 +232,43 @@ class Runner:
             self._write_frame()
 
     def _resume(self):
-        arrays, meta = io.load_checkpoint(self.out / CHECKPOINT)
+        """Read the checkpoint and check it against the scene and the series, then cut the series back to it:
+        nothing is written before every check has passed."""
+        where = self.out / CHECKPOINT
+        arrays, meta = io.load_checkpoint(where)
         if meta.get("model_revision") != MODEL_REVISION:
-            raise SceneError(f"--resume {str(self.out)!r}: the checkpoint was written by the solver's model revision "
-                             f"{meta.get('model_revision', 'none (before revisions were recorded)')!r}, this solver's is {MODEL_REVISION!r}:"
-                             f" the physics changed since; run it afresh (without --resume, into an empty folder)")
-        then, now = (_physics(s) for s in (meta["scene"], _jsonable(self.scene)))
-        now = _without_added_defaults(now, then)
-        if then != now:
-            raise SceneError(f"--resume {str(self.out)!r}: the scene differs from the checkpoint's at {_first_difference(then, now)}"
-                             f" (a resume may change only the {' and '.join(EXTENDABLE)} keys)")
-        self.sim = Simulation(self.scene, state=Particles.from_arrays(arrays), time_=meta["time_s"], step=meta["stats"]["steps"])
-        self.sim.max_acceleration = meta["max_acceleration"]
-        self.stats, self.diagnostics, self.frames = meta["stats"], meta["diagnostics"], meta["frames"]
+            raise io.CheckpointError(f"--resume {str(self.out)!r}: the checkpoint was written by the solver's model revision "
+                                     f"{meta.get('model_revision', 'none (before revisions were recorded)')!r}, this solver's is {MODEL_REVISION!r}:"
+                                     f" the physics changed since; run it afresh (--out {str(self.out)!r} --overwrite, or another folder)")
+        try:
+            then, now = (_physics(s) for s in (meta["scene"], _jsonable(self.scene)))
+            now = _without_added_defaults(now, then)
+            if then != now:
+                raise SceneError(f"--resume {str(self.out)!r}: the scene differs from the checkpoint's at {_first_difference(then, now)}"
+                                 f" (a resume may change only the {' and '.join(EXTENDABLE)} keys)")
+            t, end = float(meta["time_s"]), self.scene["run"]["end_time"]
+            if end < t * (1 - 1e-12):
+                raise SceneError(f"run.end_time = {end:g}: before the time of the run's checkpoint, t = {t:.6g} s; "
+                                 f"must be at least {t:.6g} s (a resume goes on from there, it cannot go back)")
+            state = Particles.from_arrays(arrays)
+            stats, diagnostics, frames = meta["stats"], meta["diagnostics"], int(meta["frames"])
+            steps, max_acceleration = stats["steps"], float(meta["max_acceleration"])
+        except SceneError:
+            raise
+        except (KeyError, TypeError, ValueError, IndexError) as err:
+            raise io.CheckpointError(f"checkpoint '{where}' is not a scc-sph checkpoint of a run: "
+                                     f"{type(err).__name__} {err} reading it") from None
+        try:
+            stored = self.series.n_steps
+        except OSError as err:
+            raise io.CheckpointError(f"series '{self.series.path}' beside the checkpoint cannot be read ({err})") from None
+        if stored < frames:
+            raise io.CheckpointError(f"series '{self.series.path}' holds {stored} frames, the checkpoint {frames}: "
+                                     "they are not of one run")
+        self.sim = Simulation(self.scene, state=state, time_=t, step=steps)
+        self.sim.max_acceleration = max_acceleration
+        self.stats, self.diagnostics, self.frames = stats, diagnostics, frames
+        self.checkpoint_time = t
         self.series.truncate(self.frames)
         if not (self.out / WALLS).exists():  # a run from before the still walls had a file of their own, or copied without it
             self._write_walls()
@@ -179,6 +296,7 @@ class Runner:
                 "diagnostics": self.diagnostics, "max_acceleration": sim.max_acceleration,
                 "slump": self.slump.state() if self.slump is not None else None}
         io.save_checkpoint(self.out / CHECKPOINT, sim.state.arrays(), meta)
+        self.checkpoint_time = sim.t
         self._write_summary("running")
 
     def _write_summary(self, status, diagnosis=None):
@@ -206,7 +324,9 @@ class Runner:
             "time_split_s": s.get("time_split_s", {}),  # wall seconds per part of the step over the run, and the frames' output
             "segments": s.get("segments", []),  # one per start or resume: the machine, threads and load each part ran on
             "diagnostics": self.diagnostics,
-            "files": {"series": SERIES, "checkpoint": CHECKPOINT},
+            "files": {"series": SERIES, "checkpoint": CHECKPOINT} | ({"walls": WALLS} if (self.out / WALLS).exists() else {}),
+            "warnings": self.warnings,  # keys that the run does not use (solver.scene.unused_keys), printed before it
+            "exit_status": EXIT_STATUS.get(status),  # scc-sph's exit status for this end (solver/cli.py); null while running
         }
         if self.slump is not None:  # EN 12350-8: t500_s, final_spread_m, stopped, stop_time_s, spread, ...
             summary.update(self.slump.summary())
@@ -214,7 +334,24 @@ class Runner:
         if status != "running":
             report.write(self.out, summary)
 
-    def run(self):
+    def run(self, stop=None):
+        """Step to the end of the run, writing a frame and checkpoint at every multiple of ``output.every``; returns
+        the stats, and ``status`` says how it ended ("finished", "interrupted"). ``stop``: a :class:`StopSignals`
+        in force, read between steps: once it has received a signal the run ends there, its summary saying
+        "interrupted", its checkpoint the last frame's (a resume goes on from that frame and gives the
+        uninterrupted run's frames). A failed write of the output folder raises ``io.OutputError``, the summary
+        saying "output-failed" where it can still be written."""
+        try:
+            return self._run(stop)
+        except OSError as err:
+            with contextlib.suppress(OSError):
+                self._write_summary("output-failed", f"writing {self.out}: {err}")
+            last = self.checkpoint_time
+            raise io.OutputError(f"output folder '{self.out}' could not be written at t = {self.sim.t:.6g} s "
+                                 f"({err.strerror or err}); its checkpoint holds t = {last:.6g} s: once the folder can "
+                                 f"be written, continue with --resume {str(self.out)!r}") from None
+
+    def _run(self, stop):
         sim, s = self.sim, self.stats
         s.setdefault("segments", []).append(_segment(s["steps"], sim.t, s["wall_time_s"]))
         end, every = self.scene["run"]["end_time"], self.scene["output"]["every"]
@@ -225,7 +362,7 @@ class Runner:
         t_start = sim.t
         until_stopped = self.scene["run"]["until_stopped"] and self.slump is not None
         while sim.t < end * (1 - 1e-12) and s["steps"] < self.scene["run"]["max_steps"] and not (until_stopped and self.slump.settled) \
-                and self._left_plate() is None:
+                and self._left_plate() is None and not (stop is not None and stop.received):
             next_frame = min(end, self._next_frame(every))
             next_sample = self._next_sample()
             try:
@@ -262,8 +399,16 @@ class Runner:
                 last_print = now
                 self._progress(info, now - start_wall, t_start)
         s["wall_time_s"] = wall_before + time.perf_counter() - start_wall
+        if stop is not None and stop.received:
+            last = self.checkpoint_time
+            self._write_summary("interrupted", f"stopped by {stop.received} at t = {sim.t:.6g} s (step {s['steps']}); the checkpoint "
+                                               f"holds the last frame, t = {last:.6g} s: continue with --resume {str(self.out)!r}")
+            print(f"interrupted by {stop.received} at t = {sim.t:.6g} s; the checkpoint holds t = {last:.6g} s", file=self.stream)
+            self.status = "interrupted"
+            return s
         ended = self._left_plate()
         self._write_summary("finished", ended)
+        self.status = "finished"
         print(f"finished: t = {sim.t:.6g} s in {s['steps']} steps, {s['wall_time_s']:.1f} s wall" + (f" ({ended})" if ended else "")
               + f"; output in {self.out}", file=self.stream)
         return s

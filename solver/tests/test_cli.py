@@ -320,7 +320,7 @@ def test_resume_with_a_later_end_time_extends_a_finished_run_to_where_the_longer
     assert summary(b)["status"] == "finished" and summary(b)["time_s"] == pytest.approx(0.1, abs=1e-12)
     (b / "walls.vtkhdf").unlink()  # as a run from before the still walls had a file of their own
 
-    rc, _, err = cli(capsys, "run", path, "--resume", b)  # the file's run.end_time, 0.2 s
+    rc, _, err = cli(capsys, "run", path, "--resume", b, "--set", "run.end_time=0.2")  # the file's: 0.2 s
 
     assert (rc, err) == (0, "")
     _, x_a, v_a = by_pid(io.load_checkpoint(a / "checkpoint.npz")[0])
@@ -345,7 +345,7 @@ def test_resume_with_a_new_frame_interval_writes_the_new_frames_on_its_multiples
     b = tmp_path / "B"
     assert cli(capsys, "run", path, "--out", b, "--set", "run.end_time=0.1")[0] == 0
 
-    rc, _, err = cli(capsys, "run", path, "--resume", b, "--set", "output.every=0.05")
+    rc, _, err = cli(capsys, "run", path, "--resume", b, "--set", "output.every=0.05", "--set", "run.end_time=0.2")
 
     assert (rc, err) == (0, "")
     times = io.VTKHDFSeries(b / "particles.vtkhdf").times()
@@ -412,7 +412,7 @@ def test_resume_with_changed_scene_names_the_key_and_changes_nothing(uninterrupt
     assert tree(b) == before
 
 
-def test_resume_of_another_model_revision_names_both_and_changes_nothing(uninterrupted, tmp_path, capsys):
+def test_resume_of_another_model_revision_names_both_exits_4_and_changes_nothing(uninterrupted, tmp_path, capsys):
     path, a = uninterrupted
     b = tmp_path / "B"
     shutil.copytree(a, b)
@@ -423,7 +423,7 @@ def test_resume_of_another_model_revision_names_both_and_changes_nothing(uninter
 
     rc, _, err = cli(capsys, "run", path, "--resume", b)
 
-    assert rc == 2
+    assert rc == 4  # a foreign checkpoint
     line = error_line(err)
     assert "an older model" in line and MODEL_REVISION in line and "afresh" in line
     assert tree(b) == before
