@@ -338,9 +338,25 @@ def resolve(raw):
     dom = scene["domain"]
     if any(h <= l for l, h in zip(dom["lo"], dom["hi"])):
         raise SceneError(f"domain.hi = {_show(dom['hi'])}: must exceed domain.lo = {_show(dom['lo'])} in every direction")
+    for i, f in enumerate(scene["fluid"]):
+        lo, hi = region_box(f)
+        for axis, name in enumerate("xyz"):
+            if hi[axis] <= dom["lo"][axis] or lo[axis] >= dom["hi"][axis]:
+                raise SceneError(f"fluid[{i}] lies outside the domain: {name} from {lo[axis]:g} to {hi[axis]:g} m, the domain "
+                                 f"from domain.lo[{axis}] = {dom['lo'][axis]:g} to domain.hi[{axis}] = {dom['hi'][axis]:g} m; "
+                                 "move the region into the domain or enlarge it")
     if scene["output"]["every"] is None:
         scene["output"]["every"] = scene["run"]["end_time"] / 20.0
     return scene
+
+
+def region_box(region):
+    """Lower and upper corners (m) of the box that holds a parsed ``[[fluid]]`` or ``[[wall]]`` shape."""
+    if region["shape"] == "box":
+        return region["lo"], region["hi"]
+    r = region["radius"] if region["shape"] == "cylinder" else max(region["radius_bottom"], region["radius_top"])
+    (x, y, z), height = region["base"], region["height"]
+    return [x - r, y - r, z], [x + r, y + r, z + height]
 
 
 # Keys that one choice makes of no effect: (key path, whether the resolved scene leaves it unused, why). Each is
@@ -374,7 +390,8 @@ def unused_keys(scene):
     """What in the resolved ``scene`` is set off its default and yet has no effect on the run, one line each naming
     the key, its value and why: a key of an effect the scene does not declare, a material constant of a viscosity
     model or solver not chosen (``_UNUSED_WHEN``), a wall's friction coefficient on a wall without the friction
-    condition. The run prints them before it starts and records them in summary.json."""
+    condition; and a fluid region that reaches outside the domain along a direction that is not periodic (its part
+    outside is not filled). The run prints them before it starts and records them in summary.json."""
     keys = {k.path: k for k in all_keys()}
     registry = effect_registry()
     found = []
@@ -400,6 +417,15 @@ def unused_keys(scene):
         if path not in said and off_default(path) and unused(scene):
             found.append(f"{shown(path)} has no effect: {why}")
             said.add(path)
+    dom = scene["domain"]
+    for i, f in enumerate(scene["fluid"]):
+        lo, hi = region_box(f)
+        # along a periodic direction a region larger than the domain is the way to fill it: the lattice is the domain's
+        for axis, name in enumerate("xyz"):
+            if not dom["periodic"][axis] and (lo[axis] < dom["lo"][axis] - 1e-12 or hi[axis] > dom["hi"][axis] + 1e-12):
+                found.append(f"fluid[{i}] reaches outside the domain along {name} ({lo[axis]:g} to {hi[axis]:g} m, the domain "
+                             f"{dom['lo'][axis]:g} to {dom['hi'][axis]:g} m): only its part inside is filled")
+                break
     for i, w in enumerate(scene["wall"]):
         if w["condition"] != "friction" and w["friction_coefficient"] != 0.0:
             found.append(f"wall[{i}].friction_coefficient = {_show(w['friction_coefficient'])} has no effect: "

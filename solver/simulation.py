@@ -28,7 +28,7 @@ import numpy as np
 
 from . import allocator, blas, boundaries, correction, geometry, kernels, neighbours, packing, particles
 from .projection import Projection
-from .scene import SceneError, effect_registry
+from .scene import SceneError, effect_registry, region_box
 
 
 class BlowUp(RuntimeError):
@@ -145,8 +145,13 @@ def _gib(n):
 def memory_estimate(scene):
     """The :class:`MemoryEstimate` of a new run of the resolved ``scene``."""
     res, dom = scene["resolution"], scene["domain"]
-    volume = sum(geometry.make_shape(f).volume() for f in scene["fluid"])
-    extent = np.asarray(dom["hi"], float) - np.asarray(dom["lo"], float)
+    lo, hi = np.asarray(dom["lo"], float), np.asarray(dom["hi"], float)
+    volume = 0.0
+    for f in scene["fluid"]:  # the part inside the domain (a region may overfill a periodic direction): exact for a box
+        box_lo, box_hi = (np.asarray(c, float) for c in region_box(f))
+        inside = np.prod(np.clip(np.minimum(hi, box_hi) - np.maximum(lo, box_lo), 0.0, None)) / np.prod(box_hi - box_lo)
+        volume += geometry.make_shape(f).volume() * inside
+    extent = hi - lo
     if res["spacing"] is not None:
         key, value, dx = "resolution.spacing", res["spacing"], res["spacing"]
         fluid = volume / dx**3

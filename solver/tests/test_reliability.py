@@ -169,6 +169,8 @@ BAD = {
                          ["resolution.spacing = 1e-05", "allowed here: at least"]),
     "particles-not-whole": ("new", ["SCENE", "--out", "DIR", "--set", "resolution.particles=1.5"], 2,
                             ["resolution.particles = 1.5", "an integer"]),
+    "fluid-outside": ("new", ["SCENE", "--out", "DIR", "--set", "fluid.0.lo=[1.0, 1.0, 1.0]", "--set", "fluid.0.hi=[1.1, 1.1, 1.1]"],
+                      2, ["fluid[0] lies outside the domain", "x from 1 to 1.1", "domain.hi[0] = 0.15"]),
     "unknown-flag": ("new", ["SCENE", "--out", "DIR", "--overwirte"], 2, ["--overwirte"]),
 }
 SPOIL = {
@@ -286,7 +288,8 @@ def test_unused_keys_are_warned_before_the_run_recorded_and_shown_by_info(refere
     (TANK.replace('effects = ["gravity"]', 'effects = ["gravity", "viscosity"]') + '[viscosity]\npreconditioner = "jacobi"\n',
      "viscosity.preconditioner"),
     (TANK.replace('open = ["top"]', 'open = ["top"]\nfriction_coefficient = 5.0'), "wall[0].friction_coefficient"),
-], ids=["no-viscosity-effect", "undeclared-effect-table", "explicit-solver", "friction-off"])
+    (TANK.replace("hi = [0.1, 0.1, 0.1]", "hi = [0.1, 0.1, 0.5]"), "fluid[0] reaches outside the domain along z"),
+], ids=["no-viscosity-effect", "undeclared-effect-table", "explicit-solver", "friction-off", "fluid-partly-outside"])
 def test_a_key_of_no_effect_is_named(text, key, tmp_path):
     warnings = scene.unused_keys(scene.load(write_scene(tmp_path, text)))
     assert len(warnings) == 1 and warnings[0].startswith(key), warnings
