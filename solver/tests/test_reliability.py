@@ -55,8 +55,9 @@ open = ["top"]
 """
 FRAMES = 16  # 0, 0.02, ..., 0.3 s
 # The tank killed again and again: 2.5 ms steps, 80 of them and 11 frames to 0.2 s, a few seconds of stepping, so
-# that a kill a fraction of a second into the run loop lands at a random point of it twenty times over.
-FAULT_TANK = TANK.replace("end_time = 0.3", "end_time = 0.2") + "[timestep]\nmax = 0.0025\n"
+# that a kill a fraction of a second into the run loop lands at a random point of it twenty times over; the few
+# kills of the test suite take half of it (40 steps, 6 frames to 0.1 s).
+FAULT_TANK = TANK + "[timestep]\nmax = 0.0025\n"
 SHORT = "run.end_time=0.04"  # a finished run of 3 frames, to make mistakes on
 
 
@@ -360,10 +361,11 @@ def _frames_written(out):
 
 
 def test_kills_at_random_moments_then_resume_give_the_uninterrupted_frames(tmp_path):
-    path = write_scene(tmp_path, FAULT_TANK, "fault.toml")
+    kills = int(os.environ.get("SCC_FAULT_KILLS", "3"))
+    end = 0.1 if kills <= 3 else 0.2
+    path = write_scene(tmp_path, FAULT_TANK.replace("end_time = 0.3", f"end_time = {end}"), "fault.toml")
     full = tmp_path / "uninterrupted"
     assert main(["run", str(path), "--out", str(full)]) == 0
-    kills = int(os.environ.get("SCC_FAULT_KILLS", "3"))
     rng = random.Random(int(os.environ.get("SCC_FAULT_SEED", "48")))
     out = tmp_path / "killed"
     record = []
