@@ -71,7 +71,7 @@ EXTENDABLE = ("run", "output")  # scene sections that a resume may change: when 
 # expresses (a wall condition, a discretisation), so that a checkpoint of the old model is not resumed by the new
 # one and a sweep does not reuse a run of it (validation/sweep.py puts it in the run's key). Checkpoints before
 # the stamp carry none.
-MODEL_REVISION = "2026-12-18: every wall is impermeable whatever its condition (solver.boundaries), not only friction walls"
+MODEL_REVISION = "2026-12-25: friction walls drag along the wall only and hold the normal velocity by a ghost (solver.friction)"
 SUMMARY = "summary.json"
 REPORT_FILES = ("report.md", "report.png")
 RUN_FILES = (SERIES, WALLS, CHECKPOINT, SUMMARY, *REPORT_FILES)  # what a run writes: a folder holding any of them holds a run
