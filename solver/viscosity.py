@@ -531,11 +531,12 @@ class Viscosity(Effect):
         self.last_info["nonlinear_change"] = change
 
     def _linear_solve(self, ctx, load, mu, out, dt, row_of, drag, reuse, tolerance):
-        """Solve rho V u - dt L(mu) u + rho V k dt (I - n n)(u - v_w) = rho V load for the fluid rows into ``out``
-        (from its values), to the relative residual ``tolerance``.
+        """Solve rho V u - dt L(mu) u + rho V dt (k (I - n n) + k_n n n)(u - v_w) = rho V load for the fluid rows
+        into ``out`` (from its values), to the relative residual ``tolerance``.
 
-        ``drag`` = (k, n, v_w) per particle (wall friction, solver.friction): tangential, so that it couples the
-        three components where n is off an axis, and they are solved as one system wherever a row has it.
+        ``drag`` = (k, k_n, n, v_w) per particle (a friction wall, solver.friction): the drag along the wall and
+        the ghost across it, which couple the three components where n is off an axis; they are solved as one
+        system wherever a row has them.
         ``reuse`` holds a preconditioner's setup from an earlier solve on the same rows (filled when empty).
         Returns the PCG iterations (the three components' sum).
         """
