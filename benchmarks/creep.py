@@ -79,6 +79,28 @@ def load(extra=()):
     return sim
 
 
+def fluid_positions(sim):
+    """The fluid particles' positions (m), ordered by pid."""
+    st = sim.state
+    f = st.kind == particles.FLUID
+    return st.x[f][np.argsort(st.pid[f])]
+
+
+def advance(sim, ends):
+    """Step ``sim`` to each of the times ``ends`` (s after its present time), in order: (the fluid positions at the
+    start and at each end, counts of steps, Picard iterates and viscous PCG iterations)."""
+    t0 = sim.t
+    snaps, counts = [fluid_positions(sim)], {"steps": 0, "picard": 0, "viscous_pcg": 0}
+    for end in ends:
+        while sim.t < t0 + end - 1e-9:
+            info = sim.step(dt_cap=t0 + end - sim.t)
+            counts["steps"] += 1
+            counts["picard"] += info.effects.get("viscosity.nonlinear_iterations", 1)
+            counts["viscous_pcg"] += info.effects.get("viscosity.viscous_iterations", 0)
+        snaps.append(fluid_positions(sim))
+    return snaps, counts
+
+
 def make():
     t0 = time.perf_counter()
     sim = Simulation(scene.load(SCENE, overrides()))

@@ -15,28 +15,14 @@ import numpy as np
 
 from benchmarks import creep
 from benchmarks.test_creep import RIM, _step_overrides
-from solver.particles import FLUID
 
 
 def probe(factor, extra=()):
     """(dr, dz) of the rim per 0.1 s (m) and the counts of 0.15 s at ``factor`` times the force step."""
     overrides, _ = _step_overrides(factor)
     sim = creep.load(overrides + list(extra))
-    t0 = sim.t
-
-    def positions():
-        st = sim.state
-        f = st.kind == FLUID
-        return st.x[f][np.argsort(st.pid[f])]
-
-    snaps, counts, wall = [positions()], {"steps": 0, "picard": 0, "viscous_pcg": 0}, time.time()
-    for end in (0.05, 0.15):
-        while sim.t < t0 + end - 1e-9:
-            info = sim.step(dt_cap=t0 + end - sim.t)
-            counts["steps"] += 1
-            counts["picard"] += info.effects.get("viscosity.nonlinear_iterations", 1)
-            counts["viscous_pcg"] += info.effects.get("viscosity.viscous_iterations", 0)
-        snaps.append(positions())
+    wall = time.time()
+    snaps, counts = creep.advance(sim, (0.05, 0.15))
     counts["wall_s"] = time.time() - wall
     rim = np.hypot(snaps[0][:, 0], snaps[0][:, 1]) > RIM
     a, b = snaps[1][rim], snaps[2][rim]

@@ -131,25 +131,13 @@ def test_creep_time_step_23581(benchmark, factor):
     the rim creeps (timed: one round, the whole 0.3 s)."""
     overrides, force_time = _step_overrides(factor)
     sim = creep.load(overrides)
-    t0 = sim.t
+    out = {}
 
-    def positions():
-        st = sim.state
-        f = st.kind == FLUID
-        return st.x[f][np.argsort(st.pid[f])]
+    def run():
+        out["snaps"], out["counts"] = creep.advance(sim, WINDOWS)
 
-    snaps, counts = [positions()], {"steps": 0, "picard": 0, "viscous_pcg": 0}
-
-    def advance():
-        for end in WINDOWS:
-            while sim.t < t0 + end - 1e-9:
-                info = sim.step(dt_cap=t0 + end - sim.t)
-                counts["steps"] += 1
-                counts["picard"] += info.effects.get("viscosity.nonlinear_iterations", 1)
-                counts["viscous_pcg"] += info.effects.get("viscosity.viscous_iterations", 0)
-            snaps.append(positions())
-
-    benchmark.pedantic(advance, rounds=1, iterations=1, warmup_rounds=0)
+    benchmark.pedantic(run, rounds=1, iterations=1, warmup_rounds=0)
+    snaps, counts = out["snaps"], out["counts"]
     radius = np.hypot(snaps[0][:, 0], snaps[0][:, 1])
     rim = radius > RIM
     dr, dz = [], []
