@@ -403,12 +403,10 @@ class Viscosity(Effect):
         does not, it stops after ``nonlinear_max_iterations``, or once
         ``STALLED`` (5) iterates in a row have not lowered the smallest change
         so far, and keeps the F(u_k) of that smallest change (the step records
-        the iterations and that change). Before (to 2026-12-17) it kept the
-        last iterate: in the slow flow of the paper-resolution Mix 1 run after
-        1.1 s the change grew after 8 iterates (4.1e-3 to 6.0e-3), each growth
-        halved the damping, the damping froze the iterate at a change of 1.1e-2
-        by the 13th, and the step ran on to the limit of 30 (4 s of its 6.8)
-        to keep a velocity 2.7 times as far from the fixed point as its best.
+        the iterations and that change). Keeping the last iterate instead, a
+        slow-flow step of the paper-resolution Mix 1 run whose change grew
+        after 8 iterates ran on to the limit of 30 and kept a velocity 2.7
+        times as far from the fixed point as its best (benchmarks/README.md).
         Start (``nonlinear_start``): "previous" starts from u_0 = v_n, the
         velocity at the step's start (the previous step's answer), so that the
         first solve takes its viscosity and the first change is the step's own. Norm (``nonlinear_norm``): "rms"
