@@ -26,33 +26,12 @@ import pytest
 
 from solver import io, run, scene
 from solver.cli import main
+from solver.tests.test_cli import TANK as CLI_TANK
 
 REPO = Path(__file__).resolve().parents[2]
 
-TANK = """\
-effects = ["gravity"]
-[domain]
-lo = [-0.05, -0.05, -0.05]
-hi = [0.15, 0.15, 0.2]
-[resolution]
-spacing = 0.0125
-[material]
-density = 1000.0
-[run]
-end_time = 0.3
-[output]
-every = 0.02
-[[fluid]]
-shape = "box"
-lo = [0.0, 0.0, 0.0]
-hi = [0.1, 0.1, 0.1]
-[[wall]]
-shape = "box"
-lo = [0.0, 0.0, 0.0]
-hi = [0.1, 0.1, 0.15]
-mode = "container"
-open = ["top"]
-"""
+# test_cli.py's tank, run to 0.3 s with a frame every 0.02 s
+TANK = CLI_TANK.replace("end_time = 0.1", "end_time = 0.3").replace("every = 0.025", "every = 0.02")
 FRAMES = 16  # 0, 0.02, ..., 0.3 s
 # The tank killed again and again: 2.5 ms steps, 80 of them and 11 frames to 0.2 s, a few seconds of stepping, so
 # that a kill a fraction of a second into the run loop lands at a random point of it twenty times over; the few
