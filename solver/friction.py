@@ -96,35 +96,66 @@ from .viscosity import MIN_HEIGHT, ghost_beta
 
 
 @njit(cache=True, parallel=True)
-def wall_drag(start, nbr, dx, fv, vol, kind, wall, normal, depth, v, coefficient, mu, kappa, rho, h_min, detached):
-    """Per fluid particle: drag rate k_a = sum_w g_aw / (rho V_a) along the wall and k_n,a = sum_w g_v,aw / (rho V_a)
-    across it (1/s), the wall normal and velocity (g-weighted) and delta_a (1/m).
+def wall_pairs(start, nbr, dx, fv, vol, kind, wall, normal, depth, coefficient, kappa, h_min, detached):
+    """The friction-wall pairs of one step's neighbour lists, in the particle order of ``start``: (offsets (n + 1),
+    the dummy particle b of each pair, its traction conductance g_t (N s/m), its ghost conductance per unit viscosity
+    g_v / mu_a (N s/m per Pa s), and delta_a (1/m) per particle).
 
-    ``mu`` (Pa s) the effective viscosity per particle, ``h_min`` (m) the floor of a's height above the wall in beta;
-    pairs ``detached`` (out of contact, solver.projection) are skipped.
+    The geometry is the step's: only g_v changes with a Picard iterate's mu, so :func:`pair_rates` evaluates the
+    drag over these pairs alone. ``h_min`` (m) floors a's height above the wall in beta; pairs ``detached`` (out of
+    contact, solver.projection) are left out.
     """
     n = start.shape[0] - 1
-    k_out = np.zeros(n)
-    kn_out = np.zeros(n)
-    delta = np.zeros(n)
-    nrm = np.zeros((n, 3))
-    vw = np.zeros((n, 3))
+    count = np.zeros(n + 1, dtype=np.int64)
     for a in prange(n):
         if kind[a] != 0:
             continue
-        g_sum = gv_sum = 0.0
+        for k in range(start[a], start[a + 1]):
+            b = nbr[k]
+            if kind[b] != 0 and wall[b] >= 0 and coefficient[wall[b]] != 0.0 and not detached[k]:
+                count[a + 1] += 1
+    offsets = np.cumsum(count)
+    m = offsets[n]
+    partner = np.empty(m, dtype=np.int64)
+    g_t = np.empty(m)
+    g_v = np.empty(m)
+    delta = np.zeros(n)
+    for a in prange(n):
+        if offsets[a + 1] == offsets[a]:
+            continue
+        j = offsets[a]
         for k in range(start[a], start[a + 1]):
             b = nbr[k]
             if kind[b] == 0 or wall[b] < 0 or coefficient[wall[b]] == 0.0 or detached[k]:
                 continue
             proj = max(dx[k, 0] * normal[b, 0] + dx[k, 1] * normal[b, 1] + dx[k, 2] * normal[b, 2], 0.0)
             area = 2.0 * kappa * vol[b] * fv[k] * proj  # this pair's share of delta_a
-            g_t = coefficient[wall[b]] * vol[a] * area
-            g_v = 2.0 * kappa * vol[a] * vol[b] * mu[a] * fv[k] * ghost_beta(k, b, dx, normal, depth, h_min)
-            g = g_t * g_v / (g_t + g_v) if g_t + g_v > 0.0 else 0.0
+            partner[j] = b
+            g_t[j] = coefficient[wall[b]] * vol[a] * area
+            g_v[j] = 2.0 * kappa * vol[a] * vol[b] * fv[k] * ghost_beta(k, b, dx, normal, depth, h_min)
             delta[a] += area
+            j += 1
+    return offsets, partner, g_t, g_v, delta
+
+
+@njit(cache=True, parallel=True)
+def pair_rates(offsets, partner, g_t, g_v, normal, v, mu, vol, rho):
+    """Per fluid particle: drag rate k_a = sum_w g_aw / (rho V_a) along the wall and k_n,a = sum_w g_v,aw / (rho V_a)
+    across it (1/s), and the wall normal and velocity (g-weighted), over the pairs of :func:`wall_pairs` with the
+    effective viscosity ``mu`` (Pa s) per particle: g = g_t g_v / (g_t + g_v), the traction in series with the ghost."""
+    n = offsets.shape[0] - 1
+    k_out = np.zeros(n)
+    kn_out = np.zeros(n)
+    nrm = np.zeros((n, 3))
+    vw = np.zeros((n, 3))
+    for a in prange(n):
+        g_sum = gv_sum = 0.0
+        for j in range(offsets[a], offsets[a + 1]):
+            b = partner[j]
+            gv = g_v[j] * mu[a]
+            g = g_t[j] * gv / (g_t[j] + gv) if g_t[j] + gv > 0.0 else 0.0
             g_sum += g
-            gv_sum += g_v
+            gv_sum += gv
             for d in range(3):
                 nrm[a, d] += g * normal[b, d]
                 vw[a, d] += g * v[b, d]
@@ -135,7 +166,7 @@ def wall_drag(start, nbr, dx, fv, vol, kind, wall, normal, depth, v, coefficient
             for d in range(3):
                 vw[a, d] /= g_sum
                 nrm[a, d] = nrm[a, d] / norm if norm > 0.0 else 0.0
-    return k_out, kn_out, nrm, vw, delta
+    return k_out, kn_out, nrm, vw
 
 
 def tangential(normal, u):
@@ -144,21 +175,26 @@ def tangential(normal, u):
 
 
 class WallSlip:
-    """The friction walls' drag over one step's neighbours, evaluated for a given viscosity."""
+    """The friction walls' drag over one step's neighbours, evaluated for a given viscosity. The pairs and their
+    geometry are found once (:func:`wall_pairs`); each evaluation is a pass over them alone."""
 
     def __init__(self, effect, ctx):
         self.effect, self.ctx = effect, ctx
+        self._pairs = None
 
     def rates(self, mu):
         """(k, k_n (1/s), n, v_w (m/s)) per particle for the viscosities ``mu`` (Pa s): the drag
         rho V (k (I - n n) + k_n n n)(v_w - v), n the wall's unit normal and v_w its velocity: the traction in series
         with the shear along the wall, the no-slip ghost across it (an impermeable wall)."""
         st, nb, e = self.ctx.state, self.ctx.nb, self.effect
-        k, kn, normal, vw, delta = wall_drag(nb.start, nb.nbr, nb.dx, self.ctx.fv, st.vol, st.kind, st.wall, st.normal, st.depth,
-                                   st.v, e.coefficient, mu, self.ctx.kappa, e.rho, MIN_HEIGHT * self.ctx.dx, self.ctx.detached)
-        # the wetted friction area (m^2): sum_a V_a delta_a
-        e.last_info["friction_area_m2"] = float((st.vol * delta).sum())
-        return k, kn, normal, vw
+        if self._pairs is None:
+            offsets, partner, g_t, g_v, delta = wall_pairs(nb.start, nb.nbr, nb.dx, self.ctx.fv, st.vol, st.kind, st.wall,
+                                                           st.normal, st.depth, e.coefficient, self.ctx.kappa,
+                                                           MIN_HEIGHT * self.ctx.dx, self.ctx.detached)
+            self._pairs = offsets, partner, g_t, g_v
+            # the wetted friction area (m^2): sum_a V_a delta_a
+            e.last_info["friction_area_m2"] = float((st.vol * delta).sum())
+        return pair_rates(*self._pairs, st.normal, st.v, mu, st.vol, e.rho)
 
 
 @register
