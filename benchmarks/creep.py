@@ -29,6 +29,16 @@ It is saved as single precision (positions, velocities, pressures and
 pressure gradients of the fluid, by pid) in ``FIXTURE``; the plate is made
 again from the scene when it is loaded (:func:`load`). ``python -m
 benchmarks.creep`` makes it anew (about two minutes).
+
+The run's own sheet (``RUN_FIXTURE``): the fluid of a checkpoint of the
+Mix 1 figure run itself (validation/scenes/mix1.toml as it stands, late in
+its flow), saved the same way with each particle's volume and tag (the
+aggregate classes), by pid, one step after the checkpoint
+(:func:`make_from_run` says why); :func:`load_run` puts it on the plate of
+the scene made without packing (the random fill holds the same 23,581 fluid
+particles). ``python -m benchmarks.creep --from-run RUN_FOLDER`` makes it
+from a run folder; its provenance records the run, its time, the step taken
+and the model revision.
 """
 import json
 import subprocess
@@ -44,6 +54,7 @@ from solver.simulation import Simulation
 ROOT = Path(__file__).resolve().parents[1]
 SCENE = ROOT / "validation" / "scenes" / "mix1.toml"
 FIXTURE = ROOT / "benchmarks" / "fixtures" / "creep-23581.npz"
+RUN_FIXTURE = ROOT / "benchmarks" / "fixtures" / "creep-run-23581.npz"
 PARTICLES = 23_581
 RADIUS = 0.365  # m: the run's spread of about 730 mm near 33 s
 EPS = 4e-3  # 1/s: the plug's stretching rate u_r / r
@@ -66,17 +77,74 @@ def load(extra=()):
     sim = Simulation(scene.load(SCENE, overrides(extra)))
     st = sim.state
     st.keep((st.kind == particles.FLUID) | (st.wall == 0))  # the plate alone: the cylinder went after the first step
+    _fill(st, data)
+    sim.t, sim.steps = float(data["t"]), int(data["steps"])
+    return sim
+
+
+def _fill(st, data):
+    """Overwrite the fluid of ``st`` by the fixture ``data``'s, matched by pid order (the counts must agree)."""
     fl = np.nonzero(st.kind == particles.FLUID)[0]
     if len(fl) != len(data["pid"]):
-        raise RuntimeError(f"{FIXTURE.name}: {len(data['pid'])} fluid particles, the scene now makes {len(fl)}: "
+        raise RuntimeError(f"the fixture holds {len(data['pid'])} fluid particles, the scene now makes {len(fl)}: "
                            "the fill changed; make the fixture anew (python -m benchmarks.creep)")
     row = fl[np.argsort(st.pid[fl])]
     order = np.argsort(data["pid"])
     for name in ("x", "v", "gradp"):
         getattr(st, name)[row] = data[name][order].astype(np.float64)
     st.p[row] = data["p"][order].astype(np.float64)
+    for name in ("vol", "tag"):
+        if name in data:
+            getattr(st, name)[row] = data[name][order]
+
+
+def load_run(extra=()):
+    """A Simulation on the run's own late sheet (``RUN_FIXTURE``), with mix1.toml's keys plus ``extra``."""
+    data = np.load(RUN_FIXTURE)
+    sim = Simulation(scene.load(SCENE, ["resolution.packing=0", "run.end_time=1000", *extra]))
+    st = sim.state
+    st.keep((st.kind == particles.FLUID) | (st.wall == 0))  # the plate alone: the cone was lifted away long before
+    _fill(st, data)
     sim.t, sim.steps = float(data["t"]), int(data["steps"])
+    sim.max_acceleration = float(data["max_acceleration"])
     return sim
+
+
+def make_from_run(folder, steps=1):
+    """``RUN_FIXTURE`` from the checkpoint of a mix1.toml run in ``folder``, ``steps`` steps on: its fluid, single
+    precision, by pid. The step after a checkpoint is the run's own, but it may be one whose Picard iteration stalls
+    (the Mix 1 figure run's at 9.0 s stalled at a change of 0.21, the run going on from its best iterate); the fixture's
+    first step is then an ordinary one."""
+    from solver import io
+    from solver.particles import Particles
+    from solver.run import CHECKPOINT
+
+    arrays, meta = io.load_checkpoint(Path(folder) / CHECKPOINT)
+    sim = Simulation(scene.load(SCENE, ["run.end_time=1000"]), state=Particles.from_arrays(arrays), time_=float(meta["time_s"]),
+                     step=meta["stats"]["steps"])
+    sim.max_acceleration = float(meta["max_acceleration"])
+    log = []
+    for _ in range(steps):
+        info = sim.step()
+        log.append({"dt_s": info.dt, "picard": info.effects.get("viscosity.nonlinear_iterations"),
+                    "change": info.effects.get("viscosity.nonlinear_change"),
+                    "viscous_iterations": info.effects.get("viscosity.viscous_iterations")})
+    st = sim.state
+    fl = st.kind == particles.FLUID
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True).stdout.strip()
+    provenance = {"made_by": f"python -m benchmarks.creep --from-run {folder}", "commit": commit,
+                  "scene": str(SCENE.relative_to(ROOT)), "checkpoint_time_s": meta["time_s"], "run_steps": meta["stats"]["steps"],
+                  "steps_after_checkpoint": log, "model_revision": meta.get("model_revision"),
+                  "run_wall_time_s": meta["stats"]["wall_time_s"]}
+    RUN_FIXTURE.parent.mkdir(parents=True, exist_ok=True)
+    tmp = RUN_FIXTURE.with_suffix(".tmp.npz")
+    np.savez_compressed(tmp, pid=st.pid[fl], x=st.x[fl].astype(np.float32), v=st.v[fl].astype(np.float32),
+                        p=st.p[fl].astype(np.float32), gradp=st.gradp[fl].astype(np.float32), vol=st.vol[fl],
+                        tag=st.tag[fl].astype(np.int8), t=sim.t, steps=sim.steps, max_acceleration=sim.max_acceleration,
+                        provenance=json.dumps(provenance))
+    tmp.replace(RUN_FIXTURE)
+    print(f"{RUN_FIXTURE.relative_to(ROOT)}: {int(fl.sum())} fluid particles at t = {sim.t:.4f} s, "
+          f"{RUN_FIXTURE.stat().st_size / 2**20:.2f} MiB", file=sys.stderr)
 
 
 def fluid_positions(sim):
@@ -131,4 +199,9 @@ def make():
 
 
 if __name__ == "__main__":
-    make()
+    if len(sys.argv) == 3 and sys.argv[1] == "--from-run":
+        make_from_run(sys.argv[2])
+    elif len(sys.argv) == 1:
+        make()
+    else:
+        sys.exit("usage: python -m benchmarks.creep [--from-run RUN_FOLDER]")

@@ -215,11 +215,12 @@ def _cases(runs, prefix):
     return list(seen)
 
 
-def creep(runs):
-    """Rows (case, mean s, Picard iterates, viscous PCG, error, run) of the latest creeping-sheet step of each case."""
+def creep(runs, test="test_creep_step_23581"):
+    """Rows (case, mean s, Picard iterates, viscous PCG, error, run) of the latest creeping-sheet step of each case
+    of ``test`` (the constructed sheet's, or ``test_creep_run_step_23581``, the figure run's own)."""
     rows = []
-    for case in _cases(runs, "test_creep_step_23581"):
-        run, b = latest(runs, f"test_creep_step_23581[{case}]")
+    for case in _cases(runs, test):
+        run, b = latest(runs, f"{test}[{case}]")
         e = b["extra_info"]
         rows.append((case, b["stats"]["mean"], e["picard_iterates"][0], e["viscous_pcg_iterations"][0],
                      e["first_step_rms_error_vs_reference"], run))
@@ -380,6 +381,13 @@ def page(runs):
         lines += [f"| {c} | {m:.2f} | {p} | {g:,} | {g / p:.0f} | {err:.1e} | {_cite(run)} |" for c, m, p, g, err, run in rows]
     else:
         lines += ["No creeping-sheet run is saved yet (`make bench`)."]
+    rows = creep(runs, "test_creep_run_step_23581")
+    if rows:
+        lines += ["", "The same for the Mix 1 figure run's own sheet (benchmarks/creep.py, `RUN_FIXTURE`: 23,581 particles, "
+                  "stretching throughout, its provenance in the file), `test_creep_run_step_23581`:", "",
+                  "| case | step (s) | Picard iterates | viscous PCG iterations | per iterate | error | source |",
+                  "|---|---|---|---|---|---|---|"]
+        lines += [f"| {c} | {m:.2f} | {p} | {g:,} | {g / p:.0f} | {err:.1e} | {_cite(run)} |" for c, m, p, g, err, run in rows]
     steps = creep_steps(runs)
     if steps:
         lines += ["", "The same sheet for 0.3 s at fractions and multiples of the force criterion's step (the density relaxation "

@@ -1,7 +1,9 @@
 """The creeping Mix 1 sheet at the paper's resolution: one full step, timed (pytest-benchmark).
 
-The fixture is benchmarks/fixtures/creep-23581.npz (benchmarks/creep.py says how
-it was made and why it stands for the late flow). Each case loads it with
+The fixtures are benchmarks/fixtures/creep-23581.npz, a constructed sheet held
+but at its rim (``test_creep_step_23581``), and creep-run-23581.npz, the Mix 1
+figure run's own stretching sheet (``test_creep_run_step_23581``);
+benchmarks/creep.py says how each was made. Each case loads one with
 validation/scenes/mix1.toml's keys and the overrides below, takes one step to
 compile and to leave the fixture's first step behind, snapshots, and times
 ``ROUNDS`` steps from that snapshot. extra_info holds, per round, the Picard
@@ -15,6 +17,7 @@ Cases (``SCC_CREEP_CASES``, comma-separated, picks some; default all):
   scene        mix1.toml as it stands (Jacobi lockstep PCG, Anderson over 3, max-norm stop)
   previous     Picard from the step's start velocity (viscosity.nonlinear_start)
   rms          the rms stop (viscosity.nonlinear_norm)
+  forcing      inexact iterates, each PCG to 0.05 of the last change (viscosity.nonlinear_forcing)
   lagged       one solve with the viscosity of the step's start (viscosity.nonlinear = lagged)
   amg          the scene with the smoothed-aggregation AMG preconditioner
   m1e3, m1e7   the scene at papanastasiou_m = 1e3 and 1e7 (the scene's is 1e5): how the
@@ -43,6 +46,7 @@ CASES = {
     "scene": [],
     "previous": ["viscosity.nonlinear_start=previous"],
     "rms": ["viscosity.nonlinear_norm=rms"],
+    "forcing": ["viscosity.nonlinear_forcing=0.05"],
     "lagged": ["viscosity.nonlinear=lagged"],
     "amg": ["viscosity.preconditioner=amg"],
     "m1e3": ["material.papanastasiou_m=1e3"],
@@ -59,9 +63,9 @@ def _fluid_velocity(sim):
     return st.v[fl][np.argsort(st.pid[fl])]
 
 
-def _first_step(overrides):
+def _first_step(overrides, load=creep.load):
     """The fixture's first step under ``overrides``: (simulation after it, its fluid velocity by pid, StepInfo)."""
-    sim = creep.load(overrides)
+    sim = load(overrides)
     info = sim.step()
     return sim, _fluid_velocity(sim), info
 
@@ -71,9 +75,25 @@ def reference():
     return _first_step(REFERENCE)[1]
 
 
+@pytest.fixture(scope="module")
+def run_reference():
+    return _first_step(REFERENCE, creep.load_run)[1]
+
+
 @pytest.mark.parametrize("case", CHOSEN)
 def test_creep_step_23581(benchmark, reference, case):
-    sim, v1, first = _first_step(CASES[case])
+    """One step of the constructed sheet (creep.FIXTURE: held but at its rim)."""
+    _time_steps(benchmark, reference, case, creep.load)
+
+
+@pytest.mark.parametrize("case", CHOSEN)
+def test_creep_run_step_23581(benchmark, run_reference, case):
+    """One step of the figure run's own late sheet (creep.RUN_FIXTURE: stretching throughout)."""
+    _time_steps(benchmark, run_reference, case, creep.load_run)
+
+
+def _time_steps(benchmark, reference, case, load):
+    sim, v1, first = _first_step(CASES[case], load)
     d = v1 - reference
     error = float(np.sqrt((d * d).sum(axis=1).mean() / (reference * reference).sum(axis=1).mean()))
     snapshot = {k: v.copy() for k, v in sim.state.arrays().items()}
@@ -120,8 +140,8 @@ def _step_overrides(factor):
     sim = creep.load()
     force_time = sim.force_time()
     keep = [f"projection.relaxation_time={force_time!r}"]
-    if factor <= 1.0:
-        return keep + [f"timestep.force={0.25 * factor!r}"], force_time
+    if factor <= 1.0:  # the force criterion bounds the step, whatever the scene says of it
+        return keep + ["timestep.force_limits_step=true", f"timestep.force={0.25 * factor!r}"], force_time
     return keep + ["timestep.force_limits_step=false", f"timestep.max={factor * force_time!r}"], force_time
 
 
