@@ -6,7 +6,7 @@ FACTOR times the force criterion's step (the density relaxation time held at the
 force criterion's, as in benchmarks/test_creep.py). Prints the rim's (r > 0.33 m)
 mean radial and vertical displacement over 0.05 to 0.15 s after the fixture, per
 0.1 s (m), and the steps, Picard iterates, viscous PCG iterations and wall time.
-The rows of benchmarks/README.md's "The friction wall made tangential" table.
+The rows of benchmarks/journal/2026-12-25-creeping-sheet.md's "The friction wall made tangential" table.
 """
 import sys
 import time

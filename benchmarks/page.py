@@ -294,7 +294,7 @@ def page(runs):
     """The page's Markdown and its figures [(file name, figure)]."""
     lines = ["# Benchmarks", ""]
     lines += ["Written by `python -m benchmarks.page` (run by `make bench` and `make bench-headline`) from the saved "
-              "runs under `benchmarks/results/`; what each benchmark times is in `benchmarks/README.md`, with the profiles "
+              "runs under `benchmarks/results/`; what each benchmark times is in `benchmarks/README.md`, with links to the profiles "
               "that say where the time goes. On this machine the two vCPUs give the throughput of about one core "
               "(benchmarks/README.md, Machine): read the numbers as a one-core record.", ""]
     lines += ["## Targets (issue 7)", "", "| target | measured | verdict | source |", "|---|---|---|---|"]
@@ -372,7 +372,7 @@ def page(runs):
     lines += ["", "## The creeping sheet (`test_creep.py`)", "",
               "One step of the late Mix 1 sheet at the paper's resolution (benchmarks/creep.py: 23,380 particles, 730 mm "
               "across, 13 mm deep), per candidate; the error is the first step's rms distance from a reference step "
-              "(Picard to 1e-6, PCG to 1e-8) against the rms speed. What was chosen and why: benchmarks/README.md, "
+              "(Picard to 1e-6, PCG to 1e-8) against the rms speed. What was chosen and why: benchmarks/journal/2026-12-25-creeping-sheet.md, "
               "\"The creeping sheet\".", ""]
     rows = creep(runs)
     if rows:

@@ -8,7 +8,7 @@ Each round times one implicit solve of the three components at dt = 1 ms
 from the same v*. extra_info holds the iterations, the yielded fraction and the
 viscosity range. Jacobi solves the three components in lockstep
 (solver.sparse.block_pcg), AMG one after the other. Jacobi is the faster here, but AMG is the default
-of ``viscosity.preconditioner`` (why: solver/viscosity.py, benchmarks/README.md).
+of ``viscosity.preconditioner`` (why: solver/viscosity.py, benchmarks/journal/2026-12-15-blas-lockstep-amg-stays.md).
 """
 import tomllib
 from pathlib import Path

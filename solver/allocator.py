@@ -6,7 +6,7 @@ malloc serves every allocation above its mmap threshold (at most 32 MB) with a
 fresh mmap and returns it to the kernel on free, so each step faults those
 pages in again, and the kernel zeroes each of them: in the headline run 9 % of
 the CPU time was in the kernel (32,000 page faults a step), and the corrected
-gradients took twice as long as with the pages kept (benchmarks/README.md).
+gradients took twice as long as with the pages kept (benchmarks/journal/2026-12-15-one-scan-pages-anderson.md).
 
 ``keep_freed_pages()`` tells malloc to serve large allocations from its heap
 and to keep freed memory there (``mallopt``: no mmap allocations, a trim

@@ -8,7 +8,7 @@ the second core from the Numba loops that followed. The lockstep sparse
 product of the viscous solve (solver.sparse.matmul, 1.56 million entries,
 three columns) took 7 ms a call after a two-thread BLAS call and 1.3 ms with
 BLAS on one thread, and a Mix 1 step at 23,581 particles 0.66 s against
-0.44 s (benchmarks/README.md). Earlier, scipy's cg with two BLAS threads took
+0.44 s (benchmarks/journal/2026-12-15-blas-lockstep-amg-stays.md). Earlier, scipy's cg with two BLAS threads took
 7.8 ms per dot product of 20,000 against 4-7 us on one.
 
 ``single_threaded()`` sets the limit once per process and leaves it set: a

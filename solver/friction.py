@@ -70,7 +70,7 @@ a held sheet's rim creep by the time step's error: 17, 44 and 165 um per
 them where the Picard iteration resolves the held sheet's velocities against
 the slump's stop speed (viscosity.nonlinear_velocity_floor = 1e-3 m/s), and
 0.7, 21 and 11 um where it measures them against the default floor of
-1e-6 m/s and stalls (benchmarks/README.md, "The creeping sheet"). The kinematic condition every
+1e-6 m/s and stalls (benchmarks/journal/2026-12-25-creeping-sheet.md, "The creeping sheet"). The kinematic condition every
 wall has (solver.boundaries) still follows this effect's correction.
 
 Time integration. k_a is about 1e3 /s at the paper's resolution, above 1 /

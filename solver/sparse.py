@@ -71,7 +71,7 @@ def pcg(indptr, indices, data, b, x, tol, max_iterations, norm_ref=0.0):
     the end (x = 0 when b = 0). Written in Numba rather than
     calling scipy.sparse.linalg.cg: the vectors here are short (tens of
     thousands), and the BLAS threading behind numpy's dot products cost more than
-    the arithmetic (10x on the 2-core machine; see benchmarks/README.md).
+    the arithmetic (10x on the 2-core machine; see benchmarks/journal/2026-12-14-where-the-time-goes.md).
     """
     n = b.shape[0]
     norm_b = np.sqrt(_dot(b, b))
@@ -119,7 +119,7 @@ def _row_product(indptr, indices, data, x, i):
     Summed in three local scalars, which stay in registers; summed into out[i, c]
     instead, each entry stored and reloaded the three sums (Numba cannot rule out
     that out and x overlap), and the product took twice the time for the same
-    bits (benchmarks/README.md, "The lockstep product in registers").
+    bits (benchmarks/journal/2026-12-18-lockstep-product-registers.md, "The lockstep product in registers").
     """
     s0 = s1 = s2 = 0.0
     for e in range(indptr[i], indptr[i + 1]):
@@ -202,7 +202,7 @@ def block_pcg(indptr, indices, data, b, x, atol, max_iterations):
     the viscous system of the paper-resolution Mix 1 run (about 1,000 lockstep
     iterations a step in its slow flow) a Python loop around the product left
     1.0 ms an iteration above the product's 2.3 ms on an idle machine, this
-    0.55 ms (benchmarks/README.md). Returns (x, iterations per column).
+    0.55 ms (benchmarks/journal/2026-12-17-lockstep-pcg-numba.md). Returns (x, iterations per column).
     """
     n, k = b.shape
     if k != 3:

@@ -54,7 +54,7 @@ Solvers (``viscosity.solver``):
             headline run blew up with it at 0.57 s, twice, and went
             on with AMG from the same checkpoint (pressures of 1e8 Pa,
             hundreds of particles above 1 m/s near the lifting cone's rim:
-            benchmarks/README.md). It happened where the bilateral wall
+            benchmarks/journal/2026-12-15-blas-lockstep-amg-stays.md). It happened where the bilateral wall
             condition sucked the concrete after the receding rim
             (solver/projection.py): under the unilateral
             contact Jacobi runs past it, matches AMG's spread to 0.2 mm and
@@ -176,7 +176,7 @@ def amg_hierarchy(a):
     backward after keep the V-cycle symmetric (CG needs that) at half the
     fine-level sweeps of pyamg's default symmetric pre- and post-smoothing: on
     Mix 1 at 23,581 particles 16 % more iterations, 11 % less time
-    (benchmarks/README.md).
+    (benchmarks/journal/2026-12-15-viscous-tolerance-smoother.md).
     """
     import pyamg
 
@@ -353,7 +353,7 @@ class Viscosity(Effect):
     def _viscosity(self, ctx, v, corrector=None):
         """Effective (secant) viscosity mu = tau / gamma_dot of v (Pa s), and its shear rate. ``corrector``: the
         configuration's gradient correction where the caller keeps it (the Picard iterates of one step share it:
-        the gradient of an iterate then costs 57 % of a gradient that builds it, benchmarks/README.md)."""
+        the gradient of an iterate then costs 57 % of a gradient that builds it, benchmarks/journal/2026-12-18-lockstep-product-registers.md)."""
         if self.rheology.name == "newtonian":
             return np.full(len(ctx.state), self.rheology.eta), None
         gd = self._rates(ctx, v, self._corrector(ctx) if corrector is None else corrector)
@@ -406,12 +406,12 @@ class Viscosity(Effect):
         the iterations and that change). Keeping the last iterate instead, a
         slow-flow step of the paper-resolution Mix 1 run whose change grew
         after 8 iterates ran on to the limit of 30 and kept a velocity 2.7
-        times as far from the fixed point as its best (benchmarks/README.md).
+        times as far from the fixed point as its best (commit 85f36d3).
         Start (``nonlinear_start``): "previous" starts from u_0 = v_n, the
         velocity at the step's start (the previous step's answer), so that the
         first solve takes its viscosity and the first change is the step's own. Norm (``nonlinear_norm``): "rms"
         measures the change as the rms of |F(u_k) - u_k| over the fluid
-        against the rms speed. On the creeping sheet (benchmarks/README.md,
+        against the rms speed. On the creeping sheet (benchmarks/journal/2026-12-25-creeping-sheet.md,
         "The creeping sheet") the start saves an iterate and a quarter of the
         PCG work; the rms rule saves an iterate and lands 2.6 times further
         from a converged step. Damping
@@ -435,7 +435,7 @@ class Viscosity(Effect):
         12.4 % against 12.8 %, 3.7 % off the reference solve's where Picard
         is 0.2 %), and in the creeping Mix 1 flow at 7.0 s it took 15
         iterates a step against 30 and came closer to a reference step
-        (benchmarks/README.md). It is off by default, so the verification
+        (benchmarks/journal/2026-12-17-anderson-creeping-flow.md). It is off by default, so the verification
         references keep plain Picard; the mix scenes declare it since
         2026-12-18 (validation/scenes/mix1.toml). Inexact iterates
         (``nonlinear_forcing``, f > 0): iterate k's PCG stops at a relative
@@ -449,7 +449,7 @@ class Viscosity(Effect):
         shot one ahead of the front). In the creeping flow of the
         paper-resolution Mix 1 run at 9.5 s, f = 0.05 took 43 % fewer viscous PCG
         iterations with as many iterates and as close to a tight step
-        (benchmarks/README.md, "Inexact Picard iterates"). A slump next to no-slip walls, or friction walls whose slip
+        (benchmarks/journal/2026-12-18-inexact-picard.md, "Inexact Picard iterates"). A slump next to no-slip walls, or friction walls whose slip
         length is below a spacing, flips particles between yielded and
         unyielded from one iterate to the next: undamped, 7 of 12 logged steps of
         a 1,000-particle Mix 1 run (0.25 s) stopped at 30 iterates without
@@ -613,7 +613,7 @@ class Viscosity(Effect):
         Galerkin operators of its own matrix (:func:`regalerkin`). Not in
         lockstep: a V-cycle on three columns at once in Numba (its Gauss-Seidel
         sweeps serial) took twice pyamg's time per column, and the step 1.3 times
-        as long (benchmarks/README.md). Returns (x, iterations per component).
+        as long (benchmarks/journal/2026-12-15-blas-lockstep-amg-stays.md). Returns (x, iterations per component).
         """
         import scipy.sparse.linalg as spla
 

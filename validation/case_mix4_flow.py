@@ -40,7 +40,7 @@ segregated than at the start: the KS distance against the matrix fell by
 the run of 2026-12-18: 1,189 s of wall time to 3 s (998 steps), against the paper's 65 h (234,000 s) on one core of 2 GHz, 197
 times less; the fibres' projection took 1.2 s of it (0.1 %), the viscous
 solve 720 s (61 %), the pressure 248 s. To 17 s, 5,895 s (3,098 steps; from
-3.6 s on with the faster viscous PCG of benchmarks/README.md, "The lockstep
+3.6 s on with the faster viscous PCG of benchmarks/journal/2026-12-18-lockstep-product-registers.md, "The lockstep
 product in registers", the same bits), 77 % of it in the viscous solve: 11.6
 Picard iterates and 1,960 PCG iterations a step on average, rising from 4
 and 110-160 in the first second to 17 and 4,200 after 13 s as the flow

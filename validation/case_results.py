@@ -42,14 +42,14 @@ none of the paper's numbers; it reports the table. The cost, wall time per
 simulated second of each run, is next to the paper's: 40 h for 2.2 s of Mix 1
 (65,455 s per simulated s) and 65 h for 3 s with fibres (78,000 s), on a
 2 GHz PC of 2014 (section 9.2); ours are on this machine with the runs
-sharing it through the sweep (benchmarks/README.md has the timed runs).
+sharing it through the sweep (benchmarks/journal/2026-12-15-headline-runs.md has the timed runs).
 
 **Why Mix 1's t500 is not the paper's.** At the paper's resolution and lift
 speed the run reaches 500 mm at 0.64 s against the paper's 2.2 s (the run
 of model revision 2026-12-18, all walls impermeable; 0.66 s on the revision
 before it, and 0.63 s with the plain Picard iteration the mix scenes used
 until 2026-12-18: the spread passes 500 mm at about 44 mm/s, so the 1.1 mm
-between those two runs there moves t500 by 0.027 s; benchmarks/README.md). What sets
+between those two runs there moves t500 by 0.027 s; benchmarks/journal/2026-12-17-anderson-creeping-flow.md). What sets
 the early flow is not the rheology: the concrete's weight, rho g H = 7.2 kPa
 for the cone's 0.3 m, is 36 times the yield stress, and the viscous time
 eta / (rho g H) is 1.4 ms, so the collapse is gravity against inertia, whose
@@ -62,7 +62,7 @@ much it matters. With the earlier wall of this solver, which pulled the
 concrete after the receding cone (the bilateral contact, and friction across
 pairs it had released), the cone carried 12 % of the concrete up to 0.58 m
 and t500 was 1.40 to 1.46 s (the fifth headline attempt and the record,
-2026-12-15 and 17, benchmarks/README.md); with the wall that pushes but does
+2026-12-15 and 17, benchmarks/journal/2026-12-15-headline-runs.md); with the wall that pushes but does
 not pull
 (solver/projection.py) and a released pair exerting no friction, the cone
 carries none and t500 is 0.64 s. The paper's cone is a Dirichlet wall with

@@ -35,7 +35,7 @@ with the dummy layers, so that layer moved with the cone: at the quick size
 walls); at 5,000 particles and 0.15 m/s, 36 % of it was above 0.1 m at 0.4 s
 (27 % no-slip); at the paper's resolution 23 % at 0.6 s, a sleeve 4 cm thick
 inside the cone from which drops fell at 1.7 m/s and set the CFL step (0.36
-ms; the second headline attempt, benchmarks/README.md); the share fell with
+ms; the second headline attempt, benchmarks/journal/2026-12-15-headline-runs.md); the share fell with
 the spacing (37 to 23 % from 5,000 to 23,581 particles, the spacings' ratio).
 The same defect showed in a Couette flow over a stiff friction plate, a dead
 layer 1.2 spacings deep (reports/verification/wall_friction.md). The law now

@@ -153,7 +153,7 @@ def test_amg_v_cycle_is_pyamgs_and_a_regalerkined_hierarchy_preconditions_as_a_f
     iterate's hierarchy, reused whole on the second matrix, takes several times the iterations of a
     fresh one (79 against 11 to 1e-8), and regalerkin() wins back at least 90 % of that loss (14: its
     prolongators are still smoothed with the first matrix; in the Mix 1 slump step, where the Picard
-    iterates differ less, it takes what a fresh hierarchy takes, benchmarks/README.md). Every CG here
+    iterates differ less, it takes what a fresh hierarchy takes, benchmarks/journal/2026-12-15-lean-v-cycle.md). Every CG here
     converges, so each V-cycle is a valid (SPD) preconditioner of the second matrix."""
     from solver.viscosity import amg_hierarchy, regalerkin, v_cycle
 
@@ -370,7 +370,7 @@ def test_inexact_picard_confirms_convergence_with_an_exact_solve(tmp_path):
 def test_inexact_picard_stops_no_further_from_the_converged_wave_than_exact_iterates(tmp_path):
     # the yielded Bingham shear wave above, two 50-ms steps (a third stops it: the yield stress holds it),
     # Anderson over 3 iterates with Jacobi-PCG to 1e-5 as in the mix scenes. What the loose solves save
-    # shows at scale (benchmarks/README.md): here each solve takes a few PCG iterations either way
+    # shows at scale (benchmarks/journal/2026-12-18-inexact-picard.md): here each solve takes a few PCG iterations either way
     path = tmp_path / "wave.toml"
     path.write_text(WAVE)
     base = ["viscosity.model=bingham", "viscosity.solver=implicit", "material.yield_stress=200",
@@ -399,7 +399,7 @@ def test_inexact_picard_stops_no_further_from_the_converged_wave_than_exact_iter
 def test_a_stalled_inexact_picard_step_solves_from_its_best_iterate_exactly(tmp_path):
     # The scripted stall above, inexact: the best iterate (the third) came from a loose solve, whose error the
     # PCG's global residual may leave at a few particles (a 1,000-particle slump shot one ahead of its front
-    # without this rule: benchmarks/README.md). The step ends with one more solve, at viscosity.tolerance.
+    # without this rule: benchmarks/journal/2026-12-18-inexact-picard.md). The step ends with one more solve, at viscosity.tolerance.
     tolerances, _ = scripted_tolerances(tmp_path, [0.5, 0.1, 0.01] + [0.02 * k for k in range(1, 20)])
     assert len(tolerances) == 3 + STALLED + 1
     assert tolerances[2] > 1e-6 and tolerances[-1] == 1e-6
