@@ -48,8 +48,9 @@ from pathlib import Path
 
 import numpy as np
 
-from solver import particles, scene
-from solver.simulation import Simulation
+from solver.core import particles
+from solver import scene
+from solver.step.simulation import Simulation
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENE = ROOT / "validation" / "scenes" / "mix1.toml"
@@ -115,9 +116,9 @@ def make_from_run(folder, steps=1):
     precision, by pid. The step after a checkpoint is the run's own, but it may be one whose Picard iteration stalls
     (the Mix 1 figure run's at 9.0 s stalled at a change of 0.21, the run going on from its best iterate); the fixture's
     first step is then an ordinary one."""
-    from solver import io
-    from solver.particles import Particles
-    from solver.run import CHECKPOINT
+    from solver.run import io
+    from solver.core.particles import Particles
+    from solver.run.runner import CHECKPOINT
 
     arrays, meta = io.load_checkpoint(Path(folder) / CHECKPOINT)
     sim = Simulation(scene.load(SCENE, ["run.end_time=1000"]), state=Particles.from_arrays(arrays), time_=float(meta["time_s"]),

@@ -24,8 +24,8 @@ import time
 import numpy as np
 
 from solver import scene
-from solver.particles import FLUID
-from solver.simulation import Simulation
+from solver.core.particles import FLUID
+from solver.step.simulation import Simulation
 
 A = 0.05715  # column width a, m (2.25 in)
 PROGRESS_EVERY = 10.0  # s of wall time between run_scc's progress lines

@@ -29,8 +29,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from solver import io  # noqa: E402
-from solver.run import MODEL_REVISION  # noqa: E402
+from solver.run import io  # noqa: E402
+from solver.run.runner import MODEL_REVISION  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "benchmarks" / "results"
@@ -342,7 +342,7 @@ def page(runs):
                          f"{1e3 * e['dt_s']['mean']:.2f} | {e['pcg_iterations']['mean']:.0f} | {_f(e.get('t500_s'), '.2f')} | "
                          f"{_f(1e3 * e['final_spread_m'] if e.get('final_spread_m') is not None else None, '.0f')} | {stopped} | {against} | "
                          f"{_model(e)} | {_cite(run)} |")
-        lines += ["", "A run of an earlier model revision (solver/run.py, `MODEL_REVISION`) is not of the physics the solver "
+        lines += ["", "A run of an earlier model revision (solver/run/runner.py, `MODEL_REVISION`) is not of the physics the solver "
                   "runs now: its cost and its slump numbers are a record, not the current solver's (`make bench-headline` "
                   "runs it afresh)."]
     else:

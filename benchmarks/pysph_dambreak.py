@@ -26,7 +26,7 @@ from pysph.sph.integrator import EPECIntegrator
 from pysph.sph.scheme import WCSPHScheme
 
 from benchmarks import dambreak as case
-from solver.geometry import lattice
+from solver.core.geometry import lattice
 
 HDX = 1.3  # h / r0
 ALPHA = 0.25  # artificial viscosity

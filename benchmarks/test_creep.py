@@ -38,7 +38,7 @@ import numpy as np
 import pytest
 
 from benchmarks import creep
-from solver.particles import FLUID, Particles
+from solver.core.particles import FLUID, Particles
 
 ROUNDS = int(os.environ.get("SCC_BENCH_ROUNDS", "3"))
 REFERENCE = ["viscosity.nonlinear_tolerance=1e-6", "viscosity.tolerance=1e-8", "viscosity.nonlinear_max_iterations=300"]

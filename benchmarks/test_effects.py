@@ -9,7 +9,6 @@ gravity update and nothing for the others, and the rest of the step is the
 same work as with all three effects. Compare ``extra_info['split_mean_s']``
 of the two entries.
 """
-import time
 import tomllib
 from pathlib import Path
 
@@ -17,8 +16,8 @@ import numpy as np
 import pytest
 
 from solver import scene
-from solver.particles import Particles
-from solver.simulation import Simulation
+from solver.core.particles import Particles
+from solver.step.simulation import Simulation
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENE = ROOT / "validation" / "scenes" / "column_collapse.toml"

@@ -18,19 +18,19 @@ and mix4.toml as they read when they run:
                         so it goes on from the longest finished run of the same
                         physics there, the Mix 1 figure run below at 17 s: a copy
                         of its folder resumed with its own run and output keys
-                        (solver.run). Its wall time is the figure run's plus the
+                        (solver.run.runner). Its wall time is the figure run's plus the
                         rest to the stop, and an interrupted run resumes in the
                         store, which outlives a session where runs/ is kept.
   test_mix1_figure_run  the validation figure run of Mix 1 (validation/slumpcase.py:
                         0.15 m/s, to the paper's 17 s), shared with make validate:
                         read where stored, run or resumed here where not. Its cost
-                        to 2.2 s is recorded where its frames hold it (solver/run.py,
+                        to 2.2 s is recorded where its frames hold it (solver/run/runner.py,
                         since 2026-12-18).
 
 They take hours, so they are opt-in: ``make bench-headline`` (SCC_HEADLINE=1);
 ``make bench`` skips them. Each run is a normal run in runs/headline/<name>/: an
 interrupted benchmark resumes from its checkpoint when started again (a run of
-another model revision, solver.run.MODEL_REVISION, starts afresh), and the
+another model revision, solver.run.runner.MODEL_REVISION, starts afresh), and the
 wall time recorded (``extra_info.wall_time_s``, from the run's summary.json) is
 that of all its segments together; the benchmark's own timing is the last
 segment only. ``extra_info`` also holds the steps, the time-step range, the PCG
@@ -46,7 +46,7 @@ import pytest
 
 from benchmarks.page import PAPER_S
 from solver import scene
-from solver.run import CHECKPOINT, MODEL_REVISION, SUMMARY, Runner
+from solver.run.runner import CHECKPOINT, MODEL_REVISION, SUMMARY, Runner
 from validation import slumpcase, sweep
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -29,7 +29,7 @@ same PCG start).
   test_kernels       the rest of prepare(): kernel_values, corrected_gradients
   test_pressure      the pressure part of the step: free surface, divergence,
                      Projection.solve (assembly, PCG, corrector)
-  test_output        one frame written to a VTKHDF series (solver.io), as a run writes it
+  test_output        one frame written to a VTKHDF series (solver.run.io), as a run writes it
 """
 import ctypes
 import glob
@@ -43,9 +43,12 @@ import numba
 import numpy as np
 import pytest
 
-from solver import correction, io, neighbours, particles, scene
-from solver.particles import Particles
-from solver.simulation import Simulation
+from solver.sph import correction, neighbours
+from solver.run import io
+from solver.core import particles
+from solver import scene
+from solver.core.particles import Particles
+from solver.step.simulation import Simulation
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = ROOT / "validation" / "scenes"
@@ -356,12 +359,12 @@ def test_pressure(benchmark, case):
 
 
 def test_output(benchmark, case, tmp_path):
-    """One frame written to a VTKHDF series, as solver.run writes it (the fluid and the moving walls; the still walls
+    """One frame written to a VTKHDF series, as solver.run.runner writes it (the fluid and the moving walls; the still walls
     go once to a file of their own): the series' first frame.
 
-    (An append rewrites the file so far, solver/io.py, so a run's later frames cost more: this is the least.)
+    (An append rewrites the file so far, solver/run/io.py, so a run's later frames cost more: this is the least.)
     """
-    from solver.run import _frame
+    from solver.run.runner import _frame
 
     case.restore()
     points, data = _frame(case.sim)

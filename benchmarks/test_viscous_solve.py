@@ -7,8 +7,8 @@ Each round times one implicit solve of the three components at dt = 1 ms
 (the step of the force criterion; the explicit limit at this mu would be 1e-9 s),
 from the same v*. extra_info holds the iterations, the yielded fraction and the
 viscosity range. Jacobi solves the three components in lockstep
-(solver.sparse.block_pcg), AMG one after the other. Jacobi is the faster here, but AMG is the default
-of ``viscosity.preconditioner`` (why: solver/viscosity.py, benchmarks/journal/2026-12-15-blas-lockstep-amg-stays.md).
+(solver.linalg.sparse.block_pcg), AMG one after the other. Jacobi is the faster here, but AMG is the default
+of ``viscosity.preconditioner`` (why: solver/effects/viscosity.py, benchmarks/journal/2026-12-15-blas-lockstep-amg-stays.md).
 """
 import tomllib
 from pathlib import Path
@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from solver import scene
-from solver.simulation import Simulation
+from solver.step.simulation import Simulation
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENE = ROOT / "validation" / "scenes" / "column_collapse.toml"

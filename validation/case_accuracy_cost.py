@@ -34,7 +34,7 @@ tighter. Every other value is reported, not judged: which setting is cheapest
 for a given error is what the table and the figure show.
 
 **What the quick level showed** (2026-12-17, this machine, with the
-unilateral wall contact of solver/projection.py and no friction across the
+unilateral wall contact of solver/step/projection.py and no friction across the
 wall pairs it releases): at 1,000 particles the spread at 0.25 s is 7 mm
 short of the 2,000-particle run's (470 mm), and 20 mm at 500 particles.
 Against that discretisation error the solver knobs move the spread by at

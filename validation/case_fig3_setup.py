@@ -22,15 +22,16 @@ own half spacing):
 | quantity | tolerance | why |
 |---|---|---|
 | dummy layers of the plate and of the cone | 4 each | the slump scene's specification (issue 4), as the paper's Fig. 3 draws them |
-| the concrete's assigned volumes against the cone's exact volume | 1e-9 relative | the volumes are the cone's, split over the particles (solver/aggregates.py keeps the sum) |
+| the concrete's assigned volumes against the cone's exact volume | 1e-9 relative | the volumes are the cone's, split over the particles (solver/effects/aggregates.py keeps the sum) |
 | every concrete particle inside the cone | signed distance <= 0 | the fill keeps r0 / 2 inside the surface |
 | every dummy particle outside the concrete's region | signed distance >= 0 | the walls lie outside the cone's surface (container) or below the plate's (solid) |
 """
 import numpy as np
 
-from solver import geometry, scene
-from solver.particles import FLUID
-from solver.simulation import Simulation
+from solver.core import geometry
+from solver import scene
+from solver.core.particles import FLUID
+from solver.step.simulation import Simulation
 
 from . import sweep
 

@@ -10,12 +10,12 @@ a Weibull distribution and "almost identical along the three cross-sections".
 **How it is regenerated.** The last frame of Mix 1's slow-lift run
 (`case_mix1_flow.py`'s, shared: 17 s at the paper's resolution, Table 2's
 aggregates of 10 and 8 mm pooled, as the paper pools those >= 8 mm), cut by
-`solver/statistics.py`: planes A, B, C through the axis at 0, 60 and 120
+`solver/measure/statistics.py`: planes A, B, C through the axis at 0, 60 and 120
 degrees from x, slabs 20 mm thick; along each, the distance from the axis
 r_s = |s| of every aggregate, its histogram and a two-parameter Weibull fit
 (maximum likelihood, loc 0; goodness of fit by a KS test with a parametric
 bootstrap), and the paste of the same slab beside it. The module docstring of
-`solver/statistics.py` says why these choices, which the paper does not give.
+`solver/measure/statistics.py` says why these choices, which the paper does not give.
 
 **Checks.** Homogeneity is judged against the paste in the same slab: the
 aggregates are a random subset of the particles at the start, so if the flow
@@ -48,8 +48,8 @@ paper draws from them.
 """
 import numpy as np
 
-from solver import statistics
-from solver.particles import FLUID
+from solver.measure import statistics
+from solver.core.particles import FLUID
 
 from . import slumpcase, sweep
 

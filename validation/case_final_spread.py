@@ -57,8 +57,8 @@ frame). A Bingham material at yield then has the uniform deviatoric stress
 (tau0 / sqrt(3)) diag(1, 1, -2), whose divergence in Eq. (6) vanishes. What
 would hold the plug back is the traction at its free surface: sigma . n = 0
 needs P = sigma'_zz there, and the paper's free surface has P = 0 (section
-6, Fig. 3), as the solver's has (solver/projection.py; its viscous term,
-solver/viscosity.py, is div(2 mu d) where mu is uniform and sums to zero for
+6, Fig. 3), as the solver's has (solver/step/projection.py; its viscous term,
+solver/effects/viscosity.py, is div(2 mu d) where mu is uniform and sums to zero for
 a linear velocity wherever a particle's neighbours surround it
 symmetrically). With a traction-free surface the depth-integrated balance
 would be tau_w = |dh/dr| (rho g h - sqrt(3) tau0), and the power of the
@@ -69,7 +69,7 @@ V) (1 for a flat sheet, 9/8 for model 2's profile). So friction alone, model
 it.
 
 The run's front speed is the stop rule's: the least-squares slope of the
-mean front radius over the latest 0.5 s (solver.slump.window_speed,
+mean front radius over the latest 0.5 s (solver.measure.slump.window_speed,
 STOP_WINDOW). While the run has not stopped, the page forecasts where it
 will: a front that keeps a constant fraction f of the model's speed (the
 mean ratio of its last 2 s), f c R^-5, slows to `slump.stop_speed` v at R* =
@@ -97,8 +97,8 @@ import numpy as np
 from scipy import integrate
 
 from solver import scene
-from solver.particles import FLUID
-from solver.slump import STOP_WINDOW, window_speed
+from solver.core.particles import FLUID
+from solver.measure.slump import STOP_WINDOW, window_speed
 from validation import mixes, slumpcase
 from verification.framework import Result
 

@@ -79,7 +79,7 @@ over the last second, though the fast lift's layer is the thinner (at 17 s
 out, and the creep that follows on the paper's friction does not give it
 back in 16 s. Its front is also the more lobed (perpendicular diameters 758
 and 718 mm at 17 s) and paused once, from 14.3 to 14.8 s, before moving on
-at 2 mm/s: a pause, not a stop (solver/slump.py; the results page). The
+at 2 mm/s: a pause, not a stop (solver/measure/slump.py; the results page). The
 same event fails the check that the mean front never recedes by 1 mm
 (1.24 mm between 14.74 and 14.76 s), and it is the measurement's: the tip
 of a lobe, one particle 384 mm from the axis, 34 mm ahead of the mean
@@ -109,7 +109,7 @@ What drives it (2026-12-18). Not mainly the free-surface particles: from the
 checkpoint at 10.1 s, of the 81 to 120 particles within 1.5 spacings of the
 plate moving vertically faster than 10 mm/s in four steps, 17 to 20 had
 p = 0. It goes with the density relaxation of the pressure equation
-(solver/projection.py, "Density invariance"). In the 5,000-particle run
+(solver/step/projection.py, "Density invariance"). In the 5,000-particle run
 (`slumpcase.COARSE_MIX1`) at 1.4 s, 320 to 552 particles near the plate
 moved faster than 5 mm/s vertically; without the relaxation 1 to 5, the
 spread at 1.5 s 490 mm against 495 mm, with the layer packed closer to the

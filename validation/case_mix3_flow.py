@@ -12,7 +12,7 @@ spread reaches 500 mm, 17 s), and the worked example of `validation/README.md`
 the paper's friction, no aggregate particles: the paper resolved Table 2's
 classes for Mix 1 only), `cone.lift_speed` 0.15 and 1 m/s, to 17 s; the runs
 are shared with `case_results.py`. Level `quick`: 1,000 particles, 0.25 s.
-Until the wall contact was made unilateral (solver/projection.py,
+Until the wall contact was made unilateral (solver/step/projection.py,
 `projection.wall_contact`) the quick runs stopped at 0.2 s: the 1 m/s cone
 held a lump of this mix by suction, and after 0.2 s it could blow up.
 

@@ -20,7 +20,7 @@ within 3.3 mm at every figure time. The front first touches the
 500 mm circle (EN 12350-8's t500) at 2.89 s, and the diameter reading is
 497 mm at 3 s, where the paper and the laboratory have t500 = 3 s. Nothing is
 fitted to Mix 4: the walls have the friction the paper gives for every mix
-(0.55 N s/m per particle, mapped to a traction as in solver/friction.py), and
+(0.55 N s/m per particle, mapped to a traction as in solver/effects/friction.py), and
 the yield stress is the paper's 200 Pa. The same model spreads Mix 1 (the
 same yield stress, a plastic viscosity 5.6 times lower) to 500 mm in 0.64 s
 against its 2.2 s (results.md), so the agreement here is not a model that

@@ -13,7 +13,7 @@ not simulate.
 **How it is regenerated.** The eight runs of the figure cases (each mix's
 scene in `validation/scenes/`, `cone.lift_speed` 0.15 and 1 m/s, to 17 s;
 `case_mix1_flow.py` and its siblings draw them): the sweep runs each once.
-The measurements are EN 12350-8's as `solver/slump.py` takes them: the spread
+The measurements are EN 12350-8's as `solver/measure/slump.py` takes them: the spread
 is the mean of the largest diameter and the one at 90 degrees to it, t500 the
 time from the start of the lift to the first touch of the 500 mm circle. The
 paper words its t500 otherwise, "the time for the SCC mix to spread to a
@@ -64,7 +64,7 @@ pairs it had released), the cone carried 12 % of the concrete up to 0.58 m
 and t500 was 1.40 to 1.46 s (the fifth headline attempt and the record,
 2026-12-15 and 17, benchmarks/journal/2026-12-15-headline-runs.md); with the wall that pushes but does
 not pull
-(solver/projection.py) and a released pair exerting no friction, the cone
+(solver/step/projection.py) and a released pair exerting no friction, the cone
 carries none and t500 is 0.64 s. The paper's cone is a Dirichlet wall with
 friction per particle in N s/m (Fig. 3), whose reading as a traction is ours
 (reports/verification/wall_friction.md); its t500 is a property of that
@@ -120,7 +120,7 @@ saw the lift speed's effect diminish "after a few seconds". Its front paused
 once: from 14.3 to 14.8 s the mean front radius grew 0.3 mm, below the stop
 rule's 1 mm/s over 0.5 s, and from 15.2 s it moved on at about 2 mm/s. The
 stop rule of the run latched that pause as a stop at 14.55 s; the rule now
-revokes a stop that the front moves on from (solver/slump.py), and the
+revokes a stop that the front moves on from (solver/measure/slump.py), and the
 record's stop fields were re-derived by it from the run's own spread series:
 no stop, one pause (14.55 to 15.16 s). So it has no final spread either.
 

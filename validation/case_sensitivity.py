@@ -25,7 +25,7 @@ on a 1 m plate).
 
 **What the exploratory runs showed, and what changed the friction law.**
 With the friction as a traction alone, spread over the kernel support next to
-the wall (solver/friction.py until 2026-12-15), the paper's coefficient
+the wall (solver/effects/friction.py until 2026-12-15), the paper's coefficient
 pulled more concrete up than a no-slip cone, which a slip law cannot do in
 the continuum: there the traction c times the slip equals the fluid's own
 shear stress at the wall, and no-slip is its limit c -> infinity. The
@@ -46,7 +46,7 @@ paper's spacing) the wall is the no-slip wall, where it is far above (an
 unyielded plug, mu = eta + m tau0) it is the traction.
 
 With that law (exploratory runs, 2026-12-15, Mix 1; the quick ones before
-friction walls were made impermeable, now solver/boundaries.py):
+friction walls were made impermeable, now solver/step/boundaries.py):
 
 | run | walls | concrete above the cone's top at 0.25 s | spread at 0.25 s |
 |---|---|---|---|
@@ -70,13 +70,13 @@ concrete leave the cone. This page's full level measures the same at the
 paper's resolution and lift speed, to 3 s.
 
 Those runs had the bilateral wall contact, whose receding walls pull
-(solver/projection.py): most of the concrete they carried was held by suction,
+(solver/step/projection.py): most of the concrete they carried was held by suction,
 not by friction. With the unilateral contact (2026-12-17) the quick run with
 the paper's friction carries none above the cone's top at 0.25 s (against
 18.6 %; spread 366 mm), and the 5,000-particle run spreads to 499 mm at 1 s
 (t500 0.72 s) against 441 mm with the bilateral contact on the same code.
 What was left of the cone's hold was friction across the pairs the contact
-had released: a wall out of contact now exerts none (solver/simulation.py,
+had released: a wall out of contact now exerts none (solver/step/simulation.py,
 `Context.detached`). The quick run then spreads to 463 mm at 0.25 s, its
 highest concrete 0.049 m above the plate against 0.187 m, and free-slip
 walls give 503 mm; the 5,000-particle run reaches 496 mm at 1 s, with t500
@@ -91,7 +91,7 @@ once more on 2026-12-24, in a store that had lost them, and repeated every
 number of the page (t500, the 500 mm times, the spreads to the millimetre,
 the free-slip run's end at 0.468626 s on the same particle). The runs of
 2026-12-18 in brackets: they came before that revision
-(solver/boundaries.py: the kinematic condition moved out of the friction
+(solver/step/boundaries.py: the kinematic condition moved out of the friction
 effect, after all the step's velocity corrections, and onto every wall) and
 before that morning's two Picard commits.
 
@@ -154,7 +154,7 @@ impermeability then belonged to the friction effect, so a free-slip or
 no-slip wall had the projection's contact alone: the no-slip run at 3 s had
 117 particles below the surface, 23 deeper than 1 mm, at rest; the run at a
 tenth of the friction none. Since the model revision of 2026-12-18 every wall
-holds the fluid out whatever its condition (solver/boundaries.py). On it the
+holds the fluid out whatever its condition (solver/step/boundaries.py). On it the
 free-slip run has no particle below the plate's surface at 0.1, 0.2 and 0.3 s
 (before: 652 at 0.3 s), its fastest particle moves at 2.3 m/s (7.8 before;
 the free fall from the cone's top gives 2.4), the CFL step at 0.3 s is 0.27
@@ -164,7 +164,7 @@ and it is stopped at 0.3 s again. Run on (2026-12-23, one thread, 1,597 s; 754 s
 it spreads 850 mm by 0.4 s, and at 0.469 s (step 1,523) concrete first lies
 beyond the 1.5 m plate's edge, a particle ahead of the front at (x, y) =
 (-0.750, 0.564) m: the run ends there, the slump-flow test over
-(solver/run.py: EN 12350-8's plate must hold the spread). Before that rule,
+(solver/run/runner.py: EN 12350-8's plate must hold the spread). Before that rule,
 earlier the same day, the run went on to 1,072 mm at 0.5 s and stopped at
 0.507 s as blown up, when that particle left the domain. The plate is too
 small for a spread that grows at about 2 m/s in diameter; a plate that held
@@ -183,7 +183,7 @@ checkpoint (0.4 s; three steps of 0.27 ms, a one-off script, not
 committed): a free-surface particle at P = 0, its 23 or 24 neighbours all
 the cone's dummies, whose weight takes 2.645e-3 m/s off its vertical
 velocity a step while the projection gives 2.653e-3 m/s back. Split into
-the two terms of the ghost pressure (solver/projection.py, `_ghost`): the
+the two terms of the ghost pressure (solver/step/projection.py, `_ghost`): the
 tangential continuation gives 2.595e-3 m/s of it, within 1 % of gravity's
 component along the cone's wall there, and the normal term 5.8e-5 m/s,
 holding its normal velocity to the wall's (-0.025 m/s, both). For a row
@@ -194,8 +194,8 @@ corrected gradient of that continuation is rho g along the wall exactly,
 so gravity along the wall is cancelled and the particle keeps the
 0.9 m/s it had, while the cone rises at 0.15 m/s. A fluid particle that
 enters a moving wall's dummy layers through their open end is not pushed
-back out: a defect of the wall contact (solver/boundaries.py,
-solver/projection.py's ghost continuation), found here and not fixed (a fix changes the model revision, and so every stored run). In the
+back out: a defect of the wall contact (solver/step/boundaries.py,
+solver/step/projection.py's ghost continuation), found here and not fixed (a fix changes the model revision, and so every stored run). In the
 four runs with friction or no-slip walls no concrete is above 0.3 m in any
 frame to 2 s, when the cone is taken away (frames 0.1 s apart).
 On the model revision of 2026-12-18 the no-slip run (2026-12-23) has no
@@ -224,7 +224,7 @@ the results.
 """
 import numpy as np
 
-from solver.particles import FLUID
+from solver.core.particles import FLUID
 
 from . import slumpcase, sweep
 from .case_final_spread import cone_volume, yield_radius
@@ -297,7 +297,7 @@ def run(level):
                 res.check(f"{label}: abs(spread at {end:g} s minus the yield pancake's on a no-slip plate, {1000 * held:.0f} mm) (m)",
                           abs(sweep.spread_at(s, end) - held), slumpcase.EN_DIAMETERS)
         elif s.get("left_plate") and w[1]["condition"] == "free-slip":
-            # ended when its concrete ran off the plate (solver/run.py): what the cone did to it is read at its last frame
+            # ended when its concrete ran off the plate (solver/run/runner.py): what the cone did to it is read at its last frame
             last = s["diagnostics"][-1]["time_s"]
             cone_let_go(res, label, s, lifted(s, last)[1], f" at its last frame, t = {last:.2f} s")
         friction = w[0]["condition"] == "friction"  # the coefficient acts on friction walls only

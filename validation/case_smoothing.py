@@ -4,7 +4,7 @@
 position update, "to ensure that the front of the SCC flow has a smooth
 profile" (section 9.2, last paragraph), and notes that it adds to the
 computing time. Our runs do not smooth unless a scene declares it
-(`effects = [..., "smoothing"]`, solver/smoothing.py); the paper's did. The
+(`effects = [..., "smoothing"]`, solver/effects/smoothing.py); the paper's did. The
 verification page (reports/verification/velocity_smoothing.md) shows what it
 is: a numerical diffusion of diffusivity
 
@@ -32,15 +32,15 @@ smoothing, so unlike the others it goes on to 17 s (the smoothed run to 3 s
 was extended: validation/sweep.py). Quick level (make test): 1,000
 particles, lift 1 m/s, 0.25 s (validation/slumpcase.py).
 
-**Measurements.** From the summaries (solver.slump): the spread and the front
+**Measurements.** From the summaries (solver.measure.slump): the spread and the front
 roughness (the standard deviation of the front radius over 72 sectors of 5
 degrees, m) against time, t500, the spread at 3 and 17 s. The cost is the smoothed
 run's own: the wall time its step spent in the smoothing effect (the run's time
-split per effect, solver/run.py), per step and as a share of the run. The
+split per effect, solver/run/runner.py), per step and as a share of the run. The
 steps and the mean step (3 s over the steps) are those to 3 s, where the
-run recorded them (solver/run.py has written each frame's step since
+run recorded them (solver/run/runner.py has written each frame's step since
 2026-12-18). From the frames, where this checkout stores them: the
-footprint diameter (solver.slump.footprint_diameter: the covered plate area
+footprint diameter (solver.measure.slump.footprint_diameter: the covered plate area
 as a disc) next to the EN reading at 1, 3, 5, 7 and 9 s, for a front that
 fingers reads wider by EN than by the area it covers.
 
@@ -55,7 +55,7 @@ contact its EN reading had, by 1.5 mm, 0.08 r0). The
 effect of the smoothing is reported, not checked.
 
 **What the quick level showed** (1,000 particles, 1 m/s, 0.25 s, with the
-unilateral wall contact of solver/projection.py and no friction across the
+unilateral wall contact of solver/step/projection.py and no friction across the
 wall pairs it releases): smoothed, the spread at 0.25 s is 325 mm against
 463 mm; the smoothing adds 89 Pa s at the run's mean step (2.16 ms: the
 slower flow takes larger CFL steps, 116 against 152), nine times the plastic
@@ -123,12 +123,12 @@ its 3 s frame to 9 s beside the smoothed one, and reading 582 and 620 mm
 at 5 and 9 s, its record's 582 and 621). Not by what the smoothing does
 in a step. A sheet that slides as a block is a uniform field, which the
 smoothing keeps; next to the friction plate (whose dummies lend the fluid
-particle its own velocity, solver/smoothing.py) one pass over the figure run's
+particle its own velocity, solver/effects/smoothing.py) one pass over the figure run's
 3 s state moves radial momentum from the layers above into the bottom one
 (+0.06 mm/s, 1 % of its 6 mm/s, in the bottom layer beyond r = 0.2 m;
 -0.01 to -0.05 mm/s in the four above) and takes 0.08 % of the sheet's radial
 momentum in all. Continued from one state with and without it (the
-checkpoint loaded into a solver.simulation.Simulation of each scene, so
+checkpoint loaded into a solver.step.simulation.Simulation of each scene, so
 the two differ by the smoothing alone), the flows advance alike: from the
 figure run's 3 s state, 40 steps (0.29 s), the mean front radius 7.39
 against 7.32 mm/s and the sheet beyond 0.2 m 6.01 against 5.94 mm/s at the
@@ -140,7 +140,7 @@ overtake is carried by the state the early smoothing left, and that state
 has a front that grows lobes. Its EN reading, which follows the farthest particle of
 each direction, runs ahead of the area it covers (the table "Footprint
 against the EN diameter", from the stored frames): the footprint diameter,
-that of the disc with the covered plate area (solver.slump.footprint_diameter),
+that of the disc with the covered plate area (solver.measure.slump.footprint_diameter),
 is 0.98 of the EN reading in the figure run at 1, 3, 5, 7 and 9 s (0.977-0.982),
 and falls in the smoothed run from 0.98 at 1 s to 0.96 at 5 s and 0.91 at 9 s,
 as its roughness grows from 5.0 mm at 4 s to 10.6 mm at 9 s (the figure run's
@@ -174,7 +174,7 @@ from . import slumpcase, sweep
 
 SCENE = "mix1.toml"
 FOOTPRINT_TIMES = {"quick": (0.1, 0.25), "full": (1.0, 3.0, 5.0, 7.0, 9.0)}  # s: where the fronts are compared
-SIGMA2 = 0.502  # the corrected kernel's second moment over r0^2 at h = 1.3 r0 (solver/smoothing.py)
+SIGMA2 = 0.502  # the corrected kernel's second moment over r0^2 at h = 1.3 r0 (solver/effects/smoothing.py)
 
 
 def _base(level):
@@ -219,12 +219,12 @@ def _row(label, s, end, rho):
 
 
 def _footprint_table(res, runs, level, times):
-    """EN diameter against the footprint diameter (solver.slump.footprint_diameter), both read from the stored frame
+    """EN diameter against the footprint diameter (solver.measure.slump.footprint_diameter), both read from the stored frame
     nearest each of ``times`` (s) of each run of ``runs`` (plain, smoothed) whose frames this checkout stores (a run
     known from its record only has none: its rows are left out)."""
-    from solver import slump
-    from solver.io import VTKHDFSeries
-    from solver.simulation import spacing
+    from solver.measure import slump
+    from solver.run.io import VTKHDFSeries
+    from solver.step.simulation import spacing
 
     lines = ["| run | t (s) | diameter, EN reading (mm) | footprint diameter (mm) | footprint over EN diameter |", "|---|---|---|---|---|"]
     read = {}

@@ -1,7 +1,7 @@
 """# Table 2: Mix 1's large aggregates as particles of their own
 
 **What it checks.** That the particle classes of paper section 7 come out of
-first principles as Table 2 prints them (solver/aggregates.py): a class k of
+first principles as Table 2 prints them (solver/effects/aggregates.py): a class k of
 spheres of diameter d_k, density rho_k and volume fraction phi_k of the
 cone's volume V has n_k = round(phi_k V / (pi d_k^3 / 6)) particles, each of
 assigned volume (pi d_k^3 / 6) rho_k / rho (its mass over the continuum's
@@ -24,10 +24,9 @@ equal to their printed digits (within half a unit of the last one). With the
 paper's rounded V = 5.498e-3 m^3 the paste would get 195.796 mm^3, printed
 195.80: the exact cone volume is the one that reproduces Table 2.
 """
-import math
 
-from solver.abrams import cone_volume
-from solver.aggregates import classes
+from solver.scene.templates.abrams import cone_volume
+from solver.effects.aggregates import classes
 from validation import mixes
 from verification.framework import Result
 
@@ -53,7 +52,7 @@ def run(level):
     res.check("paste density: abs(rho_p - Table 2) (kg/m^3)", abs(found[0].density - PASTE_DENSITY), 0.05)
     if level == "full":
         from solver import scene
-        from solver.simulation import Simulation
+        from solver.step.simulation import Simulation
 
         st = Simulation(scene.load("validation/scenes/mix1.toml", ["resolution.packing=0"])).state
         fluid = st.kind == 0

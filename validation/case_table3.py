@@ -1,7 +1,7 @@
 """# Table 3: the fibres of Mixes 2 and 4 as pairs of end particles
 
 **What it checks.** That the fibre particles of paper sections 8 and 9.2 come
-out of first principles as Table 3 prints them (solver/fibres.py): with N
+out of first principles as Table 3 prints them (solver/effects/fibres.py): with N
 particles in the cone's volume V, the resolution V / N (233.15 mm^3), a fibre
 volume fraction phi_f, steel at rho_s = 7800 kg/m^3 and the mix's density rho,
 
@@ -29,8 +29,9 @@ the density that Table 1's constituents give, 2381.3). Nothing is tuned to
 match: the difference is the paper's rounding of Mix 2's density, most
 likely.
 """
-from solver import fibres
-from solver.abrams import cone_volume
+from solver.core import species
+from solver.effects import fibres
+from solver.scene.templates.abrams import cone_volume
 from validation import mixes
 from verification.framework import Result
 
@@ -53,10 +54,10 @@ def run(level):
         res.check(f"{m.name}: abs(assigned volume / Table 3 - 1)", abs(here / v - 1), 2e-4)
         if level == "full":
             from solver import scene
-            from solver.simulation import Simulation
+            from solver.step.simulation import Simulation
 
             st = Simulation(scene.load(f"validation/scenes/{key}.toml", ["resolution.packing=0"])).state
-            tags = st.tag[st.tag >= fibres.FIBRE_TAG0]
+            tags = st.tag[species.is_fibre_end(st.tag)]
             lines.append(f"| {m.name}, the scene ({int((st.kind == 0).sum()):,} particles) | | | {len(set(tags))} | | {len(tags)} | | | |")
             res.check(f"scene {m.name}: abs(fibres - Table 3)", abs(len(set(tags)) - nf), 0)
     res.markdown("\n".join(lines))

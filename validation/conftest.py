@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from solver.run import SUMMARY
+from solver.run.runner import SUMMARY
 from validation import slumpcase, sweep
 from verification.framework import discover
 

@@ -2,9 +2,9 @@
 
 A frame is drawn as the paper draws its Figs. 4 and 6-16: the concrete's
 particles as points, the paste light grey, each aggregate class in its own
-colour (solver/aggregates.py: the i-th class of ``aggregates.diameters`` is tag
+colour (solver/effects/aggregates.py: the i-th class of ``aggregates.diameters`` is tag
 i + 1), the fibres as black segments between their two ends
-(solver/fibres.py), seen from above (with the 500 mm circle of EN 12350-8's
+(solver/effects/fibres.py), seen from above (with the 500 mm circle of EN 12350-8's
 plate) or from the side, in parallel projection so that lengths read true.
 Wall particles are not drawn. Only the concrete on the plate is in the picture;
 the lengths in the panel's corner give its scale.
@@ -15,8 +15,10 @@ import numpy as np
 
 os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")  # offscreen without a failed X attempt
 
-from solver import fibres  # noqa: E402
-from solver.particles import FLUID  # noqa: E402
+from solver.core import species
+
+from solver.effects import fibres  # noqa: E402
+from solver.core.particles import FLUID  # noqa: E402
 
 PASTE = (0.70, 0.70, 0.70)
 PASTE_DEPTH = 1.3  # the paste's opacity summed over the cone's height (one particle: 1.3 r0 / 0.3 m)
@@ -36,7 +38,7 @@ def picture(points, kind, tag, view, extent, size=(520, 520), point_size=None):
     pl = pv.Plotter(off_screen=True, window_size=size)
     pl.set_background("white")
     ps = point_size or max(2.0, 1.2 * size[0] / (2 * extent) * _spacing(len(x)))  # about a spacing across
-    end = t >= fibres.FIBRE_TAG0
+    end = species.is_fibre_end(t)
     paste = (t == 0) | end
     if paste.any():
         # Translucent, so that the aggregates and fibres inside the concrete show through it, as in the paper's figures.

@@ -10,7 +10,7 @@ describes, and the figures: top and side views at the figure times
 Levels. ``full``: the scene as it is (the paper's 23,581 particles, to 17 s).
 ``quick`` (pytest, ``make validate-quick``): 1,000 particles on a 0.5 m plate,
 to 0.25 s, without the aggregates, which need 20,508 particles to be resolved
-(solver/aggregates.py); the fibre mixes keep their fibres (5 and 25). The
+(solver/effects/aggregates.py); the fibre mixes keep their fibres (5 and 25). The
 quick runs check the machinery and what holds of any run; they cannot reach
 500 mm, and the comparison with the paper is the full level's.
 """
@@ -19,9 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
-from solver import slump
-from solver.io import VTKHDFSeries
-from solver.particles import FLUID
+from solver.measure import slump
+from solver.run.io import VTKHDFSeries
+from solver.core.particles import FLUID
 
 from . import sweep
 
@@ -159,7 +159,7 @@ def run_checks(res, summaries, monotone=True):
     """What holds of every slump run: it finished, its front never recedes once beyond the cone's base, its two
     diameters agree.
 
-    The front is the mean over 5-degree sectors of the farthest particle's distance from the axis (solver.slump),
+    The front is the mean over 5-degree sectors of the farthest particle's distance from the axis (solver.measure.slump),
     checked as a diameter. The EN reading, the mean of the largest diameter d1 and the one at 90 degrees to it, is
     reported, not checked: when the direction of d1 turns, d2 is taken along another direction and may jump down
     while no concrete moves back (Mix 1, 0.15 m/s, 23,581 particles, 2.42 s: d2 from 540.7 to 537.5 mm as d1 grew
@@ -286,12 +286,13 @@ def fibre_checks(res, summaries):
     do is segregate them further: the KS distance may grow from the first frame
     to the last by at most the two-sample critical value at the 1 % level,
     1.628 sqrt((n + m) / (n m)). Orientation: the components of the orientation tensor <p p> in the
-    local frame (e_r, e_phi, e_z) at each fibre's centre (solver/statistics.py),
+    local frame (e_r, e_phi, e_z) at each fibre's centre (solver/measure/statistics.py),
     at every frame; isotropic is 1/3 each.
     """
     import matplotlib.pyplot as plt
 
-    from solver import fibres, statistics
+    from solver.effects import fibres
+    from solver.measure import statistics
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
     for label, s in summaries.items():
@@ -345,7 +346,7 @@ def figure_case(name, scene, times, level, paper=None, fibre_set=False):
     if fibre_set:
         fibre_checks(res, summaries)
     res.markdown("## Spread against time\n\n" + spread_table(summaries))
-    res.markdown("## The layer against the spacing\n\nAt each run's last frame: the height of the concrete (solver.slump's "
+    res.markdown("## The layer against the spacing\n\nAt each run's last frame: the height of the concrete (solver.measure.slump's "
                  "height profile, the tops of its columns) in spacings, its largest and at two fractions of the mean front "
                  "radius; the front's speed over the last half second; and the vertical speed of the particles on the plate, "
                  "which a layer at rest on it would not have.\n\n" + layer_table(summaries))

@@ -13,10 +13,10 @@ per core by default, or the scheduler at ``--scheduler ADDRESS``
 workers see this folder. The cases then find their runs finished.
 
 Where a run lives: ``runs/sweep/<level>/<scene>-<key>/``, a normal run folder
-(solver/run.py: frames, checkpoint, summary.json, report, and ``run.log``, its
+(solver/run/runner.py: frames, checkpoint, summary.json, report, and ``run.log``, its
 progress). ``key`` is the first 12 hex digits of the SHA-256 of the resolved
 scene (every key with its default filled in, as ``summary.json`` stores it) and
-of the solver's model revision (``solver.run.MODEL_REVISION``), so a run is
+of the solver's model revision (``solver.run.runner.MODEL_REVISION``), so a run is
 reused exactly while its inputs are the same and a changed input, default or
 override, or a changed model is a new run beside the old one. A run interrupted (a
 killed worker, Ctrl-C) resumes from its last frame's checkpoint. A run that
@@ -64,8 +64,9 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from solver import io, scene as scenes
-from solver.run import CHECKPOINT, MODEL_REVISION, SUMMARY, RunFailed, Runner, same_inputs, same_physics
+from solver.run import io
+from solver import scene as scenes
+from solver.run.runner import CHECKPOINT, MODEL_REVISION, SUMMARY, RunFailed, Runner, same_inputs, same_physics
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = ROOT / "validation" / "scenes"
@@ -107,7 +108,7 @@ class Run:
         so runs of one resolved scene under two labels are one run.
 
         Where that folder does not exist, a stored run of the same scene file and model revision whose scene
-        differs from this one only by keys added since, at their defaults (solver.run.same_inputs, what a resume
+        differs from this one only by keys added since, at their defaults (solver.run.runner.same_inputs, what a resume
         accepts), is this run: a new key that keeps the old behaviour by default leaves the stored runs in use.
         """
         base = Path(store or STORE) / level
@@ -127,7 +128,7 @@ class Run:
 
     def _same_inputs(self, candidates, summary_of):
         """The first of ``candidates`` whose summary (the file ``summary_of(candidate)``) is of this model revision and
-        of this run's inputs but for keys added since at their defaults (solver.run.same_inputs); None if none is."""
+        of this run's inputs but for keys added since at their defaults (solver.run.runner.same_inputs); None if none is."""
         scene = None
         for other in sorted(candidates):
             try:
@@ -183,7 +184,7 @@ def run_one(scene_file, overrides, folder, threads=None, after=None):
 
 def _longest_before(scene, candidates):
     """Of ``candidates``, (key, stored scene as JSON, the time in s it ends at) each, the key of the one a run of the
-    resolved ``scene`` goes on from: the same physics (solver.run.same_physics: all but when it stops and what it
+    resolved ``scene`` goes on from: the same physics (solver.run.runner.same_physics: all but when it stops and what it
     writes), ending before this one's end; of several, the longest. None if there is none."""
     best = None
     for key, stored, ends in candidates:
@@ -358,7 +359,7 @@ def spread_at(summary, t):
 
 def cost_to(summary, t):
     """(steps, wall time in s) of the run to its frame at time ``t`` (s), or None where that frame is not stored or
-    holds no cost (frames written before 2026-12-18 record none: solver/run.py)."""
+    holds no cost (frames written before 2026-12-18 record none: solver/run/runner.py)."""
     for d in summary["diagnostics"]:
         if abs(d["time_s"] - t) < 1e-9 and "step" in d:
             return d["step"], d["wall_time_s"]

@@ -3,7 +3,7 @@
 Setup: validation/scenes/mix1.toml (the paper's set-up: the cone lifted at
 0.15 m/s, friction on cone and plate, tau0 = 200 Pa) at about 5,000 particles
 instead of 23,581, for the first second, frames every 0.05 s, the spread
-measured every 0.02 s (solver.slump), homogeneous and in the ring fill: the
+measured every 0.02 s (solver.measure.slump), homogeneous and in the ring fill: the
 aggregates of the scene need 20,508 particles to be resolved (section 7), and
 the ring fill is the one these numbers were measured on. One run serves every
 test below; it is run with the quick case matrix (validation/conftest.py,
@@ -27,7 +27,7 @@ References, each a property of the physical test, not of the paper's numbers:
   12350-8's 50 mm (it repeats a test whose two diameters differ by more). The
   mix is homogeneous and the set-up axisymmetric, but the concrete leaves the
   lifted cone's wall where its contact pressure first turns negative, not all
-  round at once (solver/projection.py, unilateral contact): measured, 7.6 mm
+  round at once (solver/step/projection.py, unilateral contact): measured, 7.6 mm
   (1.7 %) at 0.6 s, 2.4 mm at 1 s. While the friction still acted across the
   released pairs, the cone dragged the concrete on the side still on its wall
   and the difference reached 23.5 mm (6.3 %) at 0.46 s; with the bilateral
@@ -55,9 +55,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from solver import io
-from solver.particles import FLUID
-from solver.run import CHECKPOINT
+from solver.run import io
+from solver.core.particles import FLUID
+from solver.run.runner import CHECKPOINT
 from validation import slumpcase, sweep
 
 

@@ -9,6 +9,8 @@ from pathlib import Path
 
 import pytest
 
+from solver.core import species
+
 from solver import scene
 from validation import mixes
 
@@ -40,13 +42,12 @@ def test_mix_scene_matches_table_1(n):
 
 def test_mix4_scene_holds_table_3():
     # The random fill holds the paper's 23,581 particles exactly, and so Table 3's
-    # fibres: 590 of them, 1,180 ends of 381.51 mm^3 (printed 381.52: solver/fibres.py).
+    # fibres: 590 of them, 1,180 ends of 381.51 mm^3 (printed 381.52: solver/effects/fibres.py).
     # Built without its packing, which moves no fibre end (solver/tests/test_packing.py).
-    from solver import fibres
-    from solver.simulation import Simulation
+    from solver.step.simulation import Simulation
 
     st = Simulation(scene.load(SCENES / "mix4.toml", ["resolution.packing=0"])).state
-    ends = st.tag >= fibres.FIBRE_TAG0
+    ends = species.is_fibre_end(st.tag)
     assert int((st.kind == 0).sum()) == 23581
     assert int(ends.sum()) == 1180 and len(set(st.tag[ends])) == 590
     assert round(float(st.vol[ends][0]) * 1e9, 2) == 381.51

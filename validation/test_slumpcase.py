@@ -1,7 +1,7 @@
 """The slump cases' shared readings (validation/slumpcase.py), on a spread history made up to have a known answer.
 
 Setup: a diameter reading of 0.40, 0.45, 0.55 and 0.60 m at 0.0, 0.5, 1.0 and 1.5 s. Reference: it reaches 0.5 m
-at 0.75 s, by linear interpolation between the samples that bracket it, as solver.slump reads EN 12350-8's t500.
+at 0.75 s, by linear interpolation between the samples that bracket it, as solver.measure.slump reads EN 12350-8's t500.
 """
 import pytest
 

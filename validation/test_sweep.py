@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from solver.run import CHECKPOINT, SUMMARY
+from solver.run.runner import SUMMARY
 from validation import sweep
 
 TINY = ("resolution.spacing=0.025", "run.end_time=0.05", "output.every=0.025")
@@ -20,7 +20,7 @@ def tiny(label="column", *more):
 
 def cut(store, monkeypatch):
     """Run tiny() into ``store`` and stop it as Ctrl-C would in its 12th step, after its first frame (0.025 s)."""
-    from solver.simulation import Simulation
+    from solver.step.simulation import Simulation
 
     step, calls = Simulation.step, []
 
@@ -70,12 +70,12 @@ def test_a_key_added_with_the_old_behaviour_keeps_the_stored_run(tmp_path, monke
     not what a run computes. Verdict: the stored run is found under its old key and reused, not run again; the same
     key set to another value is a new run."""
 
-    from solver import scene as scenes
+    from solver.scene import schema
 
     first = sweep.results([tiny()], "quick", store=tmp_path)["column"]
     stamp = (Path(first["folder"]) / SUMMARY).stat().st_mtime_ns
     before = tiny().key()
-    monkeypatch.setattr(scenes, "CORE_KEYS", scenes.CORE_KEYS + (scenes.Key("scene", "added", scenes.text, "", "-", "a key of newer code"),))
+    monkeypatch.setattr(schema, "CORE_KEYS", schema.CORE_KEYS + (schema.Key("scene", "added", schema.text, "", "-", "a key of newer code"),))
 
     again = sweep.results([tiny()], "quick", store=tmp_path)["column"]
 
@@ -154,7 +154,7 @@ def test_stored_only_runs_nothing_and_reads_what_is_stored(tmp_path, monkeypatch
     partial runs gets the cut one (status "running", 0.025 s) and not the other, whose folder is not even made;
     a case that needs its runs finished is told which are not stored (NotStored); nothing is run.
     """
-    from solver.simulation import Simulation
+    from solver.step.simulation import Simulation
 
     cut(tmp_path, monkeypatch)
     never = tiny("never", "material.plastic_viscosity=50")

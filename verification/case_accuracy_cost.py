@@ -35,7 +35,7 @@ default is not cheaper. The error falls with resolution (full level: observed or
 `case_bingham_channel.py` measured 2.0 over N = 10-40). The kernel correction
 (`kernel.correction`) and the fibre constraint method are not swept here:
 the channel's viscous operator does not use the corrected gradient
-(solver/viscosity.py), and the fibre methods' length error against cost is
+(solver/effects/viscosity.py), and the fibre methods' length error against cost is
 on `fibre_constraint.md`.
 """
 import time
@@ -139,7 +139,7 @@ def run(level):
         off, name, value = worst
         lines += ["", f"Of the solver settings, the furthest from the reference is {name} = {value:g}, {off:.1%} off its error: "
                   + ("every solver setting here leaves the error to the discretisation, and resolution is the knob that moves it."
-                     if off <= 0.05 else "a setting that changes the answer, not only its cost (solver/viscosity.py says why it is off by default)." )]
+                     if off <= 0.05 else "a setting that changes the answer, not only its cost (solver/effects/viscosity.py says why it is off by default)." )]
     res.markdown("\n".join(lines))
     _figure(res, curves)
     return res

@@ -1,7 +1,7 @@
 """# Bingham channel flow: the steady profile with its plug
 
 **What it checks.** The Papanastasiou-regularised Bingham model (paper Eqs. (2)
-and (5), `solver/rheology.py`) through the implicit viscous solve
+and (5), `solver/core/rheology.py`) through the implicit viscous solve
 (`viscosity.solver = "implicit"`), with the shear rate sqrt(2 d:d) from the
 corrected velocity gradient, no-slip dummy-particle walls and a body force.
 
@@ -34,7 +34,7 @@ sqrt(0.02 eta u_plug / (rho f)) = 0.025 m outside y0). A yield criterion
 mu gamma_dot >= tau0 cannot mark the plug: with m = 1e5 s any shear rate above
 1e-4 /s counts as yielded, and the particle noise is larger than that.
 
-**The shear-rate invariant.** `solver/rheology.py` takes gamma_dot =
+**The shear-rate invariant.** `solver/core/rheology.py` takes gamma_dot =
 sqrt(2 d:d), which is |du/dz| here; the paper writes sqrt(tr(d^2)/2), half of
 it. With the paper's invariant Eq. (5) gives tau = eta gamma_dot + 2 tau0 in
 this flow: the plug half-width would be 2 tau0 / (rho f) = H, the whole

@@ -3,7 +3,7 @@
 **What it checks.** The route to the plug flow of `case_bingham_channel.py`,
 not only its end: the Papanastasiou-Bingham model (paper Eqs. (2) and (5))
 through the implicit viscous solve, with the effective viscosity lagged (taken
-from the velocity at the start of each step, `solver/viscosity.py`), the body
+from the velocity at the start of each step, `solver/effects/viscosity.py`), the body
 force and the no-slip dummy-particle walls, from rest.
 
 **Problem.** Between fixed plates z = 0 and z = L, periodic in x and y, a
@@ -91,7 +91,7 @@ that viscosity holds it rigid; on every later step mu is about tau0 /
 gamma_dot of the step before, and the shear rate can grow by a bounded factor
 per step (at most rho f y / tau0 = 2 at the wall; measured 1.3 at N = 10 and
 1.5 at N = 20), so leaving the unyielded branch took some tens of steps of
-whatever length. The Picard iteration within the step (solver/viscosity.py)
+whatever length. The Picard iteration within the step (solver/effects/viscosity.py)
 removed that delay.
 """
 import numpy as np

@@ -2,7 +2,7 @@
 
 **What it checks.** The explicit Newtonian viscous term with no-slip dummy
 walls, one of them moving (the wall velocity enters the ghost extrapolation of
-`solver/viscosity.py` and the Neumann condition of the projection), in a
+`solver/effects/viscosity.py` and the Neumann condition of the projection), in a
 periodic shear flow without body force.
 
 **Problem.** Fluid of kinematic viscosity nu at rest between plates z = 0 and
@@ -41,7 +41,7 @@ import math
 
 import numpy as np
 
-from solver.particles import FLUID
+from solver.core.particles import FLUID
 from verification import channel
 from verification.framework import Result
 

@@ -2,7 +2,7 @@
 
 **What it checks.** That the fibre ends of Mix 4 (2.5 % of steel fibres, the
 mix with the most) stay at the fibre length through a slump run, by both
-methods of `solver/fibres.py`, what each costs, and that the hard case stays
+methods of `solver/effects/fibres.py`, what each costs, and that the hard case stays
 stable: at both lift speeds the constraint holds at every step, no fibre end
 leaves the concrete, and nothing becomes NaN.
 
@@ -13,7 +13,7 @@ leaves the concrete, and nothing becomes NaN.
   equal and opposite forces along the link enter the predictor, Eq. (6), and
   the whole step (projection and implicit viscous solve) is solved again, until
   every fibre is within 1e-5. The force per fibre is the secant root of its
-  length error (solver/fibres.py).
+  length error (solver/effects/fibres.py).
 - `"projection"` (the default): after Eq. (12) both ends move along their link
   to L0, midpoint kept, velocities left to the flow; one pass, no re-solve.
   (`"rigid"` also removes the stretching velocity; reports/verification/fibre_shear.md
@@ -34,7 +34,7 @@ full level the penalty at 1 m/s too.
 the constraint, the largest error that one step of the flow makes before it,
 the attempts per step (penalty), the wall time per step of each run, and the
 fraction of fibre ends with fewer than three fluid neighbours within 2 r0 at
-the end (`solver.slump.coherent`: an end that left the concrete). Between the
+the end (`solver.measure.slump.coherent`: an end that left the concrete). Between the
 two methods at 0.15 m/s: the spread at the end and the fluid velocities
 (largest difference over the fluid, relative to the largest speed), which say
 how much the penalty's forces disturb the flow that the fibres only mark.
@@ -62,9 +62,9 @@ separate from chance. (The earlier version of this page, with the stretching
 rate removed from the ends, `"rigid"`, had 3 stray ends in both runs.) These
 runs used the friction law as it was before 2026-12-15, a traction spread over
 the kernel support alone; the law now acts in series with the no-slip viscous
-stress (solver/friction.py), which lowers the quick share above the cone's top
+stress (solver/effects/friction.py), which lowers the quick share above the cone's top
 to 18.6 %, the no-slip wall's. This page has not been re-run with it, nor
-with the unilateral wall contact (solver/projection.py), with which that
+with the unilateral wall contact (solver/step/projection.py), with which that
 quick run carries none: most of what the cone held was its suction.
 
 **Tolerances.** The paper's 1e-5 for both methods; the projection is exact, so
@@ -77,9 +77,12 @@ import time
 
 import numpy as np
 
-from solver import fibres, scene, slump
-from solver.particles import FLUID
-from solver.simulation import Simulation
+from solver.core import species
+
+from solver import scene
+from solver.measure import slump
+from solver.core.particles import FLUID
+from solver.step.simulation import Simulation
 from verification.framework import Result
 
 SCENE = "validation/scenes/mix4.toml"
@@ -104,7 +107,7 @@ def simulate(particles, end_time, constraint, lift_speed):
     fluid = st.kind == FLUID
     order = np.argsort(st.pid)
     stuck = slump.coherent(st.x[fluid], sim.dx, 3)
-    ends = (st.tag >= fibres.FIBRE_TAG0)[fluid]
+    ends = species.is_fibre_end(st.tag)[fluid]
     spread = slump.measure_spread(st.x[fluid], sim.dx)[0]
     return {
         "sim": sim, "rec": rec, "v": st.v[order][fluid[order]], "spread": spread,

@@ -1,6 +1,6 @@
 """# Fibres in plane Couette flow: the rigid length, Jeffery's orbit, the flow around them
 
-**What it checks.** The `fibres` effect (`solver/fibres.py`, paper section 8)
+**What it checks.** The `fibres` effect (`solver/effects/fibres.py`, paper section 8)
 inside the real SPH step. A fibre is two fluid particles, its ends, carried by
 the flow like any other; after the position update, Eq. (12), every link is
 projected back to its length L0 (midpoint kept; `fibres.constraint =
@@ -57,7 +57,7 @@ particles) (Table 3's rule n = round(phi_f N)) and `fibres.density` = 2
 `material.density`, so that an end's assigned volume rho_s phi_f V / (2 n rho)
 is V / N, the bulk's: the ends carry no mass excess into the kernel sums (the
 steel's, 1.6 times the bulk's at Mix 4, is a different question: it adds a
-density-relaxation transient, solver/fibres.py). `fibres.constraint =
+density-relaxation transient, solver/effects/fibres.py). `fibres.constraint =
 "projection"` (the default). Run to gamma t = 4 (a fibre at 45 degrees turns to 11), sampled
 every 0.25. Full level: N = 12, 18, 24; quick: N = 12 to gamma t = 2.
 
@@ -171,9 +171,10 @@ import time
 
 import numpy as np
 
-from solver import fibres, scene
-from solver.particles import FLUID
-from solver.simulation import Simulation
+from solver.effects import fibres
+from solver import scene
+from solver.core.particles import FLUID
+from solver.step.simulation import Simulation
 from verification import channel
 from verification.framework import Result
 

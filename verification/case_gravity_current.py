@@ -41,7 +41,7 @@ t = 0.5, 1, 2, 3, 4 and 5 s. Full level: 2,000, 5,000 and 15,000 particles
 (r0 = 13.6, 10.3 and 7.2 mm; the paper's 6.15 mm is 23,581 in the cone);
 quick level (the pytest test): 2,000.
 
-**Comparison.** The front r_N is the slump pages' (solver/slump.py): the
+**Comparison.** The front r_N is the slump pages' (solver/measure/slump.py): the
 mean over 72 sectors of 5 degrees of the outermost particle's radius, plus
 half a spacing (a particle stands for the cube of fluid about it); the
 profile the mean column top per radial bin. Its relative difference from the similarity law
@@ -81,7 +81,7 @@ than their volume run ahead, the most dilated the most. At 5,338 particles
 about two spacings' worth of fluid stands in three layers. Nothing in the
 model closes such a layer: where a pressure row's support holds a free-surface
 particle, and in a layer three spacings deep every row's does, the density relaxation
-corrects compression only (solver/projection.py, "Density invariance"), so
+corrects compression only (solver/step/projection.py, "Density invariance"), so
 an expanded thin layer stays expanded, and a thicker layer carries more
 flux (h^3). The profile (the mean column top per radial bin, as the slump
 pages draw it) shows the same layer from above: inside the front it lies
@@ -91,7 +91,7 @@ full of holes, which lower the columns' mean. And it shows what a particle
 layer cannot do: it does not taper below about two spacings, and ends in a
 step of 10 to 17 mm where the similarity profile goes to zero.
 
-The plate's kinematic condition (solver/boundaries.py, since 2026-12-18).
+The plate's kinematic condition (solver/step/boundaries.py, since 2026-12-18).
 Before it the no-slip plate held the layer by its viscous ghost and the
 projection's contact alone, and the 2,002-particle current sank into it:
 at 5 s 265 of its particles were below the plate's surface, down to 0.86 r0
@@ -117,9 +117,10 @@ import time
 
 import numpy as np
 
-from solver import scene, slump
-from solver.particles import FLUID
-from solver.simulation import Simulation
+from solver import scene
+from solver.measure import slump
+from solver.core.particles import FLUID
+from solver.step.simulation import Simulation
 from verification.framework import Result
 
 RHO, ETA, G = 2454.0, 50.0, 9.81
@@ -165,7 +166,7 @@ def measure(sim):
     """Front radius (m), the height at the axis (m), the surface height profile (bin centres, heights; m) and the
     layer's dilation inside half the front radius (its height over the fluid volume per unit plate area there).
 
-    The front and the profile are the slump pages' own (solver.slump): the mean over 5-degree sectors of the
+    The front and the profile are the slump pages' own (solver.measure.slump): the mean over 5-degree sectors of the
     outermost particle's radius plus r0 / 2, and the mean column top per radial bin.
     """
     st, dx = sim.state, sim.dx

@@ -47,7 +47,7 @@ case is a part of this file and its own pytest test (`PARTS`).
   collapse decelerates towards its stop, where the shear rate hovers near
   yield and the iteration converges slowly (up to its limit of 30 per step,
   `viscosity.nonlinear_max_iterations`, or until it stalls, five iterates
-  without a smaller change: solver/viscosity.py), which is what the viscous
+  without a smaller change: solver/effects/viscosity.py), which is what the viscous
   cost per step in the table and the figure shows.
 
 **Levels.** Quick (the pytest tests): r0 = 2 cm (225 fluid particles in the
@@ -63,8 +63,8 @@ import math
 import numpy as np
 
 from solver import scene
-from solver.particles import FLUID
-from solver.simulation import Simulation
+from solver.core.particles import FLUID
+from solver.step.simulation import Simulation
 from verification.framework import Result
 
 RHO, G, M = 2300.0, 9.81, 1e5

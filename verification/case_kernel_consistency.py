@@ -1,9 +1,9 @@
 """# Kernel consistency: partition of unity and linear reproduction
 
 **What it checks.** The corrected kernel and corrected gradient of the paper,
-Eqs. (17)-(19) (Bonet & Lok 1999 mixed correction, `solver/correction.py`), on
-the cubic spline of Eq. (16) (`solver/kernels.py`) with the neighbour lists of
-`solver/neighbours.py`: that the corrected kernel is a partition of unity and
+Eqs. (17)-(19) (Bonet & Lok 1999 mixed correction, `solver/sph/correction.py`), on
+the cubic spline of Eq. (16) (`solver/sph/kernels.py`) with the neighbour lists of
+`solver/sph/neighbours.py`: that the corrected kernel is a partition of unity and
 the corrected gradient differentiates linear fields exactly, on ordered,
 disordered, free-surface and wall-adjacent particle sets, and how far the
 uncorrected kernel is from both.
@@ -66,7 +66,7 @@ the rounding is also multiplied by the condition number of M_a, at most 10
 where the correction is applied, i.e. about 1e-13. Particles in fallback
 (condition number of M above 10: M^-1 := I) would be excluded from both
 round-off checks and counted; none fell back in any set. Cross-checks of the
-plain kernel against the closed-form sums of `solver/kernels.py` (the same
+plain kernel against the closed-form sums of `solver/sph/kernels.py` (the same
 numbers summed two ways, round-off only: <= 1e-12): on the ordered lattice
 abs(S - 1) = 1 - lattice_sum(1.3) and the plain gradient error is
 1 - lattice_moment(1.3)/3 (by cubic symmetry M = lattice_moment/3 I); in the
@@ -120,7 +120,7 @@ compilation when its cache is cold.
 """
 import numpy as np
 
-from solver import correction, kernels, neighbours
+from solver.sph import correction, kernels, neighbours
 from verification.framework import Result
 
 R0 = 0.01  # particle spacing r0, m
@@ -265,7 +265,7 @@ def run(level):
         res.check(f"fallback particles, {name}", s["fallback"][m].sum())
     res.markdown("\n".join(lines) + "\n\n" + "\n".join(counts))
 
-    # The plain kernel on the lattice against the closed-form lattice sums of solver/kernels.py
+    # The plain kernel on the lattice against the closed-form lattice sums of solver/sph/kernels.py
     o, fs = sets["ordered"], sets["free surface, lattice"]
     lat_sum, lat_moment = kernels.lattice_sum(RATIO), kernels.lattice_moment(RATIO)
     res.check("ordered: plain kernel-sum error minus (1 - lattice_sum)", np.abs(o["pu_plain"] - (1 - lat_sum)).max(), 1e-12)

@@ -1,7 +1,7 @@
 """# Poiseuille start-up between two plates
 
 **What it checks.** The explicit Newtonian viscous term (Morris, Fox & Zhu
-1997 Laplacian, `solver/viscosity.py`) with no-slip dummy-particle walls, the
+1997 Laplacian, `solver/effects/viscosity.py`) with no-slip dummy-particle walls, the
 body force of the `gravity` effect, and a pressure projection that must leave a
 unidirectional shear flow alone (periodic in x and y, no free surface: the
 pressure solve is a pure Neumann problem).

@@ -1,6 +1,6 @@
 """# Velocity smoothing (paper Eq. (21)): what it does to the channel flows
 
-**What it measures.** The `smoothing` effect (`solver/smoothing.py`), the
+**What it measures.** The `smoothing` effect (`solver/effects/smoothing.py`), the
 paper's Eq. (21) applied to every projected velocity before the position
 update, v <- (1 - s) v + s sum_b V_b v_b W~_ab (corrected kernel, self term
 included, dummy particles carrying the viscous term's ghost velocities), at
@@ -62,7 +62,7 @@ Q_mod / Q_exact. The per-call cost of the smoothing kernel, timed with
 Poiseuille state (20 calls after a warm-up), against the mean step of that
 run. Near the wall: one smoothing of the linear shear u = g z on the N = 20
 channel, the change of the first fluid layer over g r0 for the chosen ghost
-treatment and for the two alternatives `solver/smoothing.py` discusses
+treatment and for the two alternatives `solver/effects/smoothing.py` discusses
 (fluid neighbours only, renormalised; dummy particles at their own velocity).
 
 **Tolerances** (set from the model and the two cases' own errors before the
@@ -116,8 +116,8 @@ import time
 
 import numpy as np
 
-from solver import kernels
-from solver.particles import FLUID
+from solver.sph import kernels
+from solver.core.particles import FLUID
 from verification import case_bingham_channel as B
 from verification import case_poiseuille as P
 from verification import channel

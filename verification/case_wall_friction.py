@@ -1,6 +1,6 @@
 """# Wall friction: a slip law that does not change with resolution
 
-**What it checks.** The `friction` wall condition of `solver/friction.py`: a
+**What it checks.** The `friction` wall condition of `solver/effects/friction.py`: a
 traction on the fluid proportional to its slip against the wall,
 
     t = -c (v - v_w)_t,        c = wall.friction_coefficient (Pa s/m),
@@ -26,7 +26,7 @@ m/s, with a viscosity (1e4 Pa s) whose slip length mu / c = 10 m is far beyond
 H, so that it moves as a rigid plug. (Without gravity nothing presses the
 layer on the plate: the density relaxation's round-off push lifts it off, the
 pressure's unilateral contact lets it go, and a wall out of contact has no
-friction, solver/projection.py.) The traction decelerates it as rho H du/dt = -c u:
+friction, solver/step/projection.py.) The traction decelerates it as rho H du/dt = -c u:
 
     u(t) = u0 exp(-c t / (rho H)).
 
@@ -80,9 +80,10 @@ import math
 
 import numpy as np
 
-from solver import abrams, scene
-from solver.particles import FLUID
-from solver.simulation import Simulation
+from solver.scene.templates import abrams
+from solver import scene
+from solver.core.particles import FLUID
+from solver.step.simulation import Simulation
 from verification import channel
 from verification.framework import Result
 

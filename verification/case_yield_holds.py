@@ -1,7 +1,7 @@
 """# Yield stress holds: a Bingham layer below its yield stress stays put
 
 **What it checks.** That a Papanastasiou-Bingham material (paper Eq. (5),
-`solver/rheology.py`) whose stresses are below tau0 everywhere does not flow:
+`solver/core/rheology.py`) whose stresses are below tau0 everywhere does not flow:
 through the implicit viscous solve at the paper's m = 1e5 s, with a free
 surface, a no-slip dummy-particle bed and the projection, the material creeps
 no faster than the regularisation allows, and it does so at a time step that
@@ -75,7 +75,7 @@ vertical creep is a fifteenth to a thirtieth of U_c. The control flows at
 5.2 cm/s after 0.5 s, 3.4e5 U_c.
 
 **What this case found.** Until the implicit viscous solve moved after the
-projection (`solver/viscosity.py`, `correct_velocity`), the predictor loaded
+projection (`solver/effects/viscosity.py`, `correct_velocity`), the predictor loaded
 it with gravity: the layer then hung on its viscous normal stresses, the
 pressure came out 0 instead of hydrostatic, the sag counted as shear rate and
 the creep accelerated without bound (its L2 error grew from 2 % at 0.2 s to
@@ -86,8 +86,8 @@ from scipy.integrate import cumulative_trapezoid
 from scipy.optimize import brentq
 
 from solver import scene
-from solver.particles import FLUID
-from solver.simulation import Simulation
+from solver.core.particles import FLUID
+from solver.step.simulation import Simulation
 from verification.framework import Result
 
 RHO, ETA, TAU0, M, H, G = 2300.0, 10.0, 200.0, 1e5, 0.05, 9.81

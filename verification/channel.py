@@ -13,8 +13,8 @@ import time
 import numpy as np
 
 from solver import scene
-from solver.particles import FLUID
-from solver.simulation import Simulation
+from solver.core.particles import FLUID
+from solver.step.simulation import Simulation
 
 PERIOD = 8  # periodic box length in spacings: >= 3 kernel supports (2.6 r0 each)
 

@@ -32,7 +32,7 @@ from pathlib import Path
 
 import matplotlib
 
-from solver import io as solver_io
+from solver.run import io as solver_io
 
 matplotlib.use("Agg")
 
@@ -146,7 +146,7 @@ def provenance():
 
 
 def _atomic_write(path, text):
-    """A page, atomically (solver.io: fsynced, with the umask's permissions), its folder made if missing."""
+    """A page, atomically (solver.run.io: fsynced, with the umask's permissions), its folder made if missing."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     solver_io.write_text_atomic(path, text)

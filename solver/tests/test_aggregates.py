@@ -1,4 +1,4 @@
-"""Aggregates as tagged particles (paper section 7, solver/aggregates.py): counts, volumes, the draw.
+"""Aggregates as tagged particles (paper section 7, solver/effects/aggregates.py): counts, volumes, the draw.
 
 Setup: a free cube of fluid 0.1 m on a side at r0 = 5 mm (8,000 particles,
 125 mm^3 each), with one class of 10 mm spheres (524 mm^3, four times the
@@ -14,10 +14,10 @@ import numpy as np
 import pytest
 
 from solver import scene
-from solver.aggregates import classes
-from solver.particles import FLUID
-from solver.scene import SceneError
-from solver.simulation import Simulation
+from solver.effects.aggregates import classes
+from solver.core.particles import FLUID
+from solver.core.errors import SceneError
+from solver.step.simulation import Simulation
 
 SIDE, R0, RHO = 0.1, 0.005, 2454.0
 SPHERE = math.pi * 0.010**3 / 6

@@ -1,10 +1,10 @@
-"""solver.allocator: a large array freed and allocated again is not faulted in again (glibc)."""
+"""solver.core.allocator: a large array freed and allocated again is not faulted in again (glibc)."""
 import resource
 
 import numpy as np
 import pytest
 
-from solver import allocator
+from solver.core import allocator
 
 WORDS = 2**24  # 128 MiB of float64, far above glibc's largest mmap threshold (32 MiB)
 HUGE_PAGES = WORDS * 8 // 2**21  # a fresh mapping faults in at least one per 2 MiB huge page (64), 4 KiB pages 32,768

@@ -1,8 +1,8 @@
-"""solver.blas: a Simulation holds the BLAS of numpy and scipy to one thread (its loops are Numba's)."""
+"""solver.linalg.blas: a Simulation holds the BLAS of numpy and scipy to one thread (its loops are Numba's)."""
 import numpy as np
 from threadpoolctl import threadpool_info
 
-from solver import blas
+from solver.linalg import blas
 
 
 def test_every_blas_library_is_on_one_thread_after_the_limit():

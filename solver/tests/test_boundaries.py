@@ -1,4 +1,4 @@
-"""The kinematic condition of every wall (solver/boundaries.py): nothing moves into a wall, whatever its slip.
+"""The kinematic condition of every wall (solver/step/boundaries.py): nothing moves into a wall, whatever its slip.
 
 Setup: a periodic layer of water 5 cm deep (r0 = 1 cm) on a plate, for each
 wall condition (no-slip, free-slip, friction), the plate at rest or moving
@@ -15,9 +15,10 @@ exactly; the weighted mean is normalised, 1e-15), for every condition.
 import numpy as np
 import pytest
 
-from solver import boundaries, scene
-from solver.particles import FLUID
-from solver.simulation import Simulation
+from solver.step import boundaries
+from solver import scene
+from solver.core.particles import FLUID
+from solver.step.simulation import Simulation
 
 R0, DEPTH, U = 0.01, 0.05, 0.2
 

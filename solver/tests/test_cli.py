@@ -18,10 +18,11 @@ import numba
 import numpy as np
 import pytest
 
-from solver import io, scene
-from solver.cli import main
-from solver.particles import FLUID
-from solver.run import MODEL_REVISION
+from solver.run import io
+from solver import scene
+from solver.run.cli import main
+from solver.core.particles import FLUID
+from solver.run.runner import MODEL_REVISION
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -267,7 +268,7 @@ def test_resume_after_kill_ends_where_an_uninterrupted_run_ends(uninterrupted, t
     path, a = uninterrupted
     b = tmp_path / "B"
     log = (tmp_path / "B.log").open("w")
-    proc = subprocess.Popen([sys.executable, "-m", "solver.cli", "run", str(path), "--out", str(b)],
+    proc = subprocess.Popen([sys.executable, "-m", "solver.run.cli", "run", str(path), "--out", str(b)],
                             cwd=REPO, stdout=log, stderr=subprocess.STDOUT)
     try:
         deadline = time.monotonic() + 300

@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 from solver import scene
-from solver.particles import FLUID
-from solver.simulation import Simulation
+from solver.core.particles import FLUID
+from solver.step.simulation import Simulation
 
 SCENE = Path(__file__).resolve().parents[2] / "validation" / "scenes" / "column_collapse.toml"
 

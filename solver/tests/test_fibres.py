@@ -1,4 +1,4 @@
-"""Steel fibres (solver/fibres.py): Table 3's counts, random placement, the rigid link.
+"""Steel fibres (solver/effects/fibres.py): Table 3's counts, random placement, the rigid link.
 
 Setup: Table 3's rule on the Abrams cone at the paper's 23,581 particles; random
 fibres in a cone and in a cube; pairs of end particles perturbed at random or
@@ -19,9 +19,15 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from solver import abrams, fibres, geometry, scene
-from solver.particles import FLUID, Particles
-from solver.simulation import Simulation
+from solver.core import species
+
+from solver.scene.templates import abrams
+from solver import effects
+from solver.effects import fibres
+from solver.core import geometry
+from solver import scene
+from solver.core.particles import FLUID, Particles
+from solver.step.simulation import Simulation
 from validation import mixes
 
 EPS = np.finfo(float).eps
@@ -168,7 +174,7 @@ def _pairs_state(rng, n_fibres=50, n_bulk=150, L0=0.03, jitter=0.1):
     ends = fibres.place(n_fibres, L0, lambda p: np.ones(len(p), dtype=bool), np.zeros(3), np.ones(3), rng)
     ends += rng.uniform(-jitter * L0, jitter * L0, ends.shape)
     x = np.concatenate([ends.reshape(-1, 3), rng.random((n_bulk, 3))])
-    tag = np.concatenate([fibres.FIBRE_TAG0 + np.repeat(np.arange(n_fibres), 2), np.zeros(n_bulk)]).astype(np.int32)
+    tag = np.concatenate([species.FIBRE_TAG0 + np.repeat(np.arange(n_fibres), 2), np.zeros(n_bulk)]).astype(np.int32)
     order = rng.permutation(len(x))
     v = rng.standard_normal((len(x), 3))
     where = np.argsort(order)[: 2 * n_fibres].reshape(n_fibres, 2)  # new index of each end
@@ -222,7 +228,7 @@ def test_projection_periodic_minimum_image():
     raw = _raw()
     raw["domain"] = {"lo": [0.0, 0.0, 0.0], "hi": [1.0, 1.0, 1.0], "periodic": [True, False, False]}
     raw["fluid"] = [{"shape": "box", "lo": [0.0, 0.0, 0.0], "hi": [1.0, 1.0, 0.5]}]
-    st = _state(np.array([[0.005, 0.5, 0.2], [0.995, 0.5, 0.2]]), np.zeros((2, 3)), np.full(2, fibres.FIBRE_TAG0, np.int32))
+    st = _state(np.array([[0.005, 0.5, 0.2], [0.995, 0.5, 0.2]]), np.zeros((2, 3)), np.full(2, species.FIBRE_TAG0, np.int32))
 
     _effect(raw).correct_positions(SimpleNamespace(state=st), 1e-3)
 
@@ -230,7 +236,7 @@ def test_projection_periodic_minimum_image():
 
 
 def test_unpaired_end_is_refused():
-    st = _state(np.zeros((3, 3)), np.zeros((3, 3)), np.array([fibres.FIBRE_TAG0, fibres.FIBRE_TAG0, fibres.FIBRE_TAG0 + 1], np.int32))
+    st = _state(np.zeros((3, 3)), np.zeros((3, 3)), np.array([species.FIBRE_TAG0, species.FIBRE_TAG0, species.FIBRE_TAG0 + 1], np.int32))
     with pytest.raises(RuntimeError, match="tag 1000001 has 1 particles"):
         _effect(_raw()).correct_positions(SimpleNamespace(state=st), 1e-3)
 
@@ -238,7 +244,7 @@ def test_unpaired_end_is_refused():
 def _advect(grad_v, p0, t_end, dt, L0=0.03, centre=(0.3, 0.2, 0.1)):
     """Two ends advected by v = grad_v x with explicit Euler steps, the projection after each; returns the direction."""
     c, p0 = np.asarray(centre), np.asarray(p0) / np.linalg.norm(p0)
-    st = _state(np.array([c - 0.5 * L0 * p0, c + 0.5 * L0 * p0]), np.zeros((2, 3)), np.full(2, fibres.FIBRE_TAG0, np.int32))
+    st = _state(np.array([c - 0.5 * L0 * p0, c + 0.5 * L0 * p0]), np.zeros((2, 3)), np.full(2, species.FIBRE_TAG0, np.int32))
     effect = _effect(_raw())
     ctx = SimpleNamespace(state=st)
     steps = round(t_end / dt)
@@ -341,10 +347,10 @@ def test_populate_counts_and_volumes(boxes):
     volume = float(plain.vol[plain.kind == FLUID].sum())
     n = round(PHI * n_fluid)
 
-    ends = st.tag >= fibres.FIBRE_TAG0
+    ends = species.is_fibre_end(st.tag)
     assert (len(st), int((st.kind == FLUID).sum())) == (len(plain), n_fluid) == (4096, 4096)
     assert n == 102 and int(ends.sum()) == 2 * n
-    assert np.array_equal(np.bincount(st.tag[ends] - fibres.FIBRE_TAG0), np.full(n, 2))
+    assert np.array_equal(np.bincount(st.tag[ends] - species.FIBRE_TAG0), np.full(n, 2))
     assert np.array_equal(np.sort(st.pid), np.sort(plain.pid))
     v_end = fibres.counts(volume, n_fluid, PHI, 7800.0, 2381.4)[2]
     assert np.all(st.vol[ends] == v_end)
@@ -359,7 +365,7 @@ def test_populate_positions(boxes):
     """Ends r0/2 inside the box at length L0; only the replaced particles moved; no two particles closer than r0/2."""
     plain, sim, _ = boxes
     st = sim.state
-    ends = st.tag >= fibres.FIBRE_TAG0
+    ends = species.is_fibre_end(st.tag)
     first, second = fibres.pairs(st.tag)
     box = geometry.Box(np.zeros(3), np.full(3, 0.16))
 
@@ -393,7 +399,7 @@ def test_step_holds_the_length(boxes):
     ``projection.density_relaxation = 0``: with the default 1 the uneven assigned volumes
     (ends 1.70 times the bulk's, kernel sums 1.13 against 0.99) are evened out by the
     relaxation in the first steps, ~0.05 m/s here, which stretches the links by 6e-3
-    in this step (see solver/fibres.py; not what this test is about).
+    in this step (see solver/effects/fibres.py; not what this test is about).
     """
     _, _, raw = boxes
     raw = dict(raw, effects=["gravity", "fibres"], projection={"density_relaxation": 0.0})
@@ -437,7 +443,7 @@ def test_penalty_holds_the_length(boxes):
     assert e["fibres.length_error_after"] <= 1e-5 and e["fibres.iterations"] >= 2
     first, second = fibres.pairs(sim.state.tag)
     assert fibres.link_errors(sim.state.x, first, second, 0.03, np.zeros(3)).max() <= 1e-5
-    from solver.simulation import BlowUp
+    from solver.core.errors import BlowUp
 
     with pytest.raises(BlowUp, match=r"fibres\.max_iterations = 1 attempts"):
         _spinning(raw, constraint="penalty", max_iterations=1).step()
@@ -481,7 +487,7 @@ def test_with_aggregates():
     by_pid = np.argsort(st.pid)
     assert np.array_equal(st.tag[by_pid][before.pid[stones]], before.tag[stones])
     assert np.array_equal(st.vol[by_pid][before.pid[stones]], before.vol[stones])
-    assert int((st.tag >= fibres.FIBRE_TAG0).sum()) == 2 * round(PHI * 4096)
+    assert int(species.is_fibre_end(st.tag).sum()) == 2 * round(PHI * 4096)
     assert st.vol[st.kind == FLUID].sum() == pytest.approx(before.vol[before.kind == FLUID].sum(), rel=1e-12)
 
 
@@ -496,5 +502,5 @@ def test_position_effects_come_first():
 
 
 def test_effect_registered():
-    assert scene.effect_registry()["fibres"] is fibres.Fibres
+    assert effects.registry()["fibres"] is fibres.Fibres
     assert {k.path for k in fibres.Fibres.keys} <= {k.path for k in scene.all_keys()}

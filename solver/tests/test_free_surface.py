@@ -1,4 +1,4 @@
-"""Free-surface detection: the div r criterion, then the scan region (solver.projection).
+"""Free-surface detection: the div r criterion, then the scan region (solver.step.projection).
 
 Setup: a sheet of n lattice layers (positions jittered by up to 0.2 r0) at rest
 on a plate of dummy particles, periodic in x and y (r0 = 1 cm, h = 1.3 r0): the
@@ -21,8 +21,8 @@ import numpy as np
 import pytest
 
 from solver import scene
-from solver.projection import position_divergence, wetness
-from solver.simulation import Simulation
+from solver.step.projection import position_divergence, wetness
+from solver.step.simulation import Simulation
 
 R0 = 0.01
 PERIOD = 8

@@ -1,4 +1,4 @@
-"""Wall friction (solver/friction.py): the traction -c (v - v_w)_t, independent of resolution.
+"""Wall friction (solver/effects/friction.py): the traction -c (v - v_w)_t, independent of resolution.
 
 Setup: a layer of depth h on a friction plate, periodic along the plate, held
 on it by gravity, sliding at u0. (Without gravity nothing presses it on the
@@ -20,12 +20,11 @@ Laplacian's kappa, the same lattice moment), and within 1.5 % once it has slid
 """
 import math
 
-import numpy as np
 import pytest
 
 from solver import scene
-from solver.particles import FLUID
-from solver.simulation import Simulation
+from solver.core.particles import FLUID
+from solver.step.simulation import Simulation
 
 RHO, DEPTH, C, U0, ETA = 1000.0, 0.05, 1000.0, 0.1, 1e4
 

@@ -3,7 +3,7 @@ and the composition of a scene's effects."""
 import numpy as np
 import pytest
 
-from solver import geometry
+from solver.core import geometry
 
 DX = 0.01
 LO, HI = [-0.1, -0.1, -0.1], [0.2, 0.2, 0.4]
@@ -54,7 +54,7 @@ def test_cone_on_plate_shares_no_particle():
 
 def test_only_declared_effects_are_built(tmp_path):
     from solver import scene
-    from solver.simulation import Simulation
+    from solver.step.simulation import Simulation
 
     path = tmp_path / "s.toml"
     path.write_text(

@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from solver import scene
-from solver.particles import FLUID
-from solver.simulation import Simulation
+from solver.core.particles import FLUID
+from solver.step.simulation import Simulation
 
 TANK = """
 effects = ["gravity"]

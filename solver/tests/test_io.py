@@ -1,4 +1,4 @@
-"""Tests of solver.io: VTKHDF series read back by pyvista/VTK, atomic writers, checkpoints."""
+"""Tests of solver.run.io: VTKHDF series read back by pyvista/VTK, atomic writers, checkpoints."""
 
 import json
 import os
@@ -13,8 +13,8 @@ import pytest
 import pyvista
 import vtk
 
-from solver import io
-from solver.io import OutputError, VTKHDFSeries, check_writable, load_checkpoint, save_checkpoint, write_json_atomic
+from solver.run import io
+from solver.run.io import OutputError, VTKHDFSeries, check_writable, load_checkpoint, save_checkpoint, write_json_atomic
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -187,7 +187,7 @@ def test_sigkill_during_appends_leaves_a_readable_series(tmp_path):
     path = tmp_path / "particles.vtkhdf"
     script = (
         "import numpy as np\n"
-        "from solver.io import VTKHDFSeries\n"
+        "from solver.run.io import VTKHDFSeries\n"
         f"s = VTKHDFSeries({str(path)!r})\n"
         "rng = np.random.default_rng(0)\n"
         "for i in range(100000):\n"

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from scipy import integrate
 
-from solver import correction, kernels, neighbours
+from solver.sph import correction, kernels, neighbours
 
 H_RATIO = 1.3
 

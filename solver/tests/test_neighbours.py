@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from solver import neighbours
+from solver.sph import neighbours
 
 
 def _brute(x, rmax, lo, hi, periodic):

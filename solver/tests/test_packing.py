@@ -1,4 +1,4 @@
-"""Random fill and packing (solver/geometry.random_fill, solver/packing.py).
+"""Random fill and packing (solver/geometry.random_fill, solver/step/packing.py).
 
 Setup: the slump cone of Mix 1 at 2,000 particles, filled at random
 (``cone.placement = "random"``), and a lattice cube with aggregates of four
@@ -11,9 +11,13 @@ below 10 %, moving only fluid positions and keeping them inside the region.
 import numpy as np
 import pytest
 
-from solver import fibres, geometry, scene
-from solver.particles import FLUID
-from solver.simulation import Simulation
+from solver.core import species
+
+from solver.effects import fibres
+from solver.core import geometry
+from solver import scene
+from solver.core.particles import FLUID
+from solver.step.simulation import Simulation
 
 MIX1 = "validation/scenes/mix1.toml"
 
@@ -81,7 +85,7 @@ def test_packing_keeps_fibre_ends_and_their_length():
     over = ["resolution.particles=2000", "cone.placement=random", "resolution.packing=10",
             'effects=["gravity", "viscosity", "fibres"]', "fibres.volume_fraction=0.025"]
     raw, packed = (Simulation(scene.load(MIX1, over[:2] + over[3:])), Simulation(scene.load(MIX1, over)))
-    ends = [s.state.tag >= fibres.FIBRE_TAG0 for s in (raw, packed)]
+    ends = [species.is_fibre_end(s.state.tag) for s in (raw, packed)]
     assert ends[1].sum() == 2 * 50
     # the same fibres at the same places, at their exact length, while the rest moved
     key = [np.argsort(s.state.tag[e] * 2**20 + s.state.pid[e]) for s, e in zip((raw, packed), ends)]

@@ -3,7 +3,7 @@
 Setup: P = sin(pi x) sin(pi y) sin(pi z) on the unit cube, nabla^2 P = -3 pi^2 P.
 The unknowns are the lattice particles inside the cube; the particles of a shell
 one kernel support thick outside it carry the exact P (Dirichlet). The matrix is
-the one the projection assembles (solver.projection._assemble): the renormalised
+the one the projection assembles (solver.step.projection._assemble): the renormalised
 Morris Laplacian, symmetric positive definite.
 Reference: the exact P. Verdict: the relative L2 error falls at least at order
 1.8 from r0 = 1/8 to 1/20 at fixed h / r0 = 1.3 (second order expected: the
@@ -13,9 +13,9 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from solver import kernels, neighbours
-from solver.correction import kernel_values
-from solver.projection import _assemble
+from solver.sph import kernels, neighbours
+from solver.sph.correction import kernel_values
+from solver.step.projection import _assemble
 
 H_RATIO = 1.3
 

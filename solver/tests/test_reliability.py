@@ -24,8 +24,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from solver import io, run, scene
-from solver.cli import main
+from solver.run import io
+from solver import scene
+from solver.run.cli import main
 from solver.tests.test_cli import TANK as CLI_TANK
 
 REPO = Path(__file__).resolve().parents[2]
@@ -327,7 +328,7 @@ def test_output_folder_failing_mid_run_gives_one_line_exit_2_and_a_resumable_run
 # --- fault injection: kills at random moments, each followed by --resume -----------------------------------------
 
 def _start(path, out, resume, overwrite):
-    argv = [sys.executable, "-m", "solver.cli", "run", str(path), "--resume" if resume else "--out", str(out)]
+    argv = [sys.executable, "-m", "solver.run.cli", "run", str(path), "--resume" if resume else "--out", str(out)]
     return subprocess.Popen(argv + (["--overwrite"] if overwrite else []), cwd=REPO, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
 

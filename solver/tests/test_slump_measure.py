@@ -1,4 +1,4 @@
-"""Slump-flow measurements on particle sets of known geometry (solver/slump.py).
+"""Slump-flow measurements on particle sets of known geometry (solver/measure/slump.py).
 
 Shapes are filled on a lattice of spacing r0 with centres at (i + 1/2) r0, the way the scene generator fills
 regions. A lattice shape's outermost centre lies up to r0/2 (diagonally r0/sqrt 2) inside the true boundary, and
@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from solver import slump
+from solver.measure import slump
 
 R0 = 0.005
 

@@ -1,4 +1,4 @@
-"""The slump-flow scene (solver/abrams.py, template = "slump"): geometry, the cone holding the concrete, the measurements.
+"""The slump-flow scene (solver/scene/templates/abrams.py, template = "slump"): geometry, the cone holding the concrete, the measurements.
 
 Setup: the EN 12350-8 cone (R = 100 mm, r = 50 mm, H = 300 mm) on a friction
 plate, Mix 1's density, viscosity and yield stress, coarse (about 1,500
@@ -16,12 +16,13 @@ import re
 import numpy as np
 import pytest
 
-from solver import abrams, scene
-from solver.io import VTKHDFSeries
-from solver.particles import FLUID
-from solver.run import Runner
-from solver.scene import SceneError
-from solver.simulation import Simulation
+from solver.scene.templates import abrams
+from solver import scene
+from solver.run.io import VTKHDFSeries
+from solver.core.particles import FLUID
+from solver.run.runner import Runner
+from solver.core.errors import SceneError
+from solver.step.simulation import Simulation
 
 MIX1 = {"template": "slump", "effects": ["gravity", "viscosity"],
         "material": {"density": 2454.0, "plastic_viscosity": 9.77, "yield_stress": 200.0},
@@ -61,7 +62,7 @@ def test_template_errors_name_the_key():
 
 def test_particles_out_of_reach_change_nothing():
     # The step leaves out the dummy particles that are neither the fluid's neighbours nor
-    # theirs (solver.simulation); taking every particle instead must give the same flow,
+    # theirs (solver.step.simulation); taking every particle instead must give the same flow,
     # to the solvers' tolerances (relative residuals 1e-8 on speeds of 0.1-1 m/s).
     reach, every = (Simulation(_scene(plate={"size": 0.9})) for _ in range(2))
     every.in_reach = lambda: np.arange(len(every.state))
@@ -89,7 +90,7 @@ def test_concrete_running_off_the_plate_ends_the_run(tmp_path):
     # lifted at 1 m/s from a 0.4 m plate with frictionless walls, the concrete crosses the 100 mm between the
     # cone's base and the plate's edge in a few tenths of a second; the run ends there, before its end time, as a
     # finished test whose diagnosis says why, not as a blow-up when the particle leaves the domain 20 mm further
-    # out (5 % of the plate beyond its edge, solver/abrams.py). 700 particles: the event, not the flow, is tested
+    # out (5 % of the plate beyond its edge, solver/scene/templates/abrams.py). 700 particles: the event, not the flow, is tested
     sc = _scene(walls={"base": "free-slip", "cone": "free-slip"}, cone={"lift_speed": 1.0},
                 run={"end_time": 0.5}, resolution={"particles": 700}, output={"progress_every": 1e-9})
     log = io.StringIO()

@@ -1,4 +1,4 @@
-"""Velocity smoothing (paper Eq. (21), solver/smoothing.py): what it keeps and what it diffuses.
+"""Velocity smoothing (paper Eq. (21), solver/effects/smoothing.py): what it keeps and what it diffuses.
 
 Setup: a channel of N = 12 lattice layers between two solid plates (periodic
 in x and y, four dummy layers each side), and a free cube of fluid (no walls,
@@ -9,15 +9,17 @@ field is kept; its first moment vanishes on a symmetric lattice, so a linear
 field is kept in the interior (and next to a no-slip wall, where the dummy
 particles carry the linear ghost extrapolation); u = z^2 gains s sigma^2,
 sigma^2 = sum_b W_ab dz^2 / sum_b W_ab the lattice second moment (0.502 r0^2
-at h = 1.3 r0), computed here from solver.kernels. Verdict: round-off
+at h = 1.3 r0), computed here from solver.sph.kernels. Verdict: round-off
 (1e-12 relative) for everything exact; scene errors name key, value and rule.
 """
 import numpy as np
 import pytest
 
-from solver import kernels, scene, smoothing
-from solver.particles import FLUID
-from solver.simulation import Simulation
+from solver.sph import kernels
+from solver import scene
+from solver.effects import smoothing
+from solver.core.particles import FLUID
+from solver.step.simulation import Simulation
 
 N = 12
 R0 = 1.0 / N

@@ -1,4 +1,4 @@
-"""Distribution statistics of aggregates and fibres (solver/statistics.py; paper Figs. 8-10 and 11-16).
+"""Distribution statistics of aggregates and fibres (solver/measure/statistics.py; paper Figs. 8-10 and 11-16).
 
 Setup: constructed point sets with exact answers (a slab's members, fibres all along one axis, a ring of
 tangential fibres), samples from known distributions (Weibull, isotropic directions, uniform discs), and a
@@ -21,9 +21,9 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from solver import statistics as st
-from solver.fibres import FIBRE_TAG0
-from solver.particles import FLUID, WALL
+from solver.measure import statistics as st
+from solver.core.species import FIBRE_TAG0
+from solver.core.particles import FLUID, WALL
 
 R, H0, N = 0.3, 0.03, 20_000
 R0 = (math.pi * R**2 * H0 / 2 / N) ** (1 / 3)  # the pancake's volume pi R^2 h0 / 2 over N particles

@@ -12,7 +12,7 @@ import math
 import pytest
 
 from solver import scene
-from solver.simulation import Simulation
+from solver.step.simulation import Simulation
 
 R0 = 0.01
 BOX = f"""

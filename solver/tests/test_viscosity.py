@@ -15,10 +15,11 @@ import math
 import numpy as np
 import pytest
 
-from solver import rheology, scene
-from solver.particles import FLUID
-from solver.simulation import Simulation
-from solver.viscosity import STALLED, Anderson
+from solver.core import rheology
+from solver import scene
+from solver.core.particles import FLUID
+from solver.step.simulation import Simulation
+from solver.effects.viscosity import STALLED, Anderson
 
 R0 = 0.01
 L = 16 * R0
@@ -149,13 +150,13 @@ def test_amg_v_cycle_is_pyamgs_and_a_regalerkined_hierarchy_preconditions_as_a_f
     """Setup: an unyielded plug (mu = 1e3, the rest 1) in a mass-plus-Laplacian matrix, as two Picard
     iterates see it: in the second the plug's edge has moved by one layer (particles flipping between
     yielded and unyielded). Reference: pyamg's own V-cycle, and a hierarchy built afresh on the second
-    matrix. Verdict: solver.viscosity.v_cycle gives pyamg's preconditioner to round-off; the first
+    matrix. Verdict: solver.effects.viscosity.v_cycle gives pyamg's preconditioner to round-off; the first
     iterate's hierarchy, reused whole on the second matrix, takes several times the iterations of a
     fresh one (79 against 11 to 1e-8), and regalerkin() wins back at least 90 % of that loss (14: its
     prolongators are still smoothed with the first matrix; in the Mix 1 slump step, where the Picard
     iterates differ less, it takes what a fresh hierarchy takes, benchmarks/journal/2026-12-15-lean-v-cycle.md). Every CG here
     converges, so each V-cycle is a valid (SPD) preconditioner of the second matrix."""
-    from solver.viscosity import amg_hierarchy, regalerkin, v_cycle
+    from solver.effects.viscosity import amg_hierarchy, regalerkin, v_cycle
 
     z = np.arange(14)[None, None, :] * np.ones((14, 14, 14))
     first, second = (np.where(z < edge, 1e3, 1.0) for edge in (7, 8))
@@ -177,10 +178,10 @@ def test_amg_v_cycle_is_pyamgs_and_a_regalerkined_hierarchy_preconditions_as_a_f
 def test_block_pcg_runs_each_column_as_cg_on_it_alone():
     """Setup: the plug matrix above, three right-hand sides of different sizes (one zero) and a start x0.
     Reference: scipy's cg on each column alone, with the same Jacobi preconditioner and the same absolute
-    tolerance. Verdict: solver.sparse.block_pcg takes each column's iteration count exactly and its
+    tolerance. Verdict: solver.linalg.sparse.block_pcg takes each column's iteration count exactly and its
     solution to 1e-10 of its size; the zero column, started from zero, takes no iteration."""
     import scipy.sparse.linalg as spla
-    from solver.sparse import block_pcg
+    from solver.linalg.sparse import block_pcg
 
     z = np.arange(14)[None, None, :] * np.ones((14, 14, 14))
     a = _viscous_matrix(np.where(z < 7, 1e3, 1.0))
@@ -204,12 +205,12 @@ def test_coupled_pcg_solves_the_tangential_wall_block_with_the_components_couple
     """Setup: the plug matrix above plus, on a tenth of its rows, the friction wall's block
     w_t (I - n n) + w_n n n with n off every axis (a cone's wall), w_t and w_n of the sizes of a
     drag at k dt = 7 and of an unyielded ghost. Reference: scipy's sparse direct solve of the
-    assembled 3n x 3n system. Verdict: solver.sparse.coupled_pcg's solution within 1e-8 of the
+    assembled 3n x 3n system. Verdict: solver.linalg.sparse.coupled_pcg's solution within 1e-8 of the
     reference's size (its tolerance 1e-10 of |b|, the system's condition about 1e3), and
     coupled_matmul gives the operator's product to round-off."""
     import scipy.sparse as sp
     from scipy.sparse.linalg import spsolve
-    from solver.sparse import coupled_matmul, coupled_pcg
+    from solver.linalg.sparse import coupled_matmul, coupled_pcg
 
     z = np.arange(14)[None, None, :] * np.ones((14, 14, 14))
     a = _viscous_matrix(np.where(z < 7, 1e3, 1.0))
@@ -237,13 +238,13 @@ def test_coupled_pcg_solves_the_tangential_wall_block_with_the_components_couple
 def test_block_pcg_gives_the_same_bits_on_one_thread_and_on_two():
     """Setup: the plug matrix above, three right-hand sides. Reference: the same solve on one Numba thread.
     Verdict: on two threads the iterations and the solution are identical to the last bit: the
-    reductions are summed over fixed row blocks (solver.sparse.CHUNKS), not over whatever rows a thread
+    reductions are summed over fixed row blocks (solver.linalg.sparse.CHUNKS), not over whatever rows a thread
     took, so the solve does not depend on the machine's core count."""
     import numba
 
     if numba.config.NUMBA_NUM_THREADS < 2:
         pytest.skip("one Numba thread on this machine")
-    from solver.sparse import block_pcg
+    from solver.linalg.sparse import block_pcg
 
     z = np.arange(14)[None, None, :] * np.ones((14, 14, 14))
     a = _viscous_matrix(np.where(z < 7, 1e3, 1.0))
@@ -309,7 +310,7 @@ def test_anderson_picard_is_closer_to_the_converged_yielded_bingham_wave_in_fewe
 
 def test_a_picard_step_that_does_not_converge_stops_when_stalled_and_keeps_its_best_iterate(tmp_path):
     # Scripted linear solves: F(u_k) = u_k + c_k along x, the change c_k / max|F(u_k)| smallest at the third
-    # iterate and growing after it (the slow flow of the paper-resolution Mix 1 run: solver/viscosity.py).
+    # iterate and growing after it (the slow flow of the paper-resolution Mix 1 run: solver/effects/viscosity.py).
     # The step stops STALLED iterates after that best and keeps its F(u_k), the velocity nearest the fixed point.
     path = tmp_path / "wave.toml"
     path.write_text(WAVE)
@@ -408,7 +409,7 @@ def test_a_stalled_inexact_picard_step_solves_from_its_best_iterate_exactly(tmp_
 def test_the_rms_change_reads_the_whole_field_and_the_max_change_its_worst_particle():
     # 1,000 particles at 1 m/s along x, one of them changed by 0.1 m/s: the largest change is 0.1 of the largest
     # speed, the rms change 0.1 / sqrt(1000) of the rms speed
-    from solver.viscosity import _max_change, _rms_change
+    from solver.effects.viscosity import _max_change, _rms_change
 
     old = np.zeros((1000, 3))
     old[:, 0] = 1.0

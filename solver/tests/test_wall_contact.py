@@ -1,4 +1,4 @@
-"""Unilateral wall contact (solver/projection.py, ``projection.wall_contact``): a wall pushes but does not pull.
+"""Unilateral wall contact (solver/step/projection.py, ``projection.wall_contact``): a wall pushes but does not pull.
 
 Setup: a periodic layer of water 5 cm deep (r0 = 1 cm) on a plate that moves
 down at W = 1 m/s from t = 0, gravity only, to T = 0.03 s. Faster than the
@@ -26,8 +26,8 @@ dragged the water along until it was out of reach: x velocities up to
 import numpy as np
 
 from solver import scene
-from solver.particles import FLUID
-from solver.simulation import Simulation
+from solver.core.particles import FLUID
+from solver.step.simulation import Simulation
 
 RHO, DEPTH, R0, W, T, G = 1000.0, 0.05, 0.01, 1.0, 0.03, 9.81
 U, FRICTION = 0.5, 1.452e4  # m/s, Pa s/m

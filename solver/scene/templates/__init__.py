@@ -1,0 +1,37 @@
+"""Scene templates: a scene that names one (``template = "<name>"``) has it make its regions and effects.
+
+A template is one module of this package that registers a :class:`Template`: its scene keys, the expansion of a
+raw scene into [[fluid]] and [[wall]] tables, domain and effects, and what it measures during a run (the
+recorders, solver.run.runner). :func:`registry` imports every module of the package, so adding a template is
+adding its file; the scene code (solver.scene.schema) never names one.
+
+Layer: templates import solver.core and solver.measure (what their recorders measure), nothing above.
+"""
+import importlib
+import pkgutil
+from dataclasses import dataclass
+from typing import Callable
+
+REGISTRY = {}
+
+
+@dataclass(frozen=True)
+class Template:
+    name: str  # the value of the scene's top-level ``template`` key
+    keys: tuple  # its scene keys (solver.core.keys.Key)
+    expand: Callable  # raw scene -> raw scene with the regions, the domain and the effects it implies
+    recorders: Callable = lambda scene: []  # resolved scene -> the measurements a run of it records
+
+
+def register(template):
+    """Make ``template`` available to scenes under its name; returns it."""
+    REGISTRY[template.name] = template
+    return template
+
+
+def registry():
+    """Name -> :class:`Template` of every template of this package, by name."""
+    for info in pkgutil.iter_modules(__path__):
+        if not info.name.startswith("_"):
+            importlib.import_module(f"{__name__}.{info.name}")
+    return dict(sorted(REGISTRY.items()))
