@@ -14,7 +14,7 @@ and mix4.toml as they read when they run:
                         slump.stop_speed after about 68 s, and reports/validation/
                         final_spread.md sets the run's front against it): what a
                         run to the end costs against its first seconds.
-                        It is a run of the validation store (validation/sweep.py),
+                        It is a run of the validation store (cases/sweep.py),
                         so it goes on from the longest finished run of the same
                         physics there, the Mix 1 figure run below at 17 s: a copy
                         of its folder resumed with its own run and output keys
@@ -47,7 +47,8 @@ import pytest
 from benchmarks.page import PAPER_S
 from solver import scene
 from solver.run.runner import CHECKPOINT, MODEL_REVISION, SUMMARY, Runner
-from validation import slumpcase, sweep
+from cases import sweep
+from validation import slumpcase
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = ROOT / "validation" / "scenes"
@@ -81,7 +82,7 @@ def _run(name):
 
 
 def _store_run(r):
-    """The summary of the sweep.Run ``r`` of the validation store (validation/sweep.py), run or resumed there if not
+    """The summary of the sweep.Run ``r`` of the validation store (cases/sweep.py), run or resumed there if not
     finished; a new one goes on from the longest finished run of its physics stored there."""
     folder = r.folder("full")
     sweep.run_one(sweep.SCENES / r.scene, r.overrides, folder)

@@ -23,7 +23,7 @@ validation/slumpcase.py), the finest at 2,000 particles.
 | kernel correction | `kernel.correction` | false | false | true |
 | inexact Picard iterates | `viscosity.nonlinear_forcing` | 0.05, 0.1 | 0.1 | 0 |
 
-A knob is one line of `KNOBS`; its runs join the case matrix (validation/sweep.py).
+A knob is one line of `KNOBS`; its runs join the case matrix (cases/sweep.py).
 The wall time is the run's own, and the runs share the machine through the
 sweep (one run per core): times move by 15 % or so from run to run.
 
@@ -51,7 +51,8 @@ shorter steps.)
 """
 import math
 
-from . import case_resolution, slumpcase, sweep
+from cases import sweep
+from . import case_resolution, slumpcase
 
 KNOBS = {  # name: (scene key, {level: values}, the default as the scenes have it)
     "Picard tolerance": ("viscosity.nonlinear_tolerance", {"full": [1e-2, 1e-4], "quick": [1e-2, 1e-4]}, 1e-3),
@@ -93,7 +94,7 @@ def _observables(level):
 
 
 def run(level):
-    from verification.framework import Result
+    from cases.framework import Result
 
     res = Result("accuracy_cost", level)
     knob_runs = _knob_runs(level)

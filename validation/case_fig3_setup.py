@@ -33,7 +33,7 @@ from solver import scene
 from solver.core.particles import FLUID
 from solver.step.simulation import Simulation
 
-from . import sweep
+from cases import sweep
 
 LEVELS = {"quick": ["resolution.particles=1000"], "full": []}
 LAYERS = 4
@@ -47,7 +47,7 @@ def _levels(values, r0):
 def run(level):
     import matplotlib.pyplot as plt
 
-    from verification.framework import Result
+    from cases.framework import Result
 
     res = Result("fig3_setup", level)
     sc = scene.load(sweep.SCENES / "mix1.toml", LEVELS[level] + ["resolution.packing=0"] +

@@ -51,7 +51,8 @@ import numpy as np
 from solver.measure import statistics
 from solver.core.particles import FLUID
 
-from . import slumpcase, sweep
+from cases import sweep
+from . import slumpcase
 
 P_MIN = 0.01  # family-wise level of the homogeneity tests
 
@@ -63,7 +64,7 @@ def RUNS(level):
 def run(level):
     import matplotlib.pyplot as plt
 
-    from verification.framework import Result
+    from cases.framework import Result
 
     res = Result("fig9_10_sections", level)
     (label, summary), = sweep.results(RUNS(level), level).items()

@@ -100,7 +100,7 @@ from solver import scene
 from solver.core.particles import FLUID
 from solver.measure.slump import STOP_WINDOW, window_speed
 from validation import mixes, slumpcase
-from verification.framework import Result
+from cases.framework import Result
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENE = ROOT / "validation" / "scenes" / "mix1.toml"

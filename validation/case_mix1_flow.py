@@ -17,7 +17,7 @@ paper's particle count, drawn at random and packed, Table 2's aggregates,
 friction on cone and plate, no velocity smoothing: the paper's runs used
 Eq. (21), `reports/verification/velocity_smoothing.md` says what it changes),
 with `cone.lift_speed` = 0.15 and 1 m/s, to 17 s. The runs are shared with the
-results table (`case_results.py`) through the sweep (`validation/sweep.py`).
+results table (`case_results.py`) through the sweep (`cases/sweep.py`).
 The pictures are drawn by `validation/render.py` (paste translucent grey,
 10 mm red, 8 mm blue; the circle is the plate's 500 mm mark). Level `quick`:
 1,000 particles, 0.25 s, no aggregates (validation/slumpcase.py).

@@ -62,7 +62,8 @@ time in 826, 986, 1,114 and 1,403 steps; each doubling of the count costs
 """
 import math
 
-from . import slumpcase, sweep
+from cases import sweep
+from . import slumpcase
 
 FULL = (5895, 11790, 23581, 47162)
 QUICK = (500, 1000, 2000)
@@ -100,7 +101,7 @@ def _class(R):
 
 
 def run(level):
-    from verification.framework import Result
+    from cases.framework import Result
 
     res = Result("resolution", level)
     summaries = sweep.results(RUNS(level), level, frames=False)

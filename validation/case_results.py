@@ -185,7 +185,8 @@ cost column compares machines and their sharing as much as runs.
 """
 import math
 
-from . import case_mix1_flow, case_mix2_flow, case_mix3_flow, case_mix4_flow, mixes, slumpcase, sweep
+from cases import sweep
+from . import case_mix1_flow, case_mix2_flow, case_mix3_flow, case_mix4_flow, mixes, slumpcase
 
 FIGURE_CASES = (case_mix1_flow, case_mix2_flow, case_mix3_flow, case_mix4_flow)
 T500_READING = 0.5  # s: Table 1 prints t500 of Mixes 2-4 to the second
@@ -209,7 +210,7 @@ def _mm(x):
 
 
 def run(level):
-    from verification.framework import Result
+    from cases.framework import Result
 
     res = Result("results", level)
     table1 = mixes.load()

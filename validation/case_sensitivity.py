@@ -226,7 +226,8 @@ import numpy as np
 
 from solver.core.particles import FLUID
 
-from . import slumpcase, sweep
+from cases import sweep
+from . import slumpcase
 from .case_final_spread import cone_volume, yield_radius
 
 FACTORS = (0.1, 10.0)  # times the paper's coefficient (1 is the figure case's run)
@@ -272,7 +273,7 @@ def cone_let_go(res, label, summary, top, when=""):
 
 
 def run(level):
-    from verification.framework import Result
+    from cases.framework import Result
 
     res = Result("sensitivity", level)
     summaries = slumpcase.stored_results(res, RUNS(level), level)

@@ -29,7 +29,7 @@ without smoothing is the figure case's (shared). The two are compared at 3 s
 (`slumpcase.STUDY_END`, as the other studies) and, once both are there, at
 17 s. This study is the paper's configuration, its friction and its
 smoothing, so unlike the others it goes on to 17 s (the smoothed run to 3 s
-was extended: validation/sweep.py). Quick level (make test): 1,000
+was extended: cases/sweep.py). Quick level (make test): 1,000
 particles, lift 1 m/s, 0.25 s (validation/slumpcase.py).
 
 **Measurements.** From the summaries (solver.measure.slump): the spread and the front
@@ -170,7 +170,8 @@ import math
 
 import numpy as np
 
-from . import slumpcase, sweep
+from cases import sweep
+from . import slumpcase
 
 SCENE = "mix1.toml"
 FOOTPRINT_TIMES = {"quick": (0.1, 0.25), "full": (1.0, 3.0, 5.0, 7.0, 9.0)}  # s: where the fronts are compared
@@ -255,7 +256,7 @@ def _cost(s):
 
 
 def run(level):
-    from verification.framework import Result
+    from cases.framework import Result
 
     res = Result("smoothing", level)
     runs = RUNS(level)

@@ -25,7 +25,7 @@ phi_f of their volume replaced by steel at 7800 kg/m^3: within the printed
 0.1 kg/m^3.
 """
 from validation import mixes
-from verification.framework import Result
+from cases.framework import Result
 
 PRINTED = {  # Table 1: density (kg/m^3), plastic viscosity (Pa s), t500 (s), spread (mm)
     "mix1": (2454.0, 9.77, 2.2, 805.0), "mix2": (2480.7, 42.1, 3.0, 760.0),

@@ -28,7 +28,7 @@ paper's rounded V = 5.498e-3 m^3 the paste would get 195.796 mm^3, printed
 from solver.scene.templates.abrams import cone_volume
 from solver.effects.aggregates import classes
 from validation import mixes
-from verification.framework import Result
+from cases.framework import Result
 
 PARTICLES = 23581
 PRINTED = [(19750, 195.79), (1575, 597.42), (2256, 305.88)]  # paste, 10 mm, 8 mm

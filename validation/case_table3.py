@@ -33,7 +33,7 @@ from solver.core import species
 from solver.effects import fibres
 from solver.scene.templates.abrams import cone_volume
 from validation import mixes
-from verification.framework import Result
+from cases.framework import Result
 
 PARTICLES = 23581
 PRINTED = {"mix2": (118, 236, 366.20), "mix4": (590, 1180, 381.52)}

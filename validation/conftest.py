@@ -2,12 +2,14 @@
 
 The quick levels of the validation cases (``RUNS("quick")``) and the coarse Mix 1
 run (validation/test_coarse_slump.py) are handed together to a local Dask cluster
-(validation/sweep.py: one single-threaded worker per core) as soon as the tests
+(cases/sweep.py: one single-threaded worker per core) as soon as the tests
 are collected, in a fresh store for the session, so that a test never reads a run
 made by older code. The runs go on beside the other tests, which leave a core
 idle much of the time (serial Python, small problems); a test that needs them
 (the ``quick_matrix`` fixture) waits for the matrix to finish.
 """
+import contextlib
+import contextvars
 import json
 import shutil
 import tempfile
@@ -17,8 +19,9 @@ from pathlib import Path
 import pytest
 
 from solver.run.runner import SUMMARY
-from validation import slumpcase, sweep
-from verification.framework import discover
+from cases import sweep
+from validation import slumpcase
+from cases.framework import discover
 
 _matrix = {}
 
@@ -31,8 +34,9 @@ def _runs():
 def pytest_collection_finish(session):
     if session.config.option.collectonly or not any("quick_matrix" in getattr(i, "fixturenames", ()) for i in session.items):
         return
-    _matrix["kept"], _matrix["store"] = sweep.STORE, Path(tempfile.mkdtemp(prefix="scc-sweep-"))
-    sweep.STORE = _matrix["store"]
+    _matrix["store"] = Path(tempfile.mkdtemp(prefix="scc-sweep-"))
+    _matrix["settings"] = contextlib.ExitStack()  # the session's store, for the tests and the matrix's thread
+    _matrix["settings"].enter_context(sweep.configured(store=_matrix["store"]))
 
     def work():
         try:
@@ -40,14 +44,15 @@ def pytest_collection_finish(session):
         except BaseException as err:  # handed to the tests that wait for it
             _matrix["error"] = err
 
-    _matrix["thread"] = threading.Thread(target=work, name="quick case matrix", daemon=True)
+    _matrix["thread"] = threading.Thread(target=contextvars.copy_context().run, args=(work,), name="quick case matrix",
+                                         daemon=True)
     _matrix["thread"].start()
 
 
 def pytest_sessionfinish(session):
     if "thread" in _matrix:
         _matrix["thread"].join()
-        sweep.STORE = _matrix["kept"]
+        _matrix["settings"].close()
         shutil.rmtree(_matrix["store"], ignore_errors=True)
 
 

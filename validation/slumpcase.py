@@ -23,7 +23,7 @@ from solver.measure import slump
 from solver.run.io import VTKHDFSeries
 from solver.core.particles import FLUID
 
-from . import sweep
+from cases import sweep
 
 SPEEDS = (0.15, 1.0)  # m/s, the paper's two cone-lift rates
 QUICK = ("resolution.particles=1000", "plate.size=0.5", "output.every=0.05")
@@ -137,7 +137,7 @@ def stored_results(res, wanted, level, frames=True):
 
 
 def note_records(res, summaries):
-    """Name on the page the runs read from their records (validation/sweep.py), not from this checkout's store."""
+    """Name on the page the runs read from their records (cases/sweep.py), not from this checkout's store."""
     kept = [f"{label} (`{Path(s['record']).name}`)" for label, s in summaries.items() if s.get("record")]
     if kept:
         res.markdown("**Runs read from their records** (`reports/validation/runs/`: each the summary of a run that this "
@@ -338,7 +338,7 @@ def figure_case(name, scene, times, level, paper=None, fibre_set=False):
     ``paper``: (t, diameter in mm, text) points of the paper on the spread plot;
     ``fibre_set``: the fibres' homogeneity and orientation (Mixes 2 and 4).
     """
-    from verification.framework import Result
+    from cases.framework import Result
 
     res = Result(name, level)
     summaries = stored_results(res, runs(scene, level), level)

@@ -7,7 +7,7 @@ and every case then reads its runs.
 import matplotlib.pyplot as plt
 import pytest
 
-from verification.framework import discover, rows_table, run_case
+from cases.framework import discover, rows_table, run_case
 
 CASES = discover("validation")
 
@@ -27,18 +27,20 @@ def test_stored_pages_show_what_is_stored_and_say_what_they_lack(quick_matrix, t
     comparison; its page and the index say they are partial; the resolution case, which needs all its runs
     finished and has none of them, is skipped (no page).
     """
-    from validation import case_mix1_flow, slumpcase, sweep
-    from verification.framework import main
+    from cases import sweep
+    from cases.framework import main
+    from validation import case_mix1_flow, slumpcase
 
     slow, fast = slumpcase.runs(case_mix1_flow.SCENE, "quick")
     store = tmp_path / "store"
     (store / "quick").mkdir(parents=True)
     (store / "quick" / fast.folder("quick").name).symlink_to(fast.folder("quick"))
-    monkeypatch.setattr(sweep, "STORE", store)
-    monkeypatch.setattr(sweep, "STORED_ONLY", False)  # main sets it; restored after the test
     pages = tmp_path / "pages"
 
-    code = main(["--stored", "--quick", "--case", "mix1_flow", "--case", "resolution", "--out", str(pages)], layer="validation")
+    with sweep.configured(store=store):
+        code = main(["--stored", "--quick", "--case", "mix1_flow", "--case", "resolution", "--out", str(pages)],
+                    layer="validation")
+    assert not sweep.stored_only()  # main's --stored holds for its own cases only
     plt.close("all")
 
     assert code == 0
@@ -54,7 +56,7 @@ def test_an_index_written_for_some_cases_keeps_the_partial_pages_of_the_others(t
     """``--stored --case X`` rewrites the index for X only: the other cases' rows stay, and so must the list of
     partial pages. Verdict: after a partial page a, then a full page b alone, the index still names a as partial, and
     its rows, and the list of partial pages, stay in the order of the cases."""
-    from verification.framework import Result, write_index
+    from cases.framework import Result, write_index
 
     prov = {"git commit": "test", "numpy": "-", "numba": "-", "date": "-"}
     a, b = Result("a", "full"), Result("b", "full")

@@ -58,7 +58,8 @@ import pytest
 from solver.run import io
 from solver.core.particles import FLUID
 from solver.run.runner import CHECKPOINT
-from validation import slumpcase, sweep
+from cases import sweep
+from validation import slumpcase
 
 
 @pytest.fixture(scope="module")

@@ -1,5 +1,5 @@
 import sys
 
-from verification.framework import main
+from cases.framework import main
 
 sys.exit(main())

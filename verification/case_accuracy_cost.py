@@ -44,7 +44,7 @@ import numpy as np
 
 from verification import channel
 from verification.case_bingham_channel import ETA, F, H, L, RHO, TAU0, exact
-from verification.framework import Result
+from cases.framework import Result
 
 T_END = 3.0
 DT_MAX = 0.05  # timestep.max (s): the run is to the steady state, whose error does not depend on it (N = 10: 0.3279, 0.3282 at 10 ms)

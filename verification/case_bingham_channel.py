@@ -66,7 +66,7 @@ one the flow follows (the paper's would have held the whole channel still).
 import numpy as np
 
 from verification import channel
-from verification.framework import Result
+from cases.framework import Result
 
 L, RHO, ETA, F, TAU0 = 1.0, 1.0, 1.0, 8.0, 2.0
 H = L / 2

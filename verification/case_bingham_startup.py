@@ -102,7 +102,7 @@ from numba import njit
 from verification import channel
 from verification.case_bingham_channel import ETA, F, L, RHO, TAU0, exact
 from verification.case_poiseuille import exact as newtonian_exact
-from verification.framework import Result
+from cases.framework import Result
 
 M = 1e5  # Papanastasiou exponent (s), the paper's
 TIMES = [0.05, 0.1, 0.2, 0.4, 1.0]  # sampled times (s); the steady state is reached near 1 s

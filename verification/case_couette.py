@@ -43,7 +43,7 @@ import numpy as np
 
 from solver.core.particles import FLUID
 from verification import channel
-from verification.framework import Result
+from cases.framework import Result
 
 L, NU, U = 1.0, 1.0, 1.0
 U_MAX = U

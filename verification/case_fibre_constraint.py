@@ -83,7 +83,7 @@ from solver import scene
 from solver.measure import slump
 from solver.core.particles import FLUID
 from solver.step.simulation import Simulation
-from verification.framework import Result
+from cases.framework import Result
 
 SCENE = "validation/scenes/mix4.toml"
 LEVEL = {"quick": (1000, 0.05), "full": (3000, 0.3)}

@@ -176,7 +176,7 @@ from solver import scene
 from solver.core.particles import FLUID
 from solver.step.simulation import Simulation
 from verification import channel
-from verification.framework import Result
+from cases.framework import Result
 
 L, U, NU = 1.0, 1.0, 0.05  # gap (m), plate speed (m/s), kinematic viscosity (m^2/s): Re = U L / nu = 20
 GAMMA = U / L  # shear rate (1/s)

@@ -121,7 +121,7 @@ from solver import scene
 from solver.measure import slump
 from solver.core.particles import FLUID
 from solver.step.simulation import Simulation
-from verification.framework import Result
+from cases.framework import Result
 
 RHO, ETA, G = 2454.0, 50.0, 9.81
 NU = ETA / RHO

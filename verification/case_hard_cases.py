@@ -65,7 +65,7 @@ import numpy as np
 from solver import scene
 from solver.core.particles import FLUID
 from solver.step.simulation import Simulation
-from verification.framework import Result
+from cases.framework import Result
 
 RHO, G, M = 2300.0, 9.81, 1e5
 ALPHA_VISCOUS = 0.1  # timestep.viscous default, alpha_2 of Eq. (13)

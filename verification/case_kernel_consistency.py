@@ -121,7 +121,7 @@ compilation when its cache is cold.
 import numpy as np
 
 from solver.sph import correction, kernels, neighbours
-from verification.framework import Result
+from cases.framework import Result
 
 R0 = 0.01  # particle spacing r0, m
 RATIO = 1.3  # h / r0, the scene default (resolution.smoothing_ratio)

@@ -54,7 +54,7 @@ import math
 import numpy as np
 
 from verification import channel
-from verification.framework import Result
+from cases.framework import Result
 
 L, NU, F = 1.0, 1.0, 8.0
 U_MAX = F * L**2 / (8 * NU)

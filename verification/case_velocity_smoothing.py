@@ -121,7 +121,7 @@ from solver.core.particles import FLUID
 from verification import case_bingham_channel as B
 from verification import case_poiseuille as P
 from verification import channel
-from verification.framework import Result
+from cases.framework import Result
 
 STRENGTH = 1.0
 SMOOTH = ("smoothing",)

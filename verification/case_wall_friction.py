@@ -85,7 +85,7 @@ from solver import scene
 from solver.core.particles import FLUID
 from solver.step.simulation import Simulation
 from verification import channel
-from verification.framework import Result
+from cases.framework import Result
 
 # Part 1: the sliding plug
 RHO, DEPTH, C, U0, ETA = 1000.0, 0.05, 1000.0, 0.1, 1e4

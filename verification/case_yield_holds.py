@@ -88,7 +88,7 @@ from scipy.optimize import brentq
 from solver import scene
 from solver.core.particles import FLUID
 from solver.step.simulation import Simulation
-from verification.framework import Result
+from cases.framework import Result
 
 RHO, ETA, TAU0, M, H, G = 2300.0, 10.0, 200.0, 1e5, 0.05, 9.81
 PERIOD = 8  # periodic box in spacings (>= 3 kernel supports)

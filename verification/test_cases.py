@@ -2,7 +2,7 @@
 import matplotlib.pyplot as plt
 import pytest
 
-from verification.framework import discover, rows_table, run_case
+from cases.framework import discover, rows_table, run_case
 
 CASES = discover()
 PARAMS = [pytest.param(name, part, id=name if part is None else f"{name}-{part}")

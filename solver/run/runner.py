@@ -72,7 +72,7 @@ CHECKPOINT = "checkpoint.npz"
 EXTENDABLE = ("run", "output")  # scene sections that a resume may change: when to stop and what to write
 # The discrete model's revision: changed with every change of what the solver computes that no scene key
 # expresses (a wall condition, a discretisation), so that a checkpoint of the old model is not resumed by the new
-# one and a sweep does not reuse a run of it (validation/sweep.py puts it in the run's key). Checkpoints before
+# one and a sweep does not reuse a run of it (cases/sweep.py puts it in the run's key). Checkpoints before
 # the stamp carry none.
 MODEL_REVISION = "2026-12-25: friction walls drag along the wall only and hold the normal velocity by a ghost (solver.effects.friction)"
 SUMMARY = "summary.json"
@@ -491,7 +491,7 @@ def _without_added_defaults(now, then):
 
 def same_inputs(now, then):
     """Whether the resolved scene ``now`` asks for what ``then`` (a stored scene, as JSON) did: the same, but for
-    keys added by newer code that ``then`` lacks and that hold their default (validation/sweep.py reuses such a run)."""
+    keys added by newer code that ``then`` lacks and that hold their default (cases/sweep.py reuses such a run)."""
     now = _jsonable(now)
     return _without_added_defaults(now, then) == then
 

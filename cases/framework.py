@@ -1,5 +1,8 @@
 """The case framework of the verification and validation layers: discovery of case files, results, report pages.
 
+Layer: below ``verification/`` and ``validation/``, above ``solver/``; imports the solver and
+:mod:`cases.sweep`, never a layer's own modules (it finds their cases by their folder's name).
+
 A case is one file ``verification/case_<name>.py`` (or ``validation/case_<name>.py``: the
 validation layer uses the same framework, ``python -m validation``, pages under
 reports/validation/). Its module docstring is the
@@ -12,9 +15,9 @@ it and ``python -m verification`` writes its page. A case made of independent
 parts (the hard cases) lists their names in ``PARTS`` and accepts
 ``run(level, part=name)``: each part is then its own pytest test, and the page
 runs them all. A case built on whole simulation runs declares them in
-``RUNS(level)`` (a list of ``validation.sweep.Run``): the command line runs the
+``RUNS(level)`` (a list of ``cases.sweep.Run``): the command line runs the
 runs of every case it was asked for first, together, through Dask, and reuses
-finished ones (validation/sweep.py); ``python -m validation --stored`` runs none
+finished ones (cases/sweep.py); ``python -m validation --stored`` runs none
 and draws what the stored runs allow (a case that shows unfinished runs lists
 them with :meth:`Result.lacks`, and its page and verdict say it is partial).
 """
@@ -32,6 +35,7 @@ from pathlib import Path
 
 import matplotlib
 
+from cases import sweep
 from solver.run import io as solver_io
 
 matplotlib.use("Agg")
@@ -134,7 +138,7 @@ def provenance():
             return ""
 
     commit = git("rev-parse", "HEAD") or "unknown"
-    dirty = " (working tree modified)" if git("status", "--porcelain", "--", "solver", "verification", "validation") else ""
+    dirty = " (working tree modified)" if git("status", "--porcelain", "--", "solver", "cases", "verification", "validation") else ""
     return {
         "git commit": commit + dirty,
         "python": platform.python_version(),
@@ -250,9 +254,9 @@ def write_index(results, out=REPORTS, prov=None, layer="verification"):
 
 
 def main(argv=None, layer="verification"):
+    """The command line of a layer (``python -m verification``, ``python -m validation``): run its cases, write their
+    pages and the index; 0 if every case passed. ``--stored`` is offered where a case declares runs (``RUNS``)."""
     import argparse
-
-    import matplotlib.pyplot as plt
 
     ap = argparse.ArgumentParser(prog=f"python -m {layer}", description=f"Run the {layer} cases and write their pages.")
     ap.add_argument("--quick", action="store_true", help="the CI (pytest) size instead of the full resolution")
@@ -262,7 +266,8 @@ def main(argv=None, layer="verification"):
                     "SCC_DASK_SCHEDULER, else a local cluster)")
     ap.add_argument("--workers", type=int, help="local cluster: worker processes (default: one per core)")
     ap.add_argument("--fresh", action="store_true", help="run the cases' runs again even where finished ones are stored")
-    if layer == "validation":
+    cases = discover(layer)
+    if any(callable(getattr(module, "RUNS", None)) for module in cases.values()):  # cases with runs of the matrix
         ap.add_argument("--stored", action="store_true", help="run nothing: draw the pages from the runs stored so far "
                         "(unfinished ones to their last checkpoint); a case without its runs is skipped")
     args = ap.parse_args(argv)
@@ -270,7 +275,6 @@ def main(argv=None, layer="verification"):
     if stored and args.fresh:
         ap.error("--stored runs nothing and --fresh runs everything again: give one of them")
     level = "quick" if args.quick else "full"
-    cases = discover(layer)
     if args.case:
         unknown = [c for c in args.case if c not in cases]
         if unknown:
@@ -278,15 +282,20 @@ def main(argv=None, layer="verification"):
         cases = {c: cases[c] for c in args.case}
     prov = provenance()
     runs = [r for module in cases.values() if callable(getattr(module, "RUNS", None)) for r in module.RUNS(level)]
-    skipped = ()  # what a case raises when the runs it needs are not stored (--stored)
-    if stored:
-        from validation import sweep
-
-        sweep.STORED_ONLY, skipped = True, sweep.NotStored
-    elif runs:  # the case matrix first, all at once (validation/sweep.py); the cases then read their runs
-        from validation import sweep
-
+    skipped = sweep.NotStored if stored else ()  # what a case raises when the runs it needs are not stored (--stored)
+    if runs and not stored:  # the case matrix first, all at once (cases/sweep.py); the cases then read their runs
         sweep.execute(runs, level, scheduler=args.scheduler, workers=args.workers, fresh=args.fresh)
+    with sweep.configured(stored_only=stored):
+        results = _run_cases(cases, level, args.out, prov, layer, skipped)
+    write_index(results, args.out, prov, layer)
+    return 0 if all(r.passed for r in results) else 1
+
+
+def _run_cases(cases, level, out, prov, layer, skipped):
+    """Run each case of ``cases`` (name -> module) at ``level`` and write its page under ``out``; the results, in
+    order. A case that raises ``skipped`` (the runs it needs not stored) is left out, its page kept as it was."""
+    import matplotlib.pyplot as plt
+
     results = []
     for name, module in cases.items():
         print(f"[{layer}] {name} ({level}) ...", flush=True)
@@ -295,15 +304,14 @@ def main(argv=None, layer="verification"):
         except skipped as err:
             print(f"[{layer}] {name}: skipped, its runs are {err} (its page and index rows are kept)", flush=True)
             continue
-        page = write_page(result, module, args.out, prov)
+        page = write_page(result, module, out, prov)
         plt.close("all")
         results.append(result)
         print(f"[{layer}] {name}: {'PASS' if result.passed else 'FAIL'}{' so far (partial)' if result.partial else ''} "
               f"in {result.wall_s:.1f} s -> {page}", flush=True)
         for r in result.failures:
             print(f"    FAIL {r.quantity}: {_fmt(r.value)} (tolerance {r.op} {_fmt(r.tolerance)})", flush=True)
-    write_index(results, args.out, prov, layer)
-    return 0 if all(r.passed for r in results) else 1
+    return results
 
 
 if __name__ == "__main__":

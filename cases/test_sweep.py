@@ -1,4 +1,4 @@
-"""The case matrix (validation/sweep.py): one run per resolved scene, reused while its inputs hold, resumed when cut.
+"""The case matrix (cases/sweep.py): one run per resolved scene, reused while its inputs hold, resumed when cut.
 
 Setup: the shipped column collapse (validation/scenes/column_collapse.toml) at a
 spacing of 0.025 m (a few hundred particles), to 0.05 s, in a temporary store.
@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from solver.run.runner import SUMMARY
-from validation import sweep
+from cases import sweep
 
 TINY = ("resolution.spacing=0.025", "run.end_time=0.05", "output.every=0.025")
 
@@ -158,22 +158,22 @@ def test_stored_only_runs_nothing_and_reads_what_is_stored(tmp_path, monkeypatch
 
     cut(tmp_path, monkeypatch)
     never = tiny("never", "material.plastic_viscosity=50")
-    monkeypatch.setattr(sweep, "STORED_ONLY", True)
 
     def no_step(self, *args, **kwargs):
-        raise AssertionError("a step was run with STORED_ONLY")
+        raise AssertionError("a step was run under stored_only")
 
     monkeypatch.setattr(Simulation, "step", no_step)
 
-    got = sweep.results([tiny(), never], "quick", store=tmp_path, partial=True)
-
-    assert list(got) == ["column"] and got["column"]["status"] == sweep.UNFINISHED
-    assert got["column"]["time_s"] == pytest.approx(0.025)
-    assert not never.folder("quick", tmp_path).exists()
-    with pytest.raises(sweep.NotStored, match="column, never"):
-        sweep.results([tiny(), never], "quick", store=tmp_path)
-    with pytest.raises(sweep.NotStored, match="never"):
-        sweep.results([never], "quick", store=tmp_path, partial=True)
+    with sweep.configured(stored_only=True):
+        got = sweep.results([tiny(), never], "quick", store=tmp_path, partial=True)
+        assert list(got) == ["column"] and got["column"]["status"] == sweep.UNFINISHED
+        assert got["column"]["time_s"] == pytest.approx(0.025)
+        assert not never.folder("quick", tmp_path).exists()
+        with pytest.raises(sweep.NotStored, match="column, never"):
+            sweep.results([tiny(), never], "quick", store=tmp_path)
+        with pytest.raises(sweep.NotStored, match="never"):
+            sweep.results([never], "quick", store=tmp_path, partial=True)
+    assert not sweep.stored_only()  # the setting ends with its block
     assert sweep.status(tiny().folder("quick", tmp_path)) == "resumable"
 
 
@@ -193,12 +193,12 @@ def test_a_record_stands_in_for_a_run_the_store_lacks(tmp_path, monkeypatch):
     assert record == archive / "quick" / f"{Path(ran['folder']).name}.json"
     assert json.loads(record.read_text()) == json.loads((Path(ran["folder"]) / SUMMARY).read_text())
 
-    monkeypatch.setattr(sweep, "STORED_ONLY", True)
-    got = sweep.results([tiny()], "quick", store=tmp_path / "b", frames=False, archive=archive)["column"]
-    assert got["folder"] is None and got["record"] == str(record) and got["time_s"] == ran["time_s"]
-    with pytest.raises(sweep.NotStored, match="column"):
-        sweep.results([tiny()], "quick", store=tmp_path / "b", archive=archive)
-    assert sweep.results([tiny()], "quick", store=tmp_path / "a", frames=False, archive=archive)["column"]["folder"] == ran["folder"]
+    with sweep.configured(stored_only=True):
+        got = sweep.results([tiny()], "quick", store=tmp_path / "b", frames=False, archive=archive)["column"]
+        assert got["folder"] is None and got["record"] == str(record) and got["time_s"] == ran["time_s"]
+        with pytest.raises(sweep.NotStored, match="column"):
+            sweep.results([tiny()], "quick", store=tmp_path / "b", archive=archive)
+        assert sweep.results([tiny()], "quick", store=tmp_path / "a", frames=False, archive=archive)["column"]["folder"] == ran["folder"]
 
     shorter = dict(json.loads(record.read_text()), status=sweep.UNFINISHED, time_s=0.025)
     sweep.keep(shorter, Path(ran["folder"]).name, "quick", archive)

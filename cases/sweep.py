@@ -33,8 +33,8 @@ later ``run.end_time``, other ``output`` keys) starts from a copy of it and
 resumes (:func:`run_one`): a study run to 3 s extended to 17 s costs the 14 s
 it adds, and the shorter run stays as it was.
 
-Pages while the runs go on: ``python -m validation --stored`` (``STORED_ONLY``)
-runs nothing and draws the pages from what is stored. A case that can show a
+Pages while the runs go on: ``python -m validation --stored`` (within
+:func:`configured` with ``stored_only=True``) runs nothing and draws the pages from what is stored. A case that can show a
 subset of its runs, some of them unfinished (the figure cases, the results
 table, the sensitivity and smoothing studies), asks for them with ``results(..., partial=True)``
 and gets every run that has a summary, an unfinished one (``status =
@@ -61,6 +61,8 @@ import math
 import os
 import shutil
 import time
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -70,13 +72,42 @@ from solver.run.runner import CHECKPOINT, MODEL_REVISION, SUMMARY, RunFailed, Ru
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = ROOT / "validation" / "scenes"
-STORE = ROOT / "runs" / "sweep"  # where runs live; the test suite points it at a fresh folder per session
 LOG = "run.log"
 DONE = ("finished", "blew-up")  # a run in either state is not run again
-UNFINISHED = "running"  # the status in the summary of a run stopped before its end (read only when STORED_ONLY)
+UNFINISHED = "running"  # the status in the summary of a run stopped before its end (read only under stored_only())
 ARCHIVE = ROOT / "reports" / "validation" / "runs"  # the records: <level>/<folder name>.json, each a run's summary.json
 RECORDED = ("full",)  # the levels whose runs are recorded; a quick run takes seconds to run again
-STORED_ONLY = False  # True (python -m validation --stored): results() runs nothing and reads what is stored
+# Where runs live, and whether results() may run any: set for a block by configured(), not assigned from outside
+_STORE = ContextVar("sweep_store", default=ROOT / "runs" / "sweep")
+_STORED_ONLY = ContextVar("sweep_stored_only", default=False)
+
+
+@contextmanager
+def configured(store=None, stored_only=None):
+    """Within the block, runs live in ``store`` (a folder; default ``runs/sweep/``) and, with ``stored_only``,
+    :func:`results` runs nothing and reads what is stored (``python -m validation --stored``). A setting left None
+    stays as it is; both are restored when the block ends. They are context variables: a thread that should see
+    them runs in a copy of the context (``contextvars.copy_context().run``)."""
+    tokens = []
+    if store is not None:
+        tokens.append((_STORE, _STORE.set(Path(store))))
+    if stored_only is not None:
+        tokens.append((_STORED_ONLY, _STORED_ONLY.set(bool(stored_only))))
+    try:
+        yield
+    finally:
+        for var, token in reversed(tokens):
+            var.reset(token)
+
+
+def current_store():
+    """The folder the runs live in now (:func:`configured`)."""
+    return _STORE.get()
+
+
+def stored_only():
+    """True where :func:`results` runs nothing and reads what is stored (:func:`configured`)."""
+    return _STORED_ONLY.get()
 
 
 class NotStored(LookupError):
@@ -104,14 +135,14 @@ class Run:
         return hashlib.sha256(text.encode()).hexdigest()[:12]
 
     def folder(self, level, store=None):
-        """The run's folder: ``<store>/<level>/<scene>-<key>`` (store: STORE unless given); the label is not in it,
+        """The run's folder: ``<store>/<level>/<scene>-<key>`` (store: :func:`current_store` unless given); the label is not in it,
         so runs of one resolved scene under two labels are one run.
 
         Where that folder does not exist, a stored run of the same scene file and model revision whose scene
         differs from this one only by keys added since, at their defaults (solver.run.runner.same_inputs, what a resume
         accepts), is this run: a new key that keeps the old behaviour by default leaves the stored runs in use.
         """
-        base = Path(store or STORE) / level
+        base = Path(store or current_store()) / level
         exact = base / f"{Path(self.scene).stem}-{self.key()}"
         if exact.exists():
             return exact
@@ -294,26 +325,26 @@ def execute(runs, level, scheduler=None, workers=None, fresh=False, say=print, s
 def results(runs, level, store=None, partial=False, frames=True, archive=None):
     """Label -> summary.json of each run (run here, one after another, if not done yet), with ``folder`` its folder.
 
-    With ``STORED_ONLY`` nothing is run: a run not done raises :class:`NotStored`,
+    Under :func:`stored_only` nothing is run: a run not done raises :class:`NotStored`,
     unless ``partial``, where the runs with a summary are returned (an unfinished
     one with ``status`` "running" and ``time_s`` its last checkpoint's) and the
     others left out (NotStored if that leaves none). ``frames=False``: the case
-    reads only the summaries, and under ``STORED_ONLY`` a run's record stands
+    reads only the summaries, and under :func:`stored_only` a run's record stands
     in for a run that the store lacks or holds less far (its ``folder`` then
     None, ``record`` the record's path). At a level of ``RECORDED`` every
     summary read from the store is kept as its run's record (:func:`keep`).
     """
-    out, missing = {}, []
+    out, missing, only = {}, [], stored_only()
     for r in runs:
         folder, summary = r.folder(level, store), None
-        if not STORED_ONLY:
+        if not only:
             run_one(SCENES / r.scene, r.overrides, folder)
-        if not STORED_ONLY or status(folder) in DONE or partial and (folder / SUMMARY).exists():
+        if not only or status(folder) in DONE or partial and (folder / SUMMARY).exists():
             summary = json.loads((folder / SUMMARY).read_text())
             if level in RECORDED:
                 keep(summary, folder.name, level, archive)
             summary["folder"] = str(folder)
-        recorded = r.record(level, archive) if STORED_ONLY and not frames and level in RECORDED else None
+        recorded = r.record(level, archive) if only and not frames and level in RECORDED else None
         if recorded is not None:
             kept = json.loads(recorded.read_text())
             if (kept["status"] in DONE or partial) and (summary is None or further(kept, summary)):
