@@ -5,7 +5,10 @@ and in the declared order, ``accelerate(ctx, vstar, dt)`` in the predictor
 (Eq. (6)), ``correct_velocity(ctx, v, dt)`` on the projected velocity before
 the position update (an implicit solve that must see the pressure),
 ``correct_positions(ctx, dt)`` after the position update (Eq. (12))
-and ``dt_limit(ctx)`` when choosing the time step; before the first step, on
+and ``dt_limit(ctx)`` when choosing the time step; after the projection, before
+the velocity corrections, ``viscous_wall(ctx)``: a wall condition of the viscous
+operator for this step (wall friction), which the step hands to the viscous
+effect as ``ctx.viscous_wall`` (at most one declared effect provides one); before the first step, on
 the generated particles of a new run, ``populate(state, rng)`` (particles that
 represent something other than the bulk: aggregates, fibre ends); and
 ``accept(ctx, dt)`` at the end of the step, where an effect that iterates a
@@ -91,3 +94,10 @@ class Effect:
     def dt_limit(self, ctx):
         """Largest stable time step this effect allows (s)."""
         return np.inf
+
+    def viscous_wall(self, ctx):
+        """This step's wall condition of the viscous operator, or None: an object with ``rates(mu)`` (the drag rates
+        along and across the wall, its normal and velocity per particle for the viscosities mu) and
+        ``decay(v, mu, dt)`` (the slip's exact decay over dt, in place on v), as solver.effects.friction.WallSlip.
+        Called after the projection (the wall contact known); the viscous effect couples it into its solve."""
+        return None

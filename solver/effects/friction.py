@@ -83,10 +83,15 @@ momentum per step, as it must; applied after a viscous solve instead, the
 drag would act on the wall layer alone and saturate (1 - exp(-k dt) < k
 dt), and a plug slid 14 % too far in one e-fold
 (solver/tests/test_friction.py). Without an implicit solve the tangential
-slip decays exactly over the step, (I - n n)(v - v_w) exp(-k dt), in
-``correct_velocity``, with the mu of the explicit viscous update (the
-explicit viscous term treats the wall as free-slip and the kinematic
-condition keeps the concrete out).
+slip decays exactly over the step, (I - n n)(v - v_w) exp(-k dt)
+(:meth:`WallSlip.decay`, which the explicit viscous update applies after the
+projection with its own mu: its viscous term treats the wall as free-slip
+and the kinematic condition keeps the concrete out).
+
+Coupling. This effect computes nothing in the step itself: it is the wall
+condition of the viscous operator (``Effect.viscous_wall``), which the step
+hands to the viscous effect each step (``ctx.viscous_wall``), so the two
+need no order in ``effects``.
 """
 import numpy as np
 from numba import njit, prange
@@ -196,6 +201,12 @@ class WallSlip:
             e.last_info["friction_area_m2"] = float((st.vol * delta).sum())
         return pair_rates(*self._pairs, st.normal, st.v, mu, st.vol, e.rho)
 
+    def decay(self, v, mu, dt):
+        """The exact decay of the slip along the wall over ``dt`` (s), (I - n n)(v - v_w) exp(-k dt), in place on ``v``
+        (m/s), for the viscosities ``mu`` (Pa s): the wall's pull where no implicit viscous solve couples it."""
+        k, _, normal, vw = self.rates(mu)
+        v -= (1.0 - np.exp(-k * dt))[:, None] * tangential(normal, v - vw)
+
 
 @register
 class Friction(Effect):
@@ -210,18 +221,6 @@ class Friction(Effect):
         self.coefficient = np.array([w["friction_coefficient"] if w["condition"] == "friction" else 0.0 for w in scene["wall"]])
         self.active = bool((self.coefficient > 0.0).any())
 
-    def accelerate(self, ctx, vstar, dt):
-        """Offer this step's wall drag to the viscous solve (ctx.drag), which evaluates it with its viscosities."""
-        if not self.active:
-            return
-        ctx.drag = WallSlip(self, ctx)
-        ctx.drag_applied = False
-
-    def correct_velocity(self, ctx, v, dt):
-        """Without an implicit viscous solve that took it: the exact decay of the slip over the step (mu of the explicit update)."""
-        if not self.active:
-            return
-        if not ctx.drag_applied:
-            k, _, normal, vw = ctx.drag.rates(ctx.mu)
-            v -= (1.0 - np.exp(-k * dt))[:, None] * tangential(normal, v - vw)
-        ctx.drag, ctx.drag_applied = None, False
+    def viscous_wall(self, ctx):
+        """This step's friction walls as a wall condition of the viscous operator (None where no wall has friction)."""
+        return WallSlip(self, ctx) if self.active else None

@@ -362,12 +362,13 @@ class Viscosity(Effect):
             return
         st, nb = ctx.state, ctx.nb
         mu, _ = self._viscosity(ctx, st.v)
-        ctx.mu = mu
+        self._explicit_mu = mu  # the wall slip's decay after the projection uses it (correct_velocity)
         explicit_increment(nb.start, nb.nbr, nb.dx, ctx.fv, st.vol, st.kind, st.normal, st.depth, st.noslip, st.v, mu,
                            self.kappa, dt / self.rho, MIN_HEIGHT * self.r0, vstar)
 
     def correct_velocity(self, ctx, vstar, dt):
-        """Implicit: the backward-Euler viscous solve on the projected velocity.
+        """Implicit: the backward-Euler viscous solve on the projected velocity, with this step's wall condition
+        (``ctx.viscous_wall``, wall friction) coupled into it. Explicit: that condition's exact decay alone.
 
         After the projection, not in the predictor: loaded in the predictor with
         gravity, a material of 2e7 Pa s on a no-slip bed carries its own weight
@@ -464,13 +465,14 @@ class Viscosity(Effect):
         together.
         """
         if not self.implicit:
+            if ctx.viscous_wall is not None:  # wall friction: the slip's exact decay, with the explicit update's mu
+                ctx.viscous_wall.decay(vstar, self._explicit_mu, dt)
             return
         st, nb = ctx.state, ctx.nb
         row_of = np.full(len(st), -1, dtype=np.int64)
         row_of[ctx.fluid] = np.arange(int(ctx.fluid.sum()))
         load = vstar.copy()
-        wall_slip = ctx.drag  # wall friction, coupled here with each iterate's mu (solver.effects.friction)
-        ctx.drag_applied = wall_slip is not None
+        wall_slip = ctx.viscous_wall  # wall friction, coupled here with each iterate's mu (solver.effects.friction)
         none = (np.zeros(len(st)), np.zeros(len(st)), np.zeros((len(st), 3)), np.zeros((len(st), 3)))
 
         def drag(mu):

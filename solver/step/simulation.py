@@ -55,9 +55,7 @@ class Context:
     dx: float = 0.0  # initial spacing r0, m
     h: float = 0.0  # smoothing length, m
     kappa: float = 1.0  # lattice renormalisation of the Laplacian
-    drag: object = None  # solver.effects.friction.WallSlip: a drag the implicit viscous solve includes, evaluated with its mu
-    mu: np.ndarray = None  # effective viscosity per particle of the explicit viscous update (Pa s)
-    drag_applied: bool = False  # set by the solve that included ctx.drag this step
+    viscous_wall: object = None  # this step's wall condition of the viscous operator (Effect.viscous_wall), or None
 
 
 def _timed(timings, name, call, *args):
@@ -199,6 +197,11 @@ class Simulation:
         self.ctx = Context(state=state, dx=self.dx, h=self.h, kappa=self.projection.kappa)
         registry = effects.registry()
         self.effects = [registry[name](scene, self.ctx) for name in scene["effects"]]
+        walls = [e for e in self.effects if type(e).viscous_wall is not effects.Effect.viscous_wall]
+        if len(walls) > 1:
+            raise SceneError(f"effects = {scene['effects']}: " + " and ".join(f'"{e.name}"' for e in walls)
+                             + " each set a wall condition of the viscous operator; declare one of them")
+        self.viscous_wall = walls[0].viscous_wall if walls else None
         self.packing = []
         if fresh:  # aggregates, fibre ends: what the declared effects make of the generated fluid
             for e in self.effects:
@@ -352,6 +355,7 @@ class Simulation:
         v, info = self.projection.solve(st, ctx.nb, ctx.fv, ctx.gw, ctx.shepard, div, vstar, dt, surface, self.dx, self.body_acceleration, relax_time,
                                         contact=None if first else ctx.detached)
         ctx.detached = info.released  # a wall out of contact exerts no stress: the effects after the projection skip these pairs
+        ctx.viscous_wall = self.viscous_wall(ctx) if self.viscous_wall is not None else None
         t3 = time.perf_counter()
         timings["pressure"] = timings.get("pressure", 0.0) + t3 - t2
         for e in self.effects:

@@ -90,7 +90,8 @@ def expand(raw):
     out.setdefault("domain", {"lo": [-half - margin, -half - margin, -0.1], "hi": [half + margin, half + margin, 2.5 * height]})
     effects = list(raw.get("effects", []))
     if "friction" in (v["walls.base"], v["walls.cone"]) and "friction" not in effects:
-        # next to the viscosity it couples into, ahead of anything that must act last (smoothing)
+        # after "viscosity": the place does not change what is computed (friction only offers the viscous solve a
+        # wall condition), but it is part of the resolved scene, and so of the stored runs' keys (cases/sweep.py)
         effects.insert(effects.index("viscosity") + 1 if "viscosity" in effects else len(effects), "friction")
     out["effects"] = effects
     return out
