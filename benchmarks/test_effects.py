@@ -1,13 +1,13 @@
-"""An effect a scene does not declare costs nothing: the step with and without them.
+"""What the declared effects cost: the step of the column collapse with gravity alone and with three effects.
 
 The column collapse at r0 = 1 cm (2,000 fluid particles) is stepped with the
 scene's effects (gravity, viscosity, shifting) and with gravity alone. The
-effects are objects built once from the scene's list; the step loops over the
-ones that exist, and no hot loop tests a flag. So with gravity alone the
-step's split (``StepInfo.timings``: a part per declared effect) holds the
-gravity update and nothing for the others, and the rest of the step is the
-same work as with all three effects. Compare ``extra_info['split_mean_s']``
-of the two entries.
+step's split (``StepInfo.timings``: a part per declared effect) is recorded
+in ``extra_info['split_mean_s']``: compare the two entries' parts outside the
+effects (neighbours, pressure, update), the same work in both. That an
+undeclared effect costs nothing is a fact about calls, not times, and is
+tested as one: a step never calls into the module of an effect the scene
+does not declare (solver/tests/test_effect_registry.py).
 """
 import tomllib
 from pathlib import Path
@@ -43,8 +43,6 @@ def test_step_with_effects(benchmark, effects):
         infos.append(sim.step())
 
     benchmark.pedantic(step, setup=restore, rounds=20, iterations=1, warmup_rounds=1)
-    names = [e.name for e in sim.effects]
-    assert names == effects  # only the declared effects exist
-    benchmark.extra_info["effects"] = names
+    benchmark.extra_info["effects"] = [e.name for e in sim.effects]
     benchmark.extra_info["split_mean_s"] = {k: float(np.mean([i.timings[k] for i in infos])) for k in infos[0].timings}
     benchmark.extra_info["particles"] = len(sim.state)
