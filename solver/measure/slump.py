@@ -17,18 +17,22 @@ Robustness rules (why): SPH throws off the odd particle at a splashing front.
   its tip particle only), so the coherent body is kept, while a detached single,
   pair or triple is ignored.
 
-``SlumpRecorder`` is fed (t, x, r0) at every output and accumulates the series;
-its ``summary()`` is the slump part of summary.json. Given the plate's half-width
+``SlumpRecorder`` is fed (t, x, r0) at every sample and accumulates the series;
+its ``summary()`` is the slump part of summary.json. The slump template declares
+it to the run as a recorder (solver.measure.recorder). Given the plate's half-width
 it also notes when concrete first lies beyond the plate's edge: EN 12350-8's
 plate must hold the spread, and a test whose concrete runs off it is over
 (``left_plate``, which a run loop ends the run on).
 """
+import math
 from bisect import bisect_left
 from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 from scipy.spatial import ConvexHull, Delaunay, QhullError
+
+from solver.measure.recorder import Recorder, fluid_positions
 
 MIN_NEIGHBOURS = 3
 # over 180 deg, 0.5 deg apart (even, so +90 deg is one): the largest extent of a D = 0.8 m body is found to
@@ -40,6 +44,7 @@ N_SECTORS = 72  # 5 deg: at R = 0.3 m an arc of 26 mm, several front particles a
 # 5 s to change by one reading step, which the eye does not see as flow.
 STOP_SPEED = 1e-3
 STOP_WINDOW = 0.5  # s: the least-squares slope over 0.5 s averages out a front that advances particle by particle
+SAMPLE_EVERY = 0.02  # s between spread samples, the slump template's default (slump.sample_every)
 T500_RADIUS = 0.25  # m, the 500 mm circle
 
 
@@ -304,8 +309,9 @@ def _next_stop(stop, quiet, t_k, pauses):
     return stop or (quiet, t_k)
 
 
-class SlumpRecorder:
-    """Accumulates the spread series; ``summary()`` is JSON-ready. A record costs ~20-50 ms at 100k particles
+class SlumpRecorder(Recorder):
+    """Accumulates the spread series; ``summary()`` is JSON-ready. The slump template declares it to the run
+    (:class:`solver.measure.recorder.Recorder`): a sample every ``sample_every`` s, the edge watched every step. A record costs ~20-50 ms at 100k particles
     (~10 ms at 24k), so feed it at the output interval (say every 0.01-0.05 s), not every step.
     ``stopped`` is kept up to date at every record (a stop that the front moves on from is revoked and kept in
     ``pauses``), and ``settled`` once a stop has held for a further window, so a run loop can end a run on it
@@ -315,8 +321,12 @@ class SlumpRecorder:
     beyond the edge when one first did not.
     """
 
+    name = "slump"
+    detects_stop = True
+
     def __init__(self, centre=(0.0, 0.0), z_base=0.0, lift_start=0.0, threshold=STOP_SPEED, window=STOP_WINDOW,
-                 plate_half_width=np.inf):
+                 plate_half_width=np.inf, sample_every=SAMPLE_EVERY):
+        self.sample_every = float(sample_every)
         self.centre, self.z_base, self.lift_start = tuple(float(c) for c in centre), float(z_base), float(lift_start)
         self.threshold, self.window = float(threshold), float(window)
         self.plate_half_width = float(plate_half_width)
@@ -380,6 +390,44 @@ class SlumpRecorder:
         self.stop_time, self.detected_at, self._started = state["stop_time"], state["detected_at"], state["started"]
         self.pauses = [list(p) for p in state.get("pauses", [])]  # checkpoints from before pauses were kept have none
         self._last = (np.array(x, dtype=float), float(r0))
+
+    # What the run calls (solver.measure.recorder.Recorder)
+
+    def next_due(self):
+        """The time (s) of the next spread sample: ``sample_every`` after the last."""
+        return (self.t[-1] if self.t else -math.inf) + self.sample_every
+
+    def measure(self, t, particles, dx):
+        self.record(t, fluid_positions(particles), dx)
+
+    def after_step(self, t, particles):
+        self.watch_edge(t, fluid_positions(particles))
+
+    def ended(self):
+        """The concrete beyond the plate's edge: EN 12350-8's plate must hold the spread, so the test is over there
+        (the particle would go on to leave the domain, a blow-up that is not the step's)."""
+        if self.left_plate is None:
+            return None
+        x, y = self.left_plate["xy_m"]
+        return (f"the concrete left the plate at t = {self.left_plate['t_s']:.6g} s: a fluid particle at (x, y) = "
+                f"({x:.3f}, {y:.3f}) m, beyond the edge of the {2 * self.plate_half_width:g} m plate; the slump-flow test "
+                "ends there")
+
+    def progress(self, until_stopped):
+        """The spread (EN 12350-8's diameter, mm) and the front speed (mm/s) that the stop rule reads, and the speed
+        at which a run to the stop ends."""
+        if not self.samples:
+            return ""
+        text = f"  spread {1000 * self.samples[-1].diameter:.1f} mm"
+        speed = self.front_speed()
+        if speed is not None:
+            text += f"  front {1000 * speed:.2f} mm/s"
+            if until_stopped:
+                text += f" (stops below {1000 * self.threshold:g})"
+        return text
+
+    def resume(self, state, particles, dx):
+        self.restore(state, fluid_positions(particles), dx)
 
     def summary(self):
         """The summary.json entries: t500_s, final_spread_m, stopped, stop_time_s, spread{t, diameter_m, ...}, extras."""

@@ -16,16 +16,17 @@ writer left beside its files. How a run ends is its summary's ``status`` and
 :class:`StopSignals` end the run after its current step ("interrupted"); a
 failed write ends it with ``io.OutputError`` ("output-failed").
 
-A slump-flow run (``template = "slump"``) also ends, finished, when concrete
-first lies beyond the plate's edge: the test is over there (EN 12350-8's plate
-must hold the spread), and the summary's ``diagnosis`` and ``left_plate`` say
-when and where; it would otherwise go on until the particle left the domain.
+What a run measures besides its frames is what its scene's template declares: recorders
+(solver.measure.recorder.Recorder, from solver.scene.recorders). The run samples each when it
+is due (its steps shortened to land there), calls it after every step, adds its summary
+entries, keeps its state in the checkpoint, ends, finished, where one says the run is over
+(the slump test's concrete beyond the plate's edge: the summary's ``diagnosis`` says when and
+where) and, with ``run.until_stopped``, where one that detects the stop says the flow has settled.
 
 Progress: a line every ``output.progress_every`` s of wall time with the
-simulated time, step, dt, solver iterations, what each effect reports and an
-ETA to ``run.end_time``; a slump run adds its spread (EN 12350-8's diameter)
-and the front speed that the stop rule reads, so a run to the stop
-(``run.until_stopped``, whose ETA is then a bound) shows how far it is from it.
+simulated time, step, dt, solver iterations, what each effect reports, what each recorder
+adds (a slump run: its spread and the front speed that the stop rule reads, so a run to the
+stop, whose ETA is then a bound, shows how far it is from it) and an ETA to ``run.end_time``.
 
 Time steps are shortened so that every frame falls exactly on a multiple of
 ``output.every``; a resumed run starts from the checkpoint's state, with the
@@ -56,14 +57,10 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from solver.scene.templates import abrams
-from solver.run import io, report
+from solver.core.errors import BlowUp, SceneError, SolverDiverged
 from solver.core.particles import FLUID, Particles
-from solver.core.errors import SolverDiverged
-from solver.core.errors import SceneError
-from solver.scene import all_keys, unused_keys
-from solver.measure.slump import SlumpRecorder
-from solver.core.errors import BlowUp
+from solver.run import io, report
+from solver.scene import all_keys, recorders, unused_keys
 from solver.step.simulation import Simulation
 
 SERIES = "particles.vtkhdf"
@@ -73,8 +70,9 @@ EXTENDABLE = ("run", "output")  # scene sections that a resume may change: when 
 # The discrete model's revision: changed with every change of what the solver computes that no scene key
 # expresses (a wall condition, a discretisation), so that a checkpoint of the old model is not resumed by the new
 # one and a sweep does not reuse a run of it (cases/sweep.py puts it in the run's key). Checkpoints before
-# the stamp carry none.
-MODEL_REVISION = "2026-12-25: friction walls drag along the wall only and hold the normal velocity by a ghost (solver.effects.friction)"
+# the stamp carry none. The text is an identifier: it names modules as they were named when it was set (solver.friction
+# is solver.effects.friction now), and is not edited unless the model changes, or every stored run and record is lost.
+MODEL_REVISION = "2026-12-25: friction walls drag along the wall only and hold the normal velocity by a ghost (solver.friction)"
 SUMMARY = "summary.json"
 REPORT_FILES = ("report.md", "report.png")
 RUN_FILES = (SERIES, WALLS, CHECKPOINT, SUMMARY, *REPORT_FILES)  # what a run writes: a folder holding any of them holds a run
@@ -211,9 +209,9 @@ class Runner:
         elif held_run(self.out) and not overwrite:
             raise SceneError(f"--out {str(self.out)!r} holds a run ({', '.join(held_run(self.out))}): continue it with "
                              f"--resume {str(self.out)!r}, or replace it with --overwrite (deletes it)")
-        self.slump = None
-        if scene["template"] == "slump":
-            self.slump = SlumpRecorder(threshold=scene["slump"]["stop_speed"], plate_half_width=abrams.plate_half_width(scene))
+        self.recorders = recorders(scene)  # what the scene's template measures during the run
+        # a run to the stop ends where a recorder that detects it says so; without one it runs to run.end_time
+        self.until_stopped = scene["run"]["until_stopped"] and any(r.detects_stop for r in self.recorders)
         if not resume:
             self.sim = Simulation(scene)
         io.check_writable(self.out)
@@ -275,9 +273,8 @@ class Runner:
         self.series.truncate(self.frames)
         if not (self.out / WALLS).exists():  # a run from before the still walls had a file of their own, or copied without it
             self._write_walls()
-        if self.slump is not None:
-            st = self.sim.state
-            self.slump.restore(meta["slump"], st.x[st.kind == FLUID], self.sim.dx)
+        for r in self.recorders:
+            r.resume(meta[r.name], self.sim.state, self.sim.dx)
 
     def _write_walls(self):
         """The still walls, once, as a one-step series at the current time (none: no file)."""
@@ -296,8 +293,8 @@ class Runner:
         self.series.append(sim.t, points, data)
         self.frames += 1
         meta = {"scene": _jsonable(self.scene), "model_revision": MODEL_REVISION, "time_s": sim.t, "frames": self.frames, "stats": self.stats,
-                "diagnostics": self.diagnostics, "max_acceleration": sim.max_acceleration,
-                "slump": self.slump.state() if self.slump is not None else None}
+                "diagnostics": self.diagnostics, "max_acceleration": sim.max_acceleration}
+        meta.update({r.name: r.state() for r in self.recorders})
         io.save_checkpoint(self.out / CHECKPOINT, sim.state.arrays(), meta)
         self.checkpoint_time = sim.t
         self._write_summary("running")
@@ -331,8 +328,8 @@ class Runner:
             "warnings": self.warnings,  # keys that the run does not use (solver.scene.unused_keys), printed before it
             "exit_status": EXIT_STATUS.get(status),  # scc-sph's exit status for this end (solver/run/cli.py); null while running
         }
-        if self.slump is not None:  # EN 12350-8: t500_s, final_spread_m, stopped, stop_time_s, spread, ...
-            summary.update(self.slump.summary())
+        for r in self.recorders:  # the slump test's: t500_s, final_spread_m, stopped, stop_time_s, spread, ...
+            summary.update(r.summary())
         io.write_json_atomic(self.out / SUMMARY, summary)
         if status != "running":
             report.write(self.out, summary)
@@ -363,9 +360,8 @@ class Runner:
         wall_before = s["wall_time_s"]
         last_print = -math.inf
         t_start = sim.t
-        until_stopped = self.scene["run"]["until_stopped"] and self.slump is not None
-        while sim.t < end * (1 - 1e-12) and s["steps"] < self.scene["run"]["max_steps"] and not (until_stopped and self.slump.settled) \
-                and self._left_plate() is None and not (stop is not None and stop.received):
+        while sim.t < end * (1 - 1e-12) and s["steps"] < self.scene["run"]["max_steps"] and not self._settled() \
+                and self._ended() is None and not (stop is not None and stop.received):
             next_frame = min(end, self._next_frame(every))
             next_sample = self._next_sample()
             try:
@@ -375,8 +371,8 @@ class Runner:
                 self._write_summary("blew-up", str(err))
                 raise RunFailed(f"{err}; the last good state (t = {self.diagnostics[-1]['time_s']:.6g} s) is in {self.out / CHECKPOINT}") from None
             s["steps"] += 1
-            if self.slump is not None:
-                self.slump.watch_edge(sim.t, sim.state.x[sim.state.kind == FLUID])
+            for r in self.recorders:
+                r.after_step(sim.t, sim.state)
             s["dt_min_s"] = min(s["dt_min_s"], info.dt)
             s["dt_max_s"] = max(s["dt_max_s"], info.dt)
             s["dt_sum_s"] += info.dt
@@ -391,7 +387,7 @@ class Runner:
             for key, value in info.timings.items():
                 split[key] = split.get(key, 0.0) + value
             if sim.t >= next_sample * (1 - 1e-12):
-                self._measure()
+                self._measure(due_only=True)
             if sim.t >= next_frame * (1 - 1e-12):
                 written = time.perf_counter()
                 s["wall_time_s"] = wall_before + written - start_wall
@@ -409,22 +405,20 @@ class Runner:
             print(f"interrupted by {stop.received} at t = {sim.t:.6g} s; the checkpoint holds t = {last:.6g} s", file=self.stream)
             self.status = "interrupted"
             return s
-        ended = self._left_plate()
+        ended = self._ended()
         self._write_summary("finished", ended)
         self.status = "finished"
         print(f"finished: t = {sim.t:.6g} s in {s['steps']} steps, {s['wall_time_s']:.1f} s wall" + (f" ({ended})" if ended else "")
               + f"; output in {self.out}", file=self.stream)
         return s
 
-    def _left_plate(self):
-        """Why the slump-flow test is over before its end time, or None: concrete beyond the plate's edge (EN 12350-8's
-        plate must hold the spread; the particle would go on to leave the domain, a blow-up that is not the step's)."""
-        edge = self.slump.left_plate if self.slump is not None else None
-        if edge is None:
-            return None
-        x, y = edge["xy_m"]
-        return (f"the concrete left the plate at t = {edge['t_s']:.6g} s: a fluid particle at (x, y) = ({x:.3f}, {y:.3f}) m, "
-                f"beyond the edge of the {2 * self.slump.plate_half_width:g} m plate; the slump-flow test ends there")
+    def _ended(self):
+        """Why the run is over before its end time (the first recorder's that says so), or None."""
+        return next((why for why in (r.ended() for r in self.recorders) if why is not None), None)
+
+    def _settled(self):
+        """A run to the stop (``run.until_stopped``) whose flow a recorder says has stopped for good."""
+        return self.until_stopped and any(r.settled for r in self.recorders if r.detects_stop)
 
     def _next_frame(self, every):
         """Simulated time of the next frame: the first multiple of ``every`` after the last frame (s)."""
@@ -433,16 +427,14 @@ class Runner:
         return every * (math.floor(last / every * (1 + 1e-9)) + 1)
 
     def _next_sample(self):
-        """Simulated time of the next slump measurement (inf without the slump template)."""
-        if self.slump is None:
-            return math.inf
-        last = self.slump.t[-1] if self.slump.t else -math.inf
-        return last + self.scene["slump"]["sample_every"]
+        """Simulated time of the next recorder's sample (inf without recorders)."""
+        return min((r.next_due() for r in self.recorders), default=math.inf)
 
-    def _measure(self):
-        if self.slump is not None:
-            st = self.sim.state
-            self.slump.record(self.sim.t, st.x[st.kind == FLUID], self.sim.dx)
+    def _measure(self, due_only=False):
+        """Each recorder's sample of the current state (``due_only``: those whose sample is due)."""
+        for r in self.recorders:
+            if not due_only or self.sim.t >= r.next_due() * (1 - 1e-12):
+                r.measure(self.sim.t, self.sim.state, self.sim.dx)
 
     def _progress(self, info, wall, t_start):
         sim = self.sim
@@ -450,27 +442,14 @@ class Runner:
         done = (sim.t - t_start) / max(end - t_start, 1e-300)
         eta = wall * (1 - done) / done if done > 0 else math.inf
         extra = "".join(f"  {k} {v:.3g}" for k, v in info.effects.items())
-        until_stopped = self.scene["run"]["until_stopped"] and self.slump is not None
+        measured = "".join(r.progress(self.until_stopped) for r in self.recorders)
         print(
             f"t = {sim.t:.4f}/{end:g} s  step {sim.steps}  dt = {info.dt:.2e} s  PCG {info.pcg_iterations} it  "
-            f"surface {info.surface}{extra}{self._spread_progress(until_stopped)}  wall {wall:.0f} s  "
-            # a run to the stop ends when the front does: its end time is a bound, and so is the ETA to it
-            + (f"ETA <= {eta:.0f} s" if until_stopped else f"ETA {eta:.0f} s"),
+            f"surface {info.surface}{extra}{measured}  wall {wall:.0f} s  "
+            # a run to the stop ends when the flow does: its end time is a bound, and so is the ETA to it
+            + (f"ETA <= {eta:.0f} s" if self.until_stopped else f"ETA {eta:.0f} s"),
             file=self.stream, flush=True,
         )
-
-    def _spread_progress(self, until_stopped):
-        """The slump test's spread (EN 12350-8's diameter, mm) and front speed (mm/s) for the progress line, and the
-        speed at which a run to the stop ends; empty without the slump template."""
-        if self.slump is None or not self.slump.samples:
-            return ""
-        text = f"  spread {1000 * self.slump.samples[-1].diameter:.1f} mm"
-        speed = self.slump.front_speed()
-        if speed is not None:
-            text += f"  front {1000 * speed:.2f} mm/s"
-            if until_stopped:
-                text += f" (stops below {1000 * self.slump.threshold:g})"
-        return text
 
 
 def _physics(scene):

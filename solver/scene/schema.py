@@ -236,7 +236,9 @@ _UNUSED_WHEN = (
                    "nonlinear_norm", "nonlinear_velocity_floor", "nonlinear_history", "nonlinear_forcing")),
     ("projection.relaxation_time", lambda sc: sc["projection"]["density_relaxation"] == 0,
      "projection.density_relaxation = 0 relaxes nothing"),
-    ("run.until_stopped", lambda sc: sc["template"] != "slump", 'only a slump run (template = "slump") measures when the flow stops'),
+    ("run.until_stopped", lambda sc: not any(r.detects_stop for r in templates.recorders(sc)),
+     "the scene's template records no stop of the flow (none without a template); a template whose recorder detects "
+     'it does (template = "slump")'),
 )
 
 

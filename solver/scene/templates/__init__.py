@@ -20,7 +20,7 @@ class Template:
     name: str  # the value of the scene's top-level ``template`` key
     keys: tuple  # its scene keys (solver.core.keys.Key)
     expand: Callable  # raw scene -> raw scene with the regions, the domain and the effects it implies
-    recorders: Callable = lambda scene: []  # resolved scene -> the measurements a run of it records
+    recorders: Callable = lambda scene: []  # resolved scene -> new solver.measure.recorder.Recorder objects for a run
 
 
 def register(template):
@@ -35,3 +35,9 @@ def registry():
         if not info.name.startswith("_"):
             importlib.import_module(f"{__name__}.{info.name}")
     return dict(sorted(REGISTRY.items()))
+
+
+def recorders(scene):
+    """New recorders (solver.measure.recorder.Recorder) for a run of the resolved ``scene``: those its template
+    declares, none without a template."""
+    return list(registry()[scene["template"]].recorders(scene)) if scene["template"] else []

@@ -26,13 +26,15 @@ tables: they are made from the keys below.
   The template adds the "friction" effect when a wall needs it.
 
 The domain spans the plate and, above it, the cone lifted until it clears the
-concrete. The measurements (spread, t500, stop) are solver.measure.slump's, wired into
-the run by solver.run.runner.
+concrete. A run records the spread, t500 and the stop with solver.measure.slump's
+recorder, which the template declares (``slump.sample_every``, ``slump.stop_speed``,
+the plate's edge).
 """
 import math
 
 from solver.core.keys import Key, OneOf, nonnegative, positive
 from solver.core.errors import SceneError
+from solver.measure.slump import SlumpRecorder
 from solver.scene.templates import Template, register
 
 PAPER_SPACING = (5.498e-3 / 23581) ** (1.0 / 3.0)  # m: the paper's resolution, 233.15 mm^3 per particle
@@ -109,4 +111,11 @@ def plate_half_width(raw_or_scene):
     return 0.5 * _value(raw_or_scene, next(k for k in KEYS if k.path == "plate.size"))
 
 
-SLUMP = register(Template("slump", KEYS, expand))
+def recorders(scene):
+    """The slump-flow test's measurements for a run of the resolved ``scene``: the spread sampled every
+    ``slump.sample_every``, the stop at ``slump.stop_speed``, the plate's edge."""
+    return [SlumpRecorder(threshold=scene["slump"]["stop_speed"], plate_half_width=plate_half_width(scene),
+                          sample_every=scene["slump"]["sample_every"])]
+
+
+SLUMP = register(Template("slump", KEYS, expand, recorders))
