@@ -1,19 +1,30 @@
 """# What accuracy costs in the slump test: t500 and the spread against wall time, one curve per knob
 
-**Why.** `reports/verification/accuracy_cost.md` puts the error of the Bingham
-channel against wall time for each knob of the solve; this page does the same
-for the observables a user of the slump test reads: the spread at the end of
-the run and, at the full level, t500. A knob's error is its run's value minus
-the value of the finest resolution of `case_resolution.py` (the nearest thing
-to the exact answer that there is); the default's own error is the
-discretisation's, and a knob's curve shows what turning it adds or saves.
+**What it checks.** What each knob of the solve (the Picard and viscous PCG
+tolerances, the Papanastasiou regularisation, the kernel correction, the
+inexact Picard iterates) adds to or saves from the error of the observables
+a user of the slump test reads: the spread at the end of the run and, at the
+full level, t500. It is the slump-test counterpart of
+`reports/verification/accuracy_cost.md`, which puts the error of the Bingham
+channel against wall time for each knob.
 
-**Runs.** Mix 1 (`validation/scenes/mix1.toml`), homogeneous, as in
-`case_resolution.py`, whose runs make the resolution curve. Full level: lift
-0.15 m/s to 3 s (`slumpcase.STUDY_END`), the solver knobs at 5,895 particles (the coarsest count of
-the resolution study), the finest value at 47,162. Quick level: the quick
-set-up of the figure cases (1,000 particles, 1 m/s, 0.25 s:
-validation/slumpcase.py), the finest at 2,000 particles.
+**Problem.** Mix 1 (`validation/scenes/mix1.toml`), homogeneous, as in
+`case_resolution.py`. Each knob is turned away from its default, one at a
+time; a knob's curve shows what turning it adds or saves.
+
+**Reference.** There is no exact answer. The finest resolution of
+`case_resolution.py` stands in for it (the nearest thing to the exact answer
+that there is). A knob's error is its run's value minus that run's value; the
+default's own error is the discretisation's.
+
+**Setup.**
+
+- Full level: lift 0.15 m/s to 3 s (`slumpcase.STUDY_END`); the solver knobs
+  at 5,895 particles (the coarsest count of the resolution study); the finest
+  value at 47,162.
+- Quick level: the quick set-up of the figure cases (1,000 particles, 1 m/s,
+  0.25 s: validation/slumpcase.py); the finest at 2,000 particles.
+- The runs of `case_resolution.py` make the resolution curve.
 
 | knob | key | full level | quick level (the test) | default |
 |---|---|---|---|---|
@@ -24,30 +35,40 @@ validation/slumpcase.py), the finest at 2,000 particles.
 | inexact Picard iterates | `viscosity.nonlinear_forcing` | 0.05, 0.1 | 0.1 | 0 |
 
 A knob is one line of `KNOBS`; its runs join the case matrix (cases/sweep.py).
-The wall time is the run's own, and the runs share the machine through the
-sweep (one run per core): times move by 15 % or so from run to run.
 
-**Check.** The default settings solve the discrete model to within the
-reading of the test: their spread at the end lies within 10 mm (EN 12350-8
-reads the spread to 10 mm) of the spread with the Picard iteration ten times
-tighter. Every other value is reported, not judged: which setting is cheapest
-for a given error is what the table and the figure show.
+**Comparison.** Each setting's error is set against its wall time, in a table
+and a figure: which setting is cheapest for a given error is what they show.
+The wall time is the run's own. The runs share the machine through the sweep
+(one run per core), so times move by 15 % or so from run to run.
 
-**What the quick level showed** (2026-12-17, this machine, with the
-unilateral wall contact of solver/step/projection.py and no friction across the
-wall pairs it releases): at 1,000 particles the spread at 0.25 s is 7 mm
-short of the 2,000-particle run's (470 mm), and 20 mm at 500 particles.
-Against that discretisation error the solver knobs move the spread by at
-most 1.4 mm (Picard 1e-2 and 1e-4: 464 and 463 mm in 6 and 8 s; the default
-463 mm in 8 s; PCG 1e-3: 465 mm; m = 1e3 s the same to 0.1 mm). Without the
-kernel correction the spread falls to 442 mm: an error of 28 mm, four times
-the default's, at the same cost. At this size the default's tolerances cost
-nothing that the resolution would not dwarf; the full level says whether
-that holds at 5,895 particles. (Before, the same runs spread to 366 mm at
-the default, with friction across released pairs, the lifted cone dragging
-the concrete that had left its wall; and to 441 mm in 20 s with the
-bilateral contact, whose suction threw the concrete out faster, in more and
-shorter steps.)
+**Tolerances.** One check: the default settings solve the discrete model to
+within the reading of the test. Their spread at the end lies within 10 mm
+(EN 12350-8 reads the spread to 10 mm) of the spread with the Picard
+iteration ten times tighter. Every other value is reported, not judged.
+
+**What the quick level showed** (this machine, with the unilateral wall
+contact of solver/step/projection.py and no friction across the wall pairs it
+releases). The default's error, the discretisation's, is 7 mm; against it
+the solver knobs move the spread by at most 1.4 mm. Without the kernel
+correction the error is 28 mm.
+
+| run | spread at 0.25 s | wall time |
+|---|---|---|
+| 2,000 particles (the finest) | 470 mm | |
+| 1,000 particles, default | 463 mm (7 mm short) | 8 s |
+| 500 particles | 20 mm short | |
+| Picard 1e-2 | 464 mm | 6 s |
+| Picard 1e-4 | 463 mm | 8 s |
+| PCG 1e-3 | 465 mm | |
+| m = 1e3 s | the default's, to 0.1 mm | |
+| no kernel correction | 442 mm (28 mm short: four times the default's error) | the same cost |
+
+At this size the default's tolerances cost nothing that the resolution would
+not dwarf; the full level says whether that holds at 5,895 particles. Under
+the earlier wall contacts the same runs spread to 366 mm at the default with
+friction across released pairs (the lifted cone dragged the concrete that had
+left its wall), and to 441 mm in 20 s with the bilateral contact (its suction
+threw the concrete out faster, in more and shorter steps).
 """
 import math
 

@@ -1,23 +1,36 @@
 """# Fig. 3: the boundary set-up of the slump scene, drawn from the scene itself
 
-**What the paper shows** (section 6, Fig. 3). The concrete in the Abrams cone
+**What it checks.** That the slump scene, built as a run builds it (the slump
+template's cone and plate, their dummy layers, the random fill), has the
+boundary set-up of the paper's Fig. 3: the dummy layers of each wall, the
+concrete's volume, and every particle on its side of the walls.
+
+**Problem** (paper section 6, Fig. 3). The concrete in the Abrams cone
 (EN 12350-8: 200 mm base, 100 mm top, 300 mm high, 5.498e-3 m^3) on the base
-plate; three kinds of boundary condition: zero pressure on the free surface,
-a Dirichlet condition on the velocity at the walls of the cone and the plate
-(with the sliding friction of c_f = 0.55 N s/m), and a zero normal pressure
-gradient at the walls for the pressure Poisson equation. The walls are dummy
-particles.
+plate. Three kinds of boundary condition:
 
-**How it is regenerated.** `validation/scenes/mix1.toml` is built as a run
-builds it (`Simulation(scene)`: the slump template's cone and plate, their
-dummy layers, the random fill), without the packing relaxation, which moves
-the concrete's particles but not the set-up; full level at the paper's 23,581
-particles, quick level at 1,000. The figure is the vertical section through
-the cone's axis (|y| <= 0.6 r0), every particle drawn where it is, coloured by
-what it is, and the conditions each wall carries as the scene states them.
+- zero pressure on the free surface;
+- a Dirichlet condition on the velocity at the walls of the cone and the
+  plate (with the sliding friction of c_f = 0.55 N s/m);
+- a zero normal pressure gradient at the walls for the pressure Poisson
+  equation.
 
-**Checks** (what the set-up must be; tolerances are round-off or the fill's
-own half spacing):
+The walls are dummy particles.
+
+**Reference.** No closed form: the paper's Fig. 3, the slump scene's
+specification (issue 4) and the cone's exact volume stand in for it.
+
+**Setup.** `validation/scenes/mix1.toml` is built as a run builds it
+(`Simulation(scene)`), without the packing relaxation, which moves the
+concrete's particles but not the set-up. Full level: the paper's 23,581
+particles; quick level: 1,000.
+
+**Comparison.** The figure is the vertical section through the cone's axis
+(|y| <= 0.6 r0): every particle drawn where it is, coloured by what it is,
+and the conditions each wall carries as the scene states them.
+
+**Tolerances** (what the set-up must be; tolerances are round-off or the
+fill's own half spacing):
 
 | quantity | tolerance | why |
 |---|---|---|

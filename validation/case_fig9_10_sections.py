@@ -1,50 +1,68 @@
 """# Figs. 9 and 10: Mix 1's coarse aggregates in three diametrical sections after 17 s, with Weibull fits
 
-**What the paper shows** (section 9.1). "By cutting the simulated slump flow
-by diametrical planes (A, B and C ...) after 17 s flow time, the statistics of
-the large aggregates (>= 8 mm) along these sections can be investigated":
+**What it checks.** That Mix 1's coarse aggregates come out of the flow
+unsorted and unsettled, as the paper's Figs. 9 and 10 show, read with the
+section statistics of `solver/measure/statistics.py`.
+
+**Problem** (paper section 9.1). "By cutting the simulated slump flow by
+diametrical planes (A, B and C ...) after 17 s flow time, the statistics of
+the large aggregates (>= 8 mm) along these sections can be investigated".
 Fig. 9 shows them in the sections, "with no visible settlement of the larger
-aggregates", and Fig. 10 their histograms along each section, fitted best by
-a Weibull distribution and "almost identical along the three cross-sections".
+aggregates". Fig. 10 shows their histograms along each section, fitted best
+by a Weibull distribution and "almost identical along the three
+cross-sections".
 
-**How it is regenerated.** The last frame of Mix 1's slow-lift run
-(`case_mix1_flow.py`'s, shared: 17 s at the paper's resolution, Table 2's
-aggregates of 10 and 8 mm pooled, as the paper pools those >= 8 mm), cut by
-`solver/measure/statistics.py`: planes A, B, C through the axis at 0, 60 and 120
-degrees from x, slabs 20 mm thick; along each, the distance from the axis
-r_s = |s| of every aggregate, its histogram and a two-parameter Weibull fit
-(maximum likelihood, loc 0; goodness of fit by a KS test with a parametric
-bootstrap), and the paste of the same slab beside it. The module docstring of
-`solver/measure/statistics.py` says why these choices, which the paper does not give.
+**Reference.** The paper prints no numbers for these figures; the paste of
+the same slab stands in. The aggregates are a random subset of the particles
+at the start, so if the flow does not sort them their positions are
+distributed as the paste's.
 
-**Checks.** Homogeneity is judged against the paste in the same slab: the
-aggregates are a random subset of the particles at the start, so if the flow
-does not sort them their positions are distributed as the paste's, and a
-two-sample test between them is a permutation test, valid for correlated
-particle positions. For each section, two-sample Kolmogorov-Smirnov of the
-aggregates against the paste on r_s and on the height above the plate (the
-"settlement"): the smallest of the six p-values, Holm-adjusted, at least 0.01
-(no test rejects at the 1 % family-wise level). Reported: the Weibull shapes
-and scales with their goodness of fit, and the sections against each other
-(aggregates and paste: the spread's own asymmetry). Quick level (no
-aggregates: they need 20,508 particles): the paste's r_s in the three
-sections of the axisymmetric flow, which must agree (the same Holm-adjusted
-1 % level).
+**Setup.** The last frame of Mix 1's slow-lift run (`case_mix1_flow.py`'s,
+shared): 17 s at the paper's resolution, Table 2's aggregates of 10 and 8 mm
+pooled, as the paper pools those >= 8 mm. It is cut by
+`solver/measure/statistics.py`: planes A, B, C through the axis at 0, 60 and
+120 degrees from x, slabs 20 mm thick. Quick level: no aggregates (they need
+20,508 particles), so the paste alone, in the three sections of the
+axisymmetric flow.
 
-**What the full level shows** (2026-12-18, the first Mix 1 run to 17 s of
-model revision 2026-12-18; redrawn on 2026-12-24 from its rerun, which
-repeats it step for step and gives the same numbers and figure). No settlement and no sorting: 162 to 178
-aggregates per section, and none of the six tests against the paste of the
-same slab rejects (the smallest Holm-adjusted p-value 0.99; unadjusted, 0.17
-to 0.70); the three sections agree with each other (aggregates: p = 1.0 for
-every pair). The Weibull fits are not good: shape 1.57 to 1.73, and the KS
-test of the fit gives p = 0.006 to 0.027, so it rejects at 5 % in all three
-sections. That is what a homogeneous layer makes: along a diametrical slab
-through a layer of nearly even depth the count per unit r_s is nearly flat
-out to the front and falls there, which no Weibull density does. The paper
-calls the Weibull the best fit among those it tried and does not say which
-or how well; here the histograms are the paste's own, the finding the
-paper draws from them.
+**Comparison.** Along each section:
+
+- the distance from the axis r_s = |s| of every aggregate, its histogram and
+  a two-parameter Weibull fit (maximum likelihood, loc 0; goodness of fit by
+  a KS test with a parametric bootstrap), with the paste of the same slab
+  beside it;
+- two-sample Kolmogorov-Smirnov of the aggregates against the paste, on r_s
+  and on the height above the plate (the "settlement"). Against the paste a
+  two-sample test is a permutation test, valid for correlated particle
+  positions.
+
+Reported: the Weibull shapes and scales with their goodness of fit, and the
+sections against each other (aggregates and paste: the spread's own
+asymmetry). The module docstring of `solver/measure/statistics.py` says why
+these choices, which the paper does not give.
+
+**Tolerances.** Full level: the smallest of the six p-values (three sections,
+r_s and height), Holm-adjusted, at least 0.01: no test rejects at the 1 %
+family-wise level. Quick level: the paste's r_s in the three sections must
+agree, at the same Holm-adjusted 1 % level.
+
+**What the full level shows** (the first Mix 1 run to 17 s of model revision
+2026-12-18; redrawn from its rerun, which repeats it step for step and gives
+the same numbers and figure). No settlement and no sorting:
+
+- 162 to 178 aggregates per section;
+- none of the six tests against the paste of the same slab rejects (the
+  smallest Holm-adjusted p-value 0.99; unadjusted, 0.17 to 0.70);
+- the three sections agree with each other (aggregates: p = 1.0 for every
+  pair).
+
+The Weibull fits are not good: shape 1.57 to 1.73, and the KS test of the fit
+gives p = 0.006 to 0.027, so it rejects at 5 % in all three sections. That is
+what a homogeneous layer makes: along a diametrical slab through a layer of
+nearly even depth the count per unit r_s is nearly flat out to the front and
+falls there, which no Weibull density does. The paper calls the Weibull the
+best fit among those it tried and does not say which or how well; here the
+histograms are the paste's own, the finding the paper draws from them.
 """
 import numpy as np
 

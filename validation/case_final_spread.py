@@ -1,12 +1,20 @@
 """# What stops the slump flow: the yield stress, or the plate's friction
 
-**The question.** The paper gives every mix tau0 = 200 Pa (sections 3 and 9)
-and friction walls whose traction is proportional to the slip velocity, with
-no static threshold (section 6; here `walls.friction_coefficient`, c =
+**What it checks.** What each of the two mechanisms of the paper's model, the
+yield stress and the friction walls (`walls.friction_coefficient`), lets the
+spread reach, and when, with two closed-form models and no run; and, at the
+full level, the run to stop and the stop rule (`run.until_stopped`,
+`slump.stop_speed`) against the friction model.
+
+**Problem.** The paper gives every mix tau0 = 200 Pa (sections 3 and 9) and
+friction walls whose traction is proportional to the slip velocity, with no
+static threshold (section 6; here `walls.friction_coefficient`, c =
 1.45e4 Pa s/m). Its Mix 1 run was "just over 600 mm" at 17 s and still
-moving; Table 1's measured final spreads are 760 to 910 mm. This page asks,
-with two closed-form models and no run, what each of the two mechanisms lets
-the spread reach, and when.
+moving; Table 1's measured final spreads are 760 to 910 mm. Which mechanism
+stops the flow, and where?
+
+**Reference.** No exact solution of the run; two closed-form models stand in
+for it, one per mechanism, next to the paper's printed numbers and Table 1.
 
 **1. Yield stress on a no-slip plate (Roussel & Coussot 2005).** A thin
 pancake at rest holds its weight by the yield stress at the plate:
@@ -33,21 +41,10 @@ tau0 / c = 14 mm/s on this plate: with the paper's friction law the yield
 stress does not hold the concrete where it would hold it on a no-slip plate.
 The model leaves out the yield stress inside the plug (a sliding pancake
 must still thin, and that deformation costs a stress of order tau0 through
-its depth), the lift of the cone and inertia: it is an upper bound on what
+its depth), the lift of the cone and inertia. It is an upper bound on what
 the friction lets the late flow reach, not a description of its first
 second. Where the paper's tau0 stops a sliding pancake, if it does, is for
 the run to stop to show (3: in the paper's equations it does not).
-
-**3. The run to stop against the slip model.** The paper-resolution Mix 1
-run until the flow stops (validation/slumpcase.TO_STOP, the headline
-benchmark's; at the full level only: a run of a minute of flow) is set
-against model 2 at the same front radius, not at the same time: the model
-starts from a point at t = 0, the run from the full cone, and the model's
-front speed at a radius,
-
-    dR/dt = BETA R / t(R)  proportional to R^-5,
-
-does not depend on that origin.
 
 What model 2 leaves out, the yield stress within the plug, the paper's
 equations leave out too where the plug stretches uniformly, u = e (x, y,
@@ -68,6 +65,24 @@ V) (1 for a flat sheet, 9/8 for model 2's profile). So friction alone, model
 2, is the late physics of the paper's equations, and the run is set against
 it.
 
+**Setup.** Models 1 and 2 take Mix 1's rho (Table 1) and tau0 (200 Pa)
+from `validation/mixes.toml`, and c, `slump.stop_speed` and the cone's volume
+from `validation/scenes/mix1.toml`; they need no run. Our own runs enter the
+figure from the headline records (benchmarks/results/, the spread at their
+last time) and the run to stop's spread series.
+
+**3. The run to stop against the slip model.** The paper-resolution Mix 1
+run until the flow stops (validation/slumpcase.TO_STOP, the headline
+benchmark's), at the full level only: a run of a minute of flow.
+
+**Comparison.** The run is set against model 2 at the same front radius, not
+at the same time: the model starts from a point at t = 0, the run from the
+full cone, and the model's front speed at a radius,
+
+    dR/dt = BETA R / t(R)  proportional to R^-5,
+
+does not depend on that origin.
+
 The run's front speed is the stop rule's: the least-squares slope of the
 mean front radius over the latest 0.5 s (solver.measure.slump.window_speed,
 STOP_WINDOW). While the run has not stopped, the page forecasts where it
@@ -76,17 +91,28 @@ mean ratio of its last 2 s), f c R^-5, slows to `slump.stop_speed` v at R* =
 (f c / v)^(1/5), a further (R*^6 - R^6) / (6 V R^5) s after the front's
 radius R and speed V now.
 
-**Comparison.** The page checks the two closed forms numerically (the
-volume of each profile by quadrature, and the Barenblatt profile against the
-equation by finite differences), and the comparison of a run with the model
-on fronts whose answer is known: the model's own front sampled as a run is
-sampled (ratio 1), and a front at 0.8 of its speed (the forecast stop time
-is that front's). It reports, next to the paper and Table 1, what each model
-gives, and the run to stop's front against model 2 (reported, not checked:
-the model starts from a point, leaves out the first seconds and has a shape
-of its own, so it is no prediction to hold the run to). Our own runs enter the
-figure from the headline records (benchmarks/results/, the spread at their
-last time) and the run to stop's spread series.
+The page reports, next to the paper and Table 1, what each model gives, and
+the run to stop's front against model 2 (reported, not checked: the model
+starts from a point, leaves out the first seconds and has a shape of its
+own, so it is no prediction to hold the run to).
+
+**Tolerances.** The page checks the two closed forms numerically, and the
+comparison of a run with the model on fronts whose answer is known (the
+values are the checks' in the code below):
+
+- the volume of each profile by quadrature: model 1's within 1e-9 of the
+  cone's, model 2's at 3 and 17 s within 1e-8; model 1's centre height below
+  0.5 of its radius (thin: well below 1);
+- the Barenblatt profile against the equation by finite differences (5 s,
+  0.1 to 0.8 R): within 1e-5 of the largest dh/dt (second-order differences
+  with steps 1e-4 of the scales: truncation ~1e-7 relative);
+- the model's own front sampled as a run is sampled (ratio 1), 3 to 100 s:
+  the speed ratio within twice the window slope's own error of 1. The
+  least-squares slope of R ~ t^BETA over a window 2a wide errs by
+  (1 - BETA)(2 - BETA) a^2 / (10 t^2) (the cubic term), 1.1e-3 at 3 s;
+- a front at 0.8 of the model's speed, sampled to 30 s (the forecast stop
+  time is that front's): the forecast within 1e-4 of it (the slope's error
+  at 30 s, 1e-5, moves the forecast by about as much).
 """
 import json
 import math

@@ -1,64 +1,87 @@
 """# Resolution: Mix 1 at four particle counts, one finer than the paper's, and the extrapolated t500 and spread
 
-**Why.** The paper ran one resolution, 23,581 particles, "chosen to obtain the
-results with adequate accuracy in a reasonable time" (section 9.2), without a
-convergence study. Here Mix 1 is run at 5,895, 11,790, 23,581 and 47,162
-particles (each count twice the last: the spacing shrinks by 2^(1/3) = 1.26),
-and the results are extrapolated to zero spacing.
+**What it checks.** How far the slump test's observables, t500 and the spread
+at the runs' end, are from converged in the particle count, and what they
+extrapolate to at zero spacing. The paper ran one resolution, 23,581
+particles, "chosen to obtain the results with adequate accuracy in a
+reasonable time" (section 9.2), without a convergence study.
 
-**Runs.** `validation/scenes/mix1.toml`, lift 0.15 m/s, to 3 s
+**Problem.** Mix 1 at 5,895, 11,790, 23,581 and 47,162 particles (each count
+twice the last: the spacing shrinks by 2^(1/3) = 1.26), extrapolated to zero
+spacing.
+
+**Reference.** There is no exact answer: the extrapolation of the three
+finest runs to zero spacing stands in for it, with its uncertainty (Roache's
+grid convergence index, below).
+
+**Setup.** `validation/scenes/mix1.toml`, lift 0.15 m/s, to 3 s
 (`slumpcase.STUDY_END`, where it says why not 17 s; at 47,162 particles a
-second of creeping flow would cost an hour), homogeneous
+second of creeping flow would cost an hour). Homogeneous
 (`effects = ["gravity", "viscosity"]`): Table 2's aggregates need 20,508
 particles to be resolved, so the two coarser counts could not carry them, and
-a study whose finer runs alone had aggregates would mix two models. Quick
-level: 500, 1,000 and 2,000 particles, the quick set-up of the figure cases
+a study whose finer runs alone had aggregates would mix two models. The
+observables: t500 and the spread at the runs' end. Quick level: 500, 1,000
+and 2,000 particles, the quick set-up of the figure cases
 (validation/slumpcase.py: 1 m/s, 0.25 s), where the observable is the spread
-at 0.25 s. The observables: t500 and the spread at the runs' end.
+at 0.25 s.
 
-**Extrapolation** (Roache's grid convergence index, the usual procedure for
-three or more solutions at a constant refinement ratio r = 1.26). With f1, f2,
-f3 the results on the three finest (f3 finest), the convergence ratio R =
-(f3 - f2) / (f2 - f1) classifies the behaviour (0 < R < 1 monotone
-convergence, R < 0 oscillation, R > 1 divergence); for monotone convergence the
-observed order is p = ln(1 / R) / ln r, the extrapolated value f_ext = f3 +
-(f3 - f2) / (r^p - 1), and its uncertainty GCI = 1.25 |f3 - f2| / (r^p - 1) (the
-band in which f_ext lies with about 95 % confidence). Otherwise the page
-reports R and no extrapolation. An observed order above 2, the order the
-verification cases observe for this discretisation (Poiseuille 1.95 and
-2.12, the Bingham channel 1.99: reports/verification/), says the differences are not yet
-those of the asymptotic range, where the leading error term alone is left: the
+**Comparison** (Roache's grid convergence index, the usual procedure for
+three or more solutions at a constant refinement ratio r = 1.26). With f1,
+f2, f3 the results on the three finest (f3 finest):
+
+- the convergence ratio R = (f3 - f2) / (f2 - f1) classifies the behaviour:
+  0 < R < 1 monotone convergence, R < 0 oscillation, R > 1 divergence;
+- for monotone convergence, the observed order p = ln(1 / R) / ln r, the
+  extrapolated value f_ext = f3 + (f3 - f2) / (r^p - 1), and its uncertainty
+  GCI = 1.25 |f3 - f2| / (r^p - 1) (the band in which f_ext lies with about
+  95 % confidence);
+- otherwise the page reports R and no extrapolation.
+
+An observed order above 2, the order the verification cases observe for this
+discretisation (Poiseuille 1.95 and 2.12, the Bingham channel 1.99:
+reports/verification/), says the differences are not yet those of the
+asymptotic range, where the leading error term alone is left. The
 extrapolation then takes p = 2 (Roache's practice of bounding p by the formal
 order), which gives the larger, more conservative GCI; the page shows both.
 
-**Checks.** The convergence ratio of each observable is reported with its
-class; the one fact checked is of the runs themselves, that each finished.
-Whether the paper's resolution is converged is what R and the GCI say: the
-paper's result is within its own GCI of f_ext only if |f3(23,581) - f_ext| is
-small against it, which the table shows.
+**Tolerances.** None on the observables: the convergence ratio of each is
+reported with its class. The one fact checked is of the runs themselves, that
+each finished. Whether the paper's resolution is converged is what R and the
+GCI say: the paper's result is within its own GCI of f_ext only if
+|f3(23,581) - f_ext| is small against it, which the table shows.
 
 **What the runs show** (model revision of 2026-12-18, the four runs to 3 s,
-each on one thread beside another run). The spread at 3 s is 562, 557, 542
-and 540 mm from the coarsest to the finest: from the paper's 23,581
-particles to twice as many it moves by 2 mm. t500 is 0.66, 0.64, 0.79 and
-0.81 s: it jumps by 0.16 s between 11,790 and 23,581 particles and then by
-0.015 s, less than the 0.02 s between the spread's samples (it is
-interpolated between them). Over the three finest runs both converge
-monotonically, with observed orders of 8.7 and 10.3, far above the 2 of the
-verification cases: the differences are not those of one leading error term
-(between the three coarsest the spread diverges, R = 3, and t500
-oscillates), so the page bounds the order at 2. With it the extrapolated
-spread at 3 s is 536 mm with a GCI of 4 mm, and the paper's resolution is
-5.5 mm (1 %) above it; the extrapolated t500 is 0.83 s with a GCI of 0.03 s,
-and the paper's resolution is 0.04 s (5 %) below it. So resolution does not
-explain the distance to the paper's t500 of 2.2 s: at zero spacing this
-model's Mix 1 reaches 500 mm in about 0.8 s. These runs are homogeneous;
-the Mix 1 figure run at 23,581 particles, which carries Table 2's aggregates,
-touches the circle at 0.64 s and is at 554 mm at 3 s (against 0.79 s and
-542 mm here), a difference of the same size as the jump in t500 between the
-two middle resolutions. Cost to 3 s: 248, 560, 1,611 and 4,245 s of wall
-time in 826, 986, 1,114 and 1,403 steps; each doubling of the count costs
-2.3 to 2.9 times more, the particles times a shorter step.
+each on one thread beside another run). Resolution does not explain the
+distance to the paper's t500 of 2.2 s: at zero spacing this model's Mix 1
+reaches 500 mm in about 0.8 s.
+
+| particles | 5,895 | 11,790 | 23,581 | 47,162 |
+|---|---|---|---|---|
+| spread at 3 s (mm) | 562 | 557 | 542 | 540 |
+| t500 (s) | 0.66 | 0.64 | 0.79 | 0.81 |
+| wall time to 3 s (s) | 248 | 560 | 1,611 | 4,245 |
+| steps | 826 | 986 | 1,114 | 1,403 |
+
+- The spread moves by 2 mm from the paper's 23,581 particles to twice as
+  many.
+- t500 jumps by 0.16 s between 11,790 and 23,581 particles and then by
+  0.015 s, less than the 0.02 s between the spread's samples (it is
+  interpolated between them).
+- Over the three finest runs both converge monotonically, with observed
+  orders of 8.7 and 10.3, far above the 2 of the verification cases: the
+  differences are not those of one leading error term (between the three
+  coarsest the spread diverges, R = 3, and t500 oscillates), so the page
+  bounds the order at 2.
+- With it the extrapolated spread at 3 s is 536 mm with a GCI of 4 mm, and
+  the paper's resolution is 5.5 mm (1 %) above it; the extrapolated t500 is
+  0.83 s with a GCI of 0.03 s, and the paper's resolution is 0.04 s (5 %)
+  below it.
+- These runs are homogeneous. The Mix 1 figure run at 23,581 particles, which
+  carries Table 2's aggregates, touches the circle at 0.64 s and is at 554 mm
+  at 3 s (against 0.79 s and 542 mm here), a difference of the same size as
+  the jump in t500 between the two middle resolutions.
+- Each doubling of the count costs 2.3 to 2.9 times more, the particles times
+  a shorter step.
 """
 import math
 

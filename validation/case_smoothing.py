@@ -1,170 +1,229 @@
 """# The paper's velocity smoothing, Eq. (21): what it does to the slump of Mix 1
 
-**Why.** The paper smooths every particle velocity with the kernel before the
-position update, "to ensure that the front of the SCC flow has a smooth
+**What it checks.** What the paper's velocity smoothing
+(solver/effects/smoothing.py) does to the slump of Mix 1: the spread against
+time, t500, the final spread, the roughness of the front, and the cost per
+step. Our runs do not smooth unless a scene declares it
+(`effects = [..., "smoothing"]`); the paper's did.
+
+**Problem.** The paper smooths every particle velocity with the kernel before
+the position update, "to ensure that the front of the SCC flow has a smooth
 profile" (section 9.2, last paragraph), and notes that it adds to the
-computing time. Our runs do not smooth unless a scene declares it
-(`effects = [..., "smoothing"]`, solver/effects/smoothing.py); the paper's did. The
-verification page (reports/verification/velocity_smoothing.md) shows what it
-is: a numerical diffusion of diffusivity
+computing time. The verification page (reports/verification/velocity_smoothing.md)
+shows what it is: a numerical diffusion of diffusivity
 
     D_s = s sigma^2 / (2 dt),      sigma^2 = 0.502 r0^2 (the corrected kernel's second moment, h = 1.3 r0),
 
 which raised the Poiseuille and Bingham channel errors by the predicted
-amount. This page asks what that does to the slump: the spread against time,
-t500, the final spread, the roughness of the front, and the cost per step.
+amount.
 
-**Prediction.** As a viscosity, D_s is rho s sigma^2 / (2 dt): with Mix 1
-(rho = 2454 kg/m^3, eta = 9.77 Pa s) at the paper's spacing (6.15 mm) and a
-step of 1.2 ms, 19.5 Pa s, twice the plastic viscosity, added to the flow
-wherever the velocity is not linear (the yielded layer, the front); at the
-quick level's spacing (17.6 mm) 160 Pa s. The table gives it at each run's
-mean step. So the smoothed flow is expected to spread more slowly, and its
-front to be smoother, the more so the coarser the run.
+**Reference.** No closed form gives the smoothed slump. A prediction from the
+smoothing's diffusivity stands in, against the run without smoothing (the
+figure run) and the paper's printed t500 (Table 1: 2.2 s). As a viscosity,
+D_s is rho s sigma^2 / (2 dt), added to the flow wherever the velocity is not
+linear (the yielded layer, the front). With Mix 1 (rho = 2454 kg/m^3,
+eta = 9.77 Pa s):
 
-**Runs.** Mix 1 (`validation/scenes/mix1.toml`) with and without
-`"smoothing"` at strength 1 (Eq. (21) as written). Full level: the paper's
-resolution (23,581 particles), lift 0.15 m/s, to the paper's 17 s; the run
-without smoothing is the figure case's (shared). The two are compared at 3 s
-(`slumpcase.STUDY_END`, as the other studies) and, once both are there, at
-17 s. This study is the paper's configuration, its friction and its
-smoothing, so unlike the others it goes on to 17 s (the smoothed run to 3 s
-was extended: cases/sweep.py). Quick level (make test): 1,000
-particles, lift 1 m/s, 0.25 s (validation/slumpcase.py).
+- at the paper's spacing (6.15 mm) and a step of 1.2 ms, 19.5 Pa s, twice the
+  plastic viscosity;
+- at the quick level's spacing (17.6 mm), 160 Pa s.
 
-**Measurements.** From the summaries (solver.measure.slump): the spread and the front
-roughness (the standard deviation of the front radius over 72 sectors of 5
-degrees, m) against time, t500, the spread at 3 and 17 s. The cost is the smoothed
-run's own: the wall time its step spent in the smoothing effect (the run's time
-split per effect, solver/run/runner.py), per step and as a share of the run. The
-steps and the mean step (3 s over the steps) are those to 3 s, where the
-run recorded them (solver/run/runner.py has written each frame's step since
-2026-12-18). From the frames, where this checkout stores them: the
-footprint diameter (solver.measure.slump.footprint_diameter: the covered plate area
-as a disc) next to the EN reading at 1, 3, 5, 7 and 9 s, for a front that
-fingers reads wider by EN than by the area it covers.
+The table gives it at each run's mean step. So the smoothed flow is expected
+to spread more slowly, and its front to be smoother, the more so the coarser
+the run.
 
-**Checks.** What holds of every slump run, for both (it finishes, the two
-diameters agree within EN 12350-8's 50 mm), and for the run without smoothing
-that the front never recedes (the mean front radius over 72 sectors, as a
-diameter, to a tenth of EN 12350-8's 10 mm reading step). For the smoothed run that last one is reported, not checked: the
-smoothing averages a front particle's velocity with its slower neighbours'
-behind it, so it can pull the front back, and whether it does is part of what
-this page measures (at the quick level it did not; with the bilateral wall
-contact its EN reading had, by 1.5 mm, 0.08 r0). The
-effect of the smoothing is reported, not checked.
+**Setup.** Mix 1 (`validation/scenes/mix1.toml`) with and without
+`"smoothing"` at strength 1 (Eq. (21) as written).
+
+- Full level: the paper's resolution (23,581 particles), lift 0.15 m/s, to the
+  paper's 17 s; the run without smoothing is the figure case's (shared). The
+  two are compared at 3 s (`slumpcase.STUDY_END`, as the other studies) and,
+  once both are there, at 17 s. This study is the paper's configuration, its
+  friction and its smoothing, so unlike the others it goes on to 17 s (the
+  smoothed run to 3 s was extended: cases/sweep.py).
+- Quick level (make test): 1,000 particles, lift 1 m/s, 0.25 s
+  (validation/slumpcase.py).
+
+**Comparison.** From the summaries (solver.measure.slump):
+
+- the spread and the front roughness (the standard deviation of the front
+  radius over 72 sectors of 5 degrees, m) against time;
+- t500;
+- the spread at 3 and 17 s.
+
+The cost is the smoothed run's own: the wall time its step spent in the
+smoothing effect (the run's time split per effect, solver/run/runner.py), per
+step and as a share of the run. The steps and the mean step (3 s over the
+steps) are those to 3 s, where the run recorded them (solver/run/runner.py
+writes each frame's step; older runs did not). From the frames, where this
+checkout stores them: the footprint diameter
+(solver.measure.slump.footprint_diameter: the covered plate area as a disc)
+next to the EN reading at 1, 3, 5, 7 and 9 s, for a front that fingers reads
+wider by EN than by the area it covers.
+
+**Tolerances.**
+
+- Both runs: what holds of every slump run. It finishes, and the two
+  diameters agree within EN 12350-8's 50 mm.
+- The run without smoothing: the front never recedes (the mean front radius
+  over 72 sectors, as a diameter, to a tenth of EN 12350-8's 10 mm reading
+  step).
+- The smoothed run: that last one is reported, not checked. The smoothing
+  averages a front particle's velocity with its slower neighbours' behind
+  it, so it can pull the front back, and whether it does is part of what this
+  page measures (at the quick level it did not; with the bilateral wall
+  contact its EN reading had, by 1.5 mm, 0.08 r0).
+
+The effect of the smoothing is reported, not checked.
 
 **What the quick level showed** (1,000 particles, 1 m/s, 0.25 s, with the
-unilateral wall contact of solver/step/projection.py and no friction across the
-wall pairs it releases): smoothed, the spread at 0.25 s is 325 mm against
-463 mm; the smoothing adds 89 Pa s at the run's mean step (2.16 ms: the
-slower flow takes larger CFL steps, 116 against 152), nine times the plastic
-viscosity; the front's roughness is about the same over the run (11.1
-against 11.8 mm mean, 0.65 r0) and half at the end (5.7 against 11.2 mm).
-The smoothing itself took 0.84 ms a step, 0.2 % of the run's wall time (its
-time split; the whole step's wall time, smoothed over not, had read 0.53, 0.83
-and 1.25 in three runs on this shared machine, noise at 0.25 s of flow): what
-the paper's remark on the computing time comes to here is the steps, and
-there the smoothed run took fewer. That is the coarse end of the prediction;
-the full level measures it where the paper ran.
+unilateral wall contact of solver/step/projection.py and no friction across
+the wall pairs it releases). That is the coarse end of the prediction; the
+full level measures it where the paper ran.
 
-**What the full level shows** (the paper's resolution and lift speed; the
-smoothed run again on 2026-12-23, on the model revision of 2026-12-18,
-to the paper's 17 s, one thread, beside other runs for most of its 15,532 s and
-continued from its checkpoint in three sessions; in brackets
-the run of 2026-12-18, to 3 s, alone on the machine, 983 s, which came
-before that revision and before that morning's two Picard commits, as the
-sensitivity runs did: validation/case_sensitivity.py). With the smoothing,
-the spread is slower to 3 s: 358, 461, 487, 518 and 540 mm (350, 453,
-480, 505, 526) at 0.5, 1, 1.5, 2.2 and 3 s against 437, 513, 526, 542 and
-555 mm for the figure run, and t500 is **1.42 s (1.55) against 0.64 s**
-(Table 1: 2.2 s). Then the smoothed spread catches up and, by the EN
-reading, overtakes (by the area it covers it catches up and no more: the
-last paragraph): 583
-against 582 mm at 5 s, 637 against 613 at 8 s, 672 against 629 at 10 s and
-714 against 653 at 13.6 s and 738 against 671 at 17 s, its front rougher (a
-mean of 10.7 against 4.2 mm from 3 to 17 s; 18.0 against 4.9 mm at 17 s).
-At 3 s its
-sheet beyond r = 0.2 m slides faster, 9.7 against 6.3 mm/s, at the same
-speed in every layer in both runs (each slides as a block on the friction
-plate); what that and the overtake come from is the last paragraph's. The
-rerun is 7-14 mm wider than the earlier smoothed run at 0.5-3 s, where the
-figure run moved by 3-4 mm between the same two codes. The added viscosity is the
-predicted one: 21 Pa s at the 1.1 ms steps of the lift (predicted 19.5 Pa s
-at 1.2 ms), 8.3 Pa s at the run's mean step to 3 s (2.82 ms), about the
-plastic viscosity. It matters because the concrete that leaves the cone is
-a thin layer from the start: at 0.3 and 0.5 s it stands 20-40 mm deep (3-7
-spacings, the 95th percentile of the height at r = 0.12-0.14 m and at 0.8-0.9
-of the front radius; the 2026-12-18 runs) and its front moves at 0.35 and
-0.28 m/s (0.20 and 0.19 m/s smoothed). There the viscous stress eta U / h,
-about 10 Pa s x 0.3 m/s / 0.03 m = 100 Pa, is of the order of the yield
-stress (200 Pa), and 21 Pa s more triples it; the collapse of the
-full-height column inside the cone is gravity against inertia (viscous time
-1.4 ms; validation/case_results.py) and feels little of it. The smoothing
-does what the paper used it for in the fast spread under the lifting cone:
-to 0.5 s the front's roughness peaks at 4.6 mm (0.75 r0) without it and at
-2.9 mm with it (5.5 and 1.3 mm in the 2026-12-18 runs). Later it does not:
-from 1.5 to 3 s the smoothed front is the rougher, 4.6 against 3.6 mm on
-average (3.1 and 3.0 mm before), and over the 3 s its mean roughness is 1.10
-of the other's (0.82 before). Its front never receded. It took 1,064 steps
-to 3 s (1,032) against the figure run's 1,109, and its own cost is 10.0 ms a
-step, 0.2 % of the run's wall time to 17 s, whose late steps' viscous
-solves cost the more (4.7 ms and 0.5 % to 3 s alone
-on the machine):
-what the paper found it added to its computing time, this kernel, which
-reuses the step's neighbours and corrected kernel, hardly adds. This run is
-the paper's configuration, its friction and its smoothing. Its diameter
-reading reaches 500 mm at 1.83 s (2.04 s before; 0.69 s without the
-smoothing). In the paper's own wording, "the flow spread to a diameter of
-500 mm in 2.2 s". EN 12350-8's first touch of the circle comes at 1.42 s.
+- Spread at 0.25 s: 325 mm smoothed, against 463 mm.
+- Added viscosity: 89 Pa s at the run's mean step (2.16 ms: the slower flow
+  takes larger CFL steps, 116 against 152), nine times the plastic viscosity.
+- Front roughness: about the same over the run (11.1 against 11.8 mm mean,
+  0.65 r0), and half at the end (5.7 against 11.2 mm).
+- Cost: the smoothing itself took 0.84 ms a step, 0.2 % of the run's wall
+  time (its time split; the whole step's wall time, smoothed over not, had
+  read 0.53, 0.83 and 1.25 in three runs on this shared machine, noise at
+  0.25 s of flow). What the paper's remark on the computing time comes to
+  here is the steps, and there the smoothed run took fewer.
 
-**Why the smoothed run overtakes** (2026-12-23, the figure run taken on from
-its 3 s frame to 9 s beside the smoothed one, and reading 582 and 620 mm
-at 5 and 9 s, its record's 582 and 621). Not by what the smoothing does
-in a step. A sheet that slides as a block is a uniform field, which the
-smoothing keeps; next to the friction plate (whose dummies lend the fluid
-particle its own velocity, solver/effects/smoothing.py) one pass over the figure run's
-3 s state moves radial momentum from the layers above into the bottom one
-(+0.06 mm/s, 1 % of its 6 mm/s, in the bottom layer beyond r = 0.2 m;
--0.01 to -0.05 mm/s in the four above) and takes 0.08 % of the sheet's radial
-momentum in all. Continued from one state with and without it (the
-checkpoint loaded into a solver.step.simulation.Simulation of each scene, so
-the two differ by the smoothing alone), the flows advance alike: from the
-figure run's 3 s state, 40 steps (0.29 s), the mean front radius 7.39
-against 7.32 mm/s and the sheet beyond 0.2 m 6.01 against 5.94 mm/s at the
-end (smoothed first); from the smoothed run's 9.8 s state, 30 steps (0.21 s),
-4.03 against 3.99 mm/s; and from that state without the smoothing, 100 steps
-(0.71 s), the EN diameter reaches 677.8 mm and the front's roughness 11.79 mm
-at 10.51 s, where the smoothed run itself reads 678.3 and 11.8. So the
-overtake is carried by the state the early smoothing left, and that state
-has a front that grows lobes. Its EN reading, which follows the farthest particle of
-each direction, runs ahead of the area it covers (the table "Footprint
-against the EN diameter", from the stored frames): the footprint diameter,
-that of the disc with the covered plate area (solver.measure.slump.footprint_diameter),
-is 0.98 of the EN reading in the figure run at 1, 3, 5, 7 and 9 s (0.977-0.982),
-and falls in the smoothed run from 0.98 at 1 s to 0.96 at 5 s and 0.91 at 9 s,
-as its roughness grows from 5.0 mm at 4 s to 10.6 mm at 9 s (the figure run's
-3.6-4.1 mm). By the covered area the smoothed spread is behind the figure
-run's at 5 s (561 against 569 mm, the EN readings 583 and 582) and at 7 s
-(585 against 589; 619 and 603), and within half a spacing of it at 9 s (603
-against 606 mm; 660 and 620): what the EN reading shows as a lead of 40 mm
-is, by area, a spread that has caught up and no more. The smoothed front
-goes on growing lobes to 17 s: its footprint is 0.89 of its EN reading at
-13 s and 0.88 at 17 s, 652 mm where the EN reading is 738 mm. The figure
-run's frames after 9 s are not stored (its record is a summary); had its
-ratio stayed at 0.98, its footprint would be about 657 mm at 17 s, and the
-two spreads would be within 5 mm by area where their EN readings differ by
-67 mm: an estimate, not a measurement.
-Neither run stops by 17 s: over the last second the mean front radius
-grows at 2.7 mm/s without the smoothing and 4.7 mm/s with it, above the stop
+**What the full level shows.** With the smoothing the spread is slower to
+3 s, and t500 is **1.42 s (1.55) against 0.64 s** (Table 1: 2.2 s). Then the
+smoothed spread catches up and, by the EN reading, overtakes; by the area it
+covers it catches up and no more (the paragraph "Why the smoothed run overtakes", below).
+The runs: the paper's resolution and lift speed; the smoothed run on the same
+model revision as the sensitivity runs (validation/case_sensitivity.py), to
+the paper's 17 s, one thread, beside other runs for most of its 15,532 s and
+continued from its checkpoint in three sessions. In brackets an earlier
+smoothed run, to 3 s, alone on the machine, 983 s, which came before that
+revision and before the two Picard commits just before it, as the
+sensitivity runs' earlier ones did.
+
+| t (s) | spread, smoothed (mm) | spread, the figure run (mm) |
+|---|---|---|
+| 0.5 | 358 (350) | 437 |
+| 1 | 461 (453) | 513 |
+| 1.5 | 487 (480) | 526 |
+| 2.2 | 518 (505) | 542 |
+| 3 | 540 (526) | 555 |
+| 5 | 583 | 582 |
+| 8 | 637 | 613 |
+| 10 | 672 | 629 |
+| 13.6 | 714 | 653 |
+| 17 | 738 | 671 |
+
+- Its front is the rougher from 3 to 17 s: a mean of 10.7 against 4.2 mm;
+  18.0 against 4.9 mm at 17 s.
+- At 3 s its sheet beyond r = 0.2 m slides faster, 9.7 against 6.3 mm/s, at
+  the same speed in every layer in both runs (each slides as a block on the
+  friction plate). What that and the overtake come from is said under "Why the
+  smoothed run overtakes".
+- The rerun is 7-14 mm wider than the earlier smoothed run at 0.5-3 s, where
+  the figure run moved by 3-4 mm between the same two codes.
+- Its diameter reading reaches 500 mm at 1.83 s (2.04 s before; 0.69 s
+  without the smoothing). In the paper's own wording, "the flow spread to a
+  diameter of 500 mm in 2.2 s". EN 12350-8's first touch of the circle comes
+  at 1.42 s.
+
+This run is the paper's configuration, its friction and its smoothing.
+
+**The added viscosity is the predicted one.** It is 21 Pa s at the 1.1 ms
+steps of the lift (predicted 19.5 Pa s at 1.2 ms), and 8.3 Pa s at the run's
+mean step to 3 s (2.82 ms), about the plastic viscosity. It matters because
+the concrete that leaves the cone is a thin layer from the start. At 0.3 and
+0.5 s it stands 20-40 mm deep (3-7 spacings, the 95th percentile of the
+height at r = 0.12-0.14 m and at 0.8-0.9 of the front radius; the earlier
+runs), and its front moves at 0.35 and 0.28 m/s (0.20 and 0.19 m/s
+smoothed). There the viscous stress eta U / h, about 10 Pa s x 0.3 m/s /
+0.03 m = 100 Pa, is of the order of the yield stress (200 Pa), and 21 Pa s
+more triples it. The collapse of the full-height column inside the cone is
+gravity against inertia (viscous time 1.4 ms; validation/case_results.py)
+and feels little of it.
+
+**The front and the cost.** The smoothing does what the paper used it for
+in the fast spread under the lifting cone, and later it does not:
+
+- to 0.5 s the front's roughness peaks at 4.6 mm (0.75 r0) without it and at
+  2.9 mm with it (5.5 and 1.3 mm in the earlier runs);
+- from 1.5 to 3 s the smoothed front is the rougher, 4.6 against 3.6 mm on
+  average (3.1 and 3.0 mm before), and over the 3 s its mean roughness is
+  1.10 of the other's (0.82 before).
+
+Its front never receded. It took 1,064 steps to 3 s (1,032) against the
+figure run's 1,109. Its own cost is 10.0 ms a step, 0.2 % of the run's wall
+time to 17 s, whose late steps' viscous solves cost the more (4.7 ms and
+0.5 % to 3 s alone on the machine). What the paper found it added to its
+computing time, this kernel, which reuses the step's neighbours and
+corrected kernel, hardly adds.
+
+**Why the smoothed run overtakes** (the figure run taken on from its 3 s
+frame to 9 s beside the smoothed one, and reading 582 and 620 mm at 5 and
+9 s, its record's 582 and 621). The overtake is carried by the state the
+early smoothing left, and that state has a front that grows lobes. It is
+not what the smoothing does in a step. A sheet that slides as a block is a
+uniform field, which the smoothing keeps. Next to the friction plate (whose
+dummies lend the fluid particle its own velocity, solver/effects/smoothing.py)
+one pass over the figure run's 3 s state moves radial momentum from the
+layers above into the bottom one (+0.06 mm/s, 1 % of its 6 mm/s, in the
+bottom layer beyond r = 0.2 m; -0.01 to -0.05 mm/s in the four above) and
+takes 0.08 % of the sheet's radial momentum in all.
+
+Continued from one state with and without it (the checkpoint loaded into a
+solver.step.simulation.Simulation of each scene, so the two differ by the
+smoothing alone), the flows advance alike:
+
+- from the figure run's 3 s state, 40 steps (0.29 s): the mean front radius
+  7.39 against 7.32 mm/s and the sheet beyond 0.2 m 6.01 against 5.94 mm/s at
+  the end (smoothed first);
+- from the smoothed run's 9.8 s state, 30 steps (0.21 s): 4.03 against
+  3.99 mm/s;
+- from that state without the smoothing, 100 steps (0.71 s): the EN diameter
+  reaches 677.8 mm and the front's roughness 11.79 mm at 10.51 s, where the
+  smoothed run itself reads 678.3 and 11.8.
+
+The lobed front's EN reading, which follows the farthest particle of each
+direction, runs ahead of the area it covers (the table "Footprint against the
+EN diameter", from the stored frames). The footprint diameter, that of the
+disc with the covered plate area (solver.measure.slump.footprint_diameter):
+
+- is 0.98 of the EN reading in the figure run at 1, 3, 5, 7 and 9 s
+  (0.977-0.982);
+- falls in the smoothed run from 0.98 at 1 s to 0.96 at 5 s and 0.91 at 9 s,
+  as its roughness grows from 5.0 mm at 4 s to 10.6 mm at 9 s (the figure
+  run's 3.6-4.1 mm).
+
+| t (s) | footprint, smoothed (mm) | footprint, the figure run (mm) | EN reading, smoothed (mm) | EN reading, the figure run (mm) |
+|---|---|---|---|---|
+| 5 | 561 | 569 | 583 | 582 |
+| 7 | 585 | 589 | 619 | 603 |
+| 9 | 603 | 606 | 660 | 620 |
+
+By the covered area the smoothed spread is behind the figure run's at 5 and
+7 s, and within half a spacing of it at 9 s: what the EN reading shows as a
+lead of 40 mm is, by area, a spread that has caught up and no more. The
+smoothed front goes on growing lobes to 17 s: its footprint is 0.89 of its
+EN reading at 13 s and 0.88 at 17 s, 652 mm where the EN reading is 738 mm.
+The figure run's frames after 9 s are not stored (its record is a summary);
+had its ratio stayed at 0.98, its footprint would be about 657 mm at 17 s,
+and the two spreads would be within 5 mm by area where their EN readings
+differ by 67 mm: an estimate, not a measurement.
+
+Neither run stops by 17 s: over the last second the mean front radius grows
+at 2.7 mm/s without the smoothing and 4.7 mm/s with it, above the stop
 rule's 1 mm/s (`slump.stop_speed`), so there is no final spread to compare,
 as in the paper, which stopped its runs there too.
+
 At 3 s the smoothed sheet is also the thicker (its column tops over the
 central 0.15 m 5.6 against 5.0 spacings; 540 against 554 mm spread), which
 drives the faster slide on a plate whose friction is a Navier slip with no
-static threshold. Why the smoothed front grows lobes and the other does not, from
-the rougher front the smoothing left at 1.5-3 s (4.6 against 3.6 mm), is not
-pinned down.
+static threshold. Why the smoothed front grows lobes and the other does not,
+from the rougher front the smoothing left at 1.5-3 s (4.6 against 3.6 mm), is
+not pinned down.
 """
 import math
 

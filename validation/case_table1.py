@@ -3,26 +3,41 @@
 **What it checks.** That `validation/mixes.toml` holds Table 1 as printed, that
 the table is consistent with itself, and that the paper's Eq. (1) gives the
 fibre mixes' plastic viscosities from the fibre-free ones, as the paper says
-it did (section 2, after Ghanbari & Karihaloo 2009):
+it did (section 2, after Ghanbari & Karihaloo 2009).
+
+**Problem.** Eq. (1):
 
     eta = eta_NF { (1 - phi_f) + pi phi_f l_d^2 / (3 ln(2 l_d)) },
 
 with the Dramix fibre's aspect ratio l_d = 54.5 (30 mm / 0.55 mm; the
 diameter is not printed in this paper) and eta_NF the viscosity of the same
 mix without fibres: Mix 1 for Mix 2 and Mix 3 for Mix 4 (their constituents
-are the same in Table 1; the paper does not name eta_NF).
+are the same in Table 1; the paper does not name eta_NF). The table's own
+consistency: the fibre mixes' densities against the fibre-free ones with
+phi_f of their volume replaced by steel at 7800 kg/m^3.
 
-**Reference.** Table 1 as printed: densities 2454, 2480.7, 2242.4 and
-2381.4 kg/m^3; plastic viscosities 9.77, 42.1, 3.1 and 54.3 Pa s; t500 2.2,
-3, 3, 3 s; final spreads 805, 760, 910 and 850 mm.
+**Reference.** Table 1 as printed:
 
-**Tolerances.** Eq. (1) against the printed value within what the printing
-allows: the input eta_NF is known to half a unit of its last printed digit,
-which Eq. (1) multiplies by its factor, and the output is printed to 0.1 Pa s
-(Mix 2: 4.31 x 0.005 + 0.05 = 0.07 Pa s; Mix 4: 17.55 x 0.05 + 0.05 =
-0.93 Pa s). The fibre mixes' densities against the fibre-free ones with
-phi_f of their volume replaced by steel at 7800 kg/m^3: within the printed
-0.1 kg/m^3.
+| | Mix 1 | Mix 2 | Mix 3 | Mix 4 |
+|---|---|---|---|---|
+| density (kg/m^3) | 2454 | 2480.7 | 2242.4 | 2381.4 |
+| plastic viscosity (Pa s) | 9.77 | 42.1 | 3.1 | 54.3 |
+| t500 (s) | 2.2 | 3 | 3 | 3 |
+| final spread (mm) | 805 | 760 | 910 | 850 |
+
+**Setup.** No simulation and no resolution: the case reads
+`validation/mixes.toml` and evaluates Eq. (1) and the density rule on its
+values; the quick and full levels are the same.
+
+**Tolerances.**
+
+- Eq. (1) against the printed value within what the printing allows. The
+  input eta_NF is known to half a unit of its last printed digit, which
+  Eq. (1) multiplies by its factor, and the output is printed to 0.1 Pa s:
+  Mix 2: 4.31 x 0.005 + 0.05 = 0.07 Pa s; Mix 4: 17.55 x 0.05 + 0.05 =
+  0.93 Pa s.
+- The fibre mixes' densities against the fibre-free ones with phi_f of their
+  volume replaced by steel: within the printed 0.1 kg/m^3.
 """
 from validation import mixes
 from cases.framework import Result

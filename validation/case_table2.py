@@ -1,13 +1,22 @@
 """# Table 2: Mix 1's large aggregates as particles of their own
 
 **What it checks.** That the particle classes of paper section 7 come out of
-first principles as Table 2 prints them (solver/effects/aggregates.py): a class k of
-spheres of diameter d_k, density rho_k and volume fraction phi_k of the
-cone's volume V has n_k = round(phi_k V / (pi d_k^3 / 6)) particles, each of
-assigned volume (pi d_k^3 / 6) rho_k / rho (its mass over the continuum's
-density, section 5); the paste takes the other N - sum n_k particles and the
-rest of the volume, at the density rho_p = (rho - sum phi_k rho_k) / (1 -
-sum phi_k).
+first principles as Table 2 prints them (solver/effects/aggregates.py).
+
+**Problem.** A class k of spheres of diameter d_k, density rho_k and volume
+fraction phi_k of the cone's volume V has n_k = round(phi_k V / (pi d_k^3 / 6))
+particles, each of assigned volume (pi d_k^3 / 6) rho_k / rho (its mass over
+the continuum's density, section 5). The paste takes the other N - sum n_k
+particles and the rest of the volume, at the density rho_p = (rho - sum phi_k
+rho_k) / (1 - sum phi_k).
+
+**Reference.** Table 2 as printed:
+
+| class | particles | assigned volume (mm^3) |
+|---|---|---|
+| paste, at 2332.4 kg/m^3 | 19,750 | 195.79 |
+| 10 mm aggregates | 1,575 | 597.42 |
+| 8 mm aggregates | 2,256 | 305.88 |
 
 **Setup.** Mix 1: rho = 2454 kg/m^3, N = 23,581 particles in the Abrams cone,
 V = pi H (R^2 + R r + r^2) / 3 = 5.4978e-3 m^3; 10 mm and 8 mm limestone at
@@ -16,13 +25,10 @@ At the full level the scene itself is built too (`validation/scenes/mix1.toml`:
 the `aggregates` effect and the random fill, which holds N exactly; built
 without its packing, which moves no tag) and its particles are counted.
 
-**Reference.** Table 2 as printed: 19,750 paste particles of 195.79 mm^3 at
-2332.4 kg/m^3, 1,575 of 597.42 mm^3 and 2,256 of 305.88 mm^3.
-
 **Tolerances.** Exact: the counts equal, the volumes and the paste density
-equal to their printed digits (within half a unit of the last one). With the
-paper's rounded V = 5.498e-3 m^3 the paste would get 195.796 mm^3, printed
-195.80: the exact cone volume is the one that reproduces Table 2.
+equal to their printed digits (within half a unit of the last one). The exact
+cone volume is the one that reproduces Table 2: with the paper's rounded
+V = 5.498e-3 m^3 the paste would get 195.796 mm^3, printed 195.80.
 """
 
 from solver.scene.templates.abrams import cone_volume

@@ -1,14 +1,24 @@
 """# Table 3: the fibres of Mixes 2 and 4 as pairs of end particles
 
 **What it checks.** That the fibre particles of paper sections 8 and 9.2 come
-out of first principles as Table 3 prints them (solver/effects/fibres.py): with N
-particles in the cone's volume V, the resolution V / N (233.15 mm^3), a fibre
-volume fraction phi_f, steel at rho_s = 7800 kg/m^3 and the mix's density rho,
+out of first principles as Table 3 prints them (solver/effects/fibres.py).
+
+**Problem.** With N particles in the cone's volume V, the resolution V / N
+(233.15 mm^3), a fibre volume fraction phi_f, steel at rho_s = 7800 kg/m^3 and
+the mix's density rho,
 
     fibres n = round(phi_f V / (V / N)),  2 n end particles,
     each of assigned volume rho_s phi_f V / (2 n) / rho
 
 (half a fibre's steel mass over the continuum's density, section 5).
+
+**Reference.** Table 3 as printed:
+
+| | Mix 2 | Mix 4 |
+|---|---|---|
+| fibres | 118 | 590 |
+| end particles | 236 | 1,180 |
+| assigned volume (mm^3) | 366.20 | 381.52 |
 
 **Setup.** N = 23,581, V = pi H (R^2 + R r + r^2) / 3 = 5.4978e-3 m^3;
 Mix 2: phi_f = 0.5 %, rho = 2480.7 kg/m^3; Mix 4: 2.5 %, 2381.4 kg/m^3
@@ -16,18 +26,19 @@ Mix 2: phi_f = 0.5 %, rho = 2480.7 kg/m^3; Mix 4: 2.5 %, 2381.4 kg/m^3
 (`validation/scenes/mix2.toml`, `mix4.toml`, random fill) and their fibres
 counted.
 
-**Reference.** Table 3 as printed: 118 and 590 fibres, 236 and 1,180 end
-particles, 366.20 and 381.52 mm^3.
+**Tolerances.**
 
-**Tolerances.** The counts exact. The volumes within 0.02 %: they come out
-366.24 and 381.51 mm^3 (+0.011 %, -0.002 %), and no single rule with Table 1's
-densities gives both printed values. The steel per end is the same in both
-mixes (0.005 / 118 = 0.025 / 590), so the two volumes' ratio is a density
-ratio: printed 381.52 / 366.20 = 1.04184, Table 1's 2480.7 / 2381.4 =
-1.04170. Mix 2's printed value implies rho = 2481.0 kg/m^3 (Mix 4's 2381.35,
-the density that Table 1's constituents give, 2381.3). Nothing is tuned to
-match: the difference is the paper's rounding of Mix 2's density, most
-likely.
+- The counts exact.
+- The volumes within 0.02 %. They come out 366.24 and 381.51 mm^3
+  (+0.011 %, -0.002 %), and no single rule with Table 1's densities gives
+  both printed values.
+
+Nothing is tuned to match; the difference is most likely the paper's rounding
+of Mix 2's density. The steel per end is the same in both mixes
+(0.005 / 118 = 0.025 / 590), so the two volumes' ratio is a density ratio:
+printed 381.52 / 366.20 = 1.04184, Table 1's 2480.7 / 2381.4 = 1.04170. Mix
+2's printed value implies rho = 2481.0 kg/m^3 (Mix 4's 2381.35, the density
+that Table 1's constituents give, 2381.3).
 """
 from solver.core import species
 from solver.effects import fibres

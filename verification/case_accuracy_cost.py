@@ -1,14 +1,23 @@
 """# What accuracy costs: error against wall time for each knob of the implicit Bingham solve
 
-**What it shows.** The knobs a user turns when a run is too slow or not
+**What it checks.** The knobs a user turns when a run is too slow or not
 accurate enough, each as one curve of error against wall time on one
-reference problem: the Bingham channel flow of `case_bingham_channel.py`
-(plates z = 0 and L = 1 m, rho = 1 kg/m^3, eta = 1 Pa s, tau0 = 2 Pa, body
-force 8 m/s^2: a plug over half the gap; the exact steady profile is Bird,
-Stewart & Lightfoot's; run from rest to t = 3 s, the implicit viscous solve
-with its Picard iteration at dt = 10 ms, `timestep.max`). The error is the L2
-relative error of u_x over the fluid particles at 3 s; the cost is the run's
-wall time on this machine and the Picard iterates it took.
+reference problem. The error is the L2 relative error of u_x over the fluid
+particles at 3 s; the cost is the run's wall time on this machine and the
+Picard iterates it took.
+
+**Problem.** The Bingham channel flow of `case_bingham_channel.py`: plates
+z = 0 and L = 1 m, rho = 1 kg/m^3, eta = 1 Pa s, tau0 = 2 Pa, body force
+8 m/s^2: a plug over half the gap.
+
+**Reference.** A cost study has no closed-form reference. The error is taken
+against the exact steady profile (Bird, Stewart & Lightfoot's, as in
+`case_bingham_channel.py`); what stands in for the right answer of the solver
+is a reference solve of the same discrete model at the same N (Picard to
+1e-4, PCG to 1e-8), against which every setting's error is reported.
+
+**Setup.** Run from rest to t = 3 s, the implicit viscous solve with its
+Picard iteration at dt = 10 ms (`timestep.max`).
 
 | knob | key | full level | quick level (the test) |
 |---|---|---|---|
@@ -19,24 +28,29 @@ wall time on this machine and the Picard iterates it took.
 | inexact Picard iterates (PCG to forcing times the last change) | `viscosity.nonlinear_forcing` | 0 (default), 0.05, 0.1 | 0, 0.1 |
 | regularisation | `material.papanastasiou_m` | 1e3, 1e4, 1e5 s (default, the paper's) | 1e5 |
 
-All but resolution are swept at one N (full: 15; quick: 10; below N = 10
-the sheared layer, L/4, is narrower than the kernel support and the whole
-gap stays unyielded), the others at their defaults. A knob is registered
-once in `KNOBS`: a new one is a line.
+- All but resolution are swept at one N: full 15, quick 10. Below N = 10 the
+  sheared layer, L/4, is narrower than the kernel support and the whole gap
+  stays unyielded.
+- Each knob is swept with the others at their defaults.
+- A knob is registered once in `KNOBS`: a new one is a line.
+- Not swept: the kernel correction (`kernel.correction`), because the
+  channel's viscous operator does not use the corrected gradient
+  (solver/effects/viscosity.py); and the fibre constraint method, whose length
+  error against cost is on `fibre_constraint.md`.
 
-**Checks.** With the default settings the error lies within 1 % (of
-itself) of the error of a reference solve (Picard to 1e-4, PCG to 1e-8):
-the defaults solve the discrete model, and what is left is the
-discretisation. Every other setting's error is reported against the same
-reference. Wall times move by about 15 % from run to run on this machine
-(a setting that takes the same Picard iterates as the default may come out
-cheaper or dearer by that much): a "cheapest" setting within that of the
-default is not cheaper. The error falls with resolution (full level: observed order at least 1.5;
-`case_bingham_channel.py` measured 2.0 over N = 10-40). The kernel correction
-(`kernel.correction`) and the fibre constraint method are not swept here:
-the channel's viscous operator does not use the corrected gradient
-(solver/effects/viscosity.py), and the fibre methods' length error against cost is
-on `fibre_constraint.md`.
+**Comparison.** Every setting's error is reported against the reference
+solve's, next to its wall time and Picard iterates. Wall times move by about
+15 % from run to run on this machine: a setting that takes the same Picard
+iterates as the default may come out cheaper or dearer by that much. So a
+"cheapest" setting within that of the default is not cheaper.
+
+**Tolerances.**
+
+- Default settings: the error lies within 1 % (of itself) of the reference
+  solve's error. The defaults then solve the discrete model, and what is left
+  is the discretisation.
+- Resolution (full level): the error falls with N, observed order at least
+  1.5. `case_bingham_channel.py` measured 2.0 over N = 10-40.
 """
 import time
 

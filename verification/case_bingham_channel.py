@@ -8,60 +8,77 @@ corrected velocity gradient, no-slip dummy-particle walls and a body force.
 **Problem.** A Bingham fluid (density rho, plastic viscosity eta, yield stress
 tau0) between fixed plates z = 0 and z = L = 2H, periodic in x and y, driven by
 a body force f per unit mass along x, at steady state. With y = |z - H| the
-distance from the mid-plane, the shear stress is rho f y; the fluid is rigid
+distance from the mid-plane, the shear stress is rho f y. The fluid is rigid
 where that is below tau0, in a plug of half-width
 
-    y0 = tau0 / (rho f),
+    y0 = tau0 / (rho f).
 
-and the exact profile (Bird, Stewart & Lightfoot, ideal Bingham) is
+**Reference** (Bird, Stewart & Lightfoot, ideal Bingham):
 
     u(y) = rho f / (2 eta) (H^2 - y^2) - tau0 / eta (H - y)   for y >= y0,
     u(y) = u(y0)                                              in the plug.
+
+The regularised model is the ideal one to within tau0 e^{-m gamma_dot}.
 
 **Setup.** L = 1 m, rho = 1 kg/m^3, eta = 1 Pa s, f = 8 m/s^2 and
 tau0 = 2 Pa, so that y0 = H / 2 (the plug fills half the channel) and the plug
 speed is 0.25 m/s (a Newtonian fluid would reach 1 m/s). N particles across the
 gap in a periodic box of 8 r0 x 8 r0. The fluid starts at rest; the run goes to
 t = 3 s (three viscous times L^2 rho / eta), where the profile no longer
-changes. m is swept (1e3, 1e4, 1e5 s; the paper's is 1e5 s); the regularised
-model is the ideal one to within tau0 e^{-m gamma_dot}, so the m dependence
+changes. m is swept (1e3, 1e4, 1e5 s; the paper's is 1e5 s): the m dependence
 shows where the regularisation, not the discretisation, sets the error.
 
+- Full level: N = 10, 15, 20 at m = 1e5; N = 20 at m = 1e3, 1e4; then N = 30
+  and 40 at m = 1e5, to see where the tolerance is met.
+- Quick level (the pytest test): N = 10 at m = 1e5.
+
 **Comparison.** Per fluid particle, u_x against the exact u(z) (L2 relative
-error); the computed plug half-width is the largest |z - H| among particles
-whose speed is within 1 % of the largest (for the exact profile that edge lies
-sqrt(0.02 eta u_plug / (rho f)) = 0.025 m outside y0). A yield criterion
+error). The computed plug half-width is the largest |z - H| among particles
+whose speed is within 1 % of the largest. For the exact profile that edge lies
+sqrt(0.02 eta u_plug / (rho f)) = 0.025 m outside y0. A yield criterion
 mu gamma_dot >= tau0 cannot mark the plug: with m = 1e5 s any shear rate above
 1e-4 /s counts as yielded, and the particle noise is larger than that.
+
+**Tolerances** (issue 3, not relaxed):
+
+- N = 20: L2 error at most 2 %; plug half-width within one particle spacing
+  of y0.
+- Quick level, N = 10: the L2 error against its measured value plus a tenth.
+  The plug width is only reported there: at N = 10 its edge is smeared over
+  the kernel support, 2 spacings narrower than y0.
+- Plug half-width against H checked below 0.75 (0.5 for one invariant, 1 for
+  the other; see below).
 
 **The shear-rate invariant.** `solver/core/rheology.py` takes gamma_dot =
 sqrt(2 d:d), which is |du/dz| here; the paper writes sqrt(tr(d^2)/2), half of
 it. With the paper's invariant Eq. (5) gives tau = eta gamma_dot + 2 tau0 in
 this flow: the plug half-width would be 2 tau0 / (rho f) = H, the whole
-channel, and nothing would flow. The measured plug half-width against H (0.5
-for one invariant, 1 for the other; checked below 0.75) and the plug speed
-tell the two apart.
+channel, and nothing would flow. The measured plug half-width against H and
+the plug speed tell the two apart.
 
-**Tolerances** (issue 3, not relaxed), at N = 20: L2 error at most 2 %; plug
-half-width within one particle spacing of y0. Full level: N = 10, 15, 20 at
-m = 1e5 and N = 20 at m = 1e3, 1e4, then N = 30 and 40 at m = 1e5 to see
-where the tolerance is met; quick level (the pytest test): N = 10 at
-m = 1e5, its L2 error against its measured value plus a tenth (the plug width
-is only reported there: at N = 10 its edge is smeared over the kernel
-support, 2 spacings narrower than y0).
+**What the runs show.** The error is set by resolution, not by m.
 
-**What the runs show.** The error is set by resolution, not by m: at N = 10
-the sheared layer between wall and plug (L/4) is 2.5 spacings wide, less than
-the kernel support (2.6 r0), so the corrected velocity gradient averages the
-shear rate over the whole layer and part of the plug, underestimates it, and
-overestimates mu = eta + tau0 / gamma_dot: the flow comes out slow. L2 33 %
-at N = 10, 14 % at 15, 6.2 % at 20 (the same at m = 1e3, 1e4 and 1e5), 3.3 %
-at 30 and 2.1 % at 40: order 2.0 over N = 10-40. The 2 % tolerance is not met
-at the N = 20 the issue names, nor quite at N = 40. The plug edge, by the 1 %
-criterion, lies 1.5 r0 inside y0 at N = 20 and 40 (1.0 r0 at 30): the flow
-just outside the plug is slow by the same smearing. The computed plug
-half-width is 0.42 H at N = 40: the shear-rate invariant sqrt(2 d:d) is the
-one the flow follows (the paper's would have held the whole channel still).
+| N | L2 relative error |
+|---|---|
+| 10 | 33 % |
+| 15 | 14 % |
+| 20 | 6.2 % (the same at m = 1e3, 1e4 and 1e5) |
+| 30 | 3.3 % |
+| 40 | 2.1 % |
+
+- Order 2.0 over N = 10-40. The 2 % tolerance is not met at the N = 20 the
+  issue names, nor quite at N = 40.
+- Why: at N = 10 the sheared layer between wall and plug (L/4) is 2.5
+  spacings wide, less than the kernel support (2.6 r0). The corrected
+  velocity gradient averages the shear rate over the whole layer and part of
+  the plug, underestimates it, and overestimates mu = eta + tau0 / gamma_dot:
+  the flow comes out slow.
+- The plug edge, by the 1 % criterion, lies 1.5 r0 inside y0 at N = 20 and 40
+  (1.0 r0 at 30): the flow just outside the plug is slow by the same
+  smearing.
+- The computed plug half-width is 0.42 H at N = 40: the shear-rate invariant
+  sqrt(2 d:d) is the one the flow follows (the paper's would have held the
+  whole channel still).
 """
 import numpy as np
 

@@ -6,10 +6,11 @@ methods of `solver/effects/fibres.py`, what each costs, and that the hard case s
 stable: at both lift speeds the constraint holds at every step, no fibre end
 leaves the concrete, and nothing becomes NaN.
 
-**The two methods** (`fibres.constraint`):
+**Problem.** Each fibre's ends must stay at the fibre length L0 while the
+concrete slumps. The two methods (`fibres.constraint`):
 
 - `"penalty"`, the paper's Steps 1-4 (section 8): after Eq. (12) every fibre's
-  length error |L - L0| / L0 is checked against 1e-5; where it is larger,
+  length error |L - L0| / L0 is checked against 1e-5. Where it is larger,
   equal and opposite forces along the link enter the predictor, Eq. (6), and
   the whole step (projection and implicit viscous solve) is solved again, until
   every fibre is within 1e-5. The force per fibre is the secant root of its
@@ -19,58 +20,90 @@ leaves the concrete, and nothing becomes NaN.
   (`"rigid"` also removes the stretching velocity; reports/verification/fibre_shear.md
   shows that this makes the fibres act on the flow.)
 
-**Reference.** The paper's criterion, |L - L0| / L0 <= 1e-5 for every fibre at
-the end of every step, and its cost: the fibre runs took 15-20 % longer than
-the fibre-free ones (section 9.2: 65 h for 3 s against 40 h for 2.2 s).
+**Reference.** No exact solution; the paper's criterion and cost stand in:
+
+- |L - L0| / L0 <= 1e-5 for every fibre at the end of every step;
+- the fibre runs took 15-20 % longer than the fibre-free ones (section 9.2:
+  65 h for 3 s against 40 h for 2.2 s).
 
 **Setup.** `validation/scenes/mix4.toml` (eta = 54.3 Pa s, tau0 = 200 Pa, the
 paper's friction, a random fill packed for 100 iterations), at a coarse
-resolution, run from the lift's start: quick level 1,000 particles for 0.05 s,
-full level 3,000 particles for 0.3 s. Three runs: projection and penalty at
-the paper's slow lift (0.15 m/s), projection at the fast one (1 m/s); at the
-full level the penalty at 1 m/s too.
+resolution, run from the lift's start.
 
-**Comparison.** Over all fibres and all steps: the largest length error after
-the constraint, the largest error that one step of the flow makes before it,
-the attempts per step (penalty), the wall time per step of each run, and the
-fraction of fibre ends with fewer than three fluid neighbours within 2 r0 at
-the end (`solver.measure.slump.coherent`: an end that left the concrete). Between the
-two methods at 0.15 m/s: the spread at the end and the fluid velocities
-(largest difference over the fluid, relative to the largest speed), which say
-how much the penalty's forces disturb the flow that the fibres only mark.
+- Quick level: 1,000 particles for 0.05 s. Full level: 3,000 particles for
+  0.3 s.
+- Three runs: projection and penalty at the paper's slow lift (0.15 m/s),
+  projection at the fast one (1 m/s). At the full level the penalty at 1 m/s
+  too.
 
-**What the full level showed** (3,000 particles, 0.3 s; the table below). At
-0.15 m/s both methods hold the length (projection to round-off, penalty to
-9.9e-6 in 6.5 attempts per step on average) with every particle in the
-concrete. At 1 m/s 6 of the 150 fibre ends are stray at the end with the
-projection, 3 with the penalty, with 6 and 7 of the 2,850 other particles:
-where the lifted cone's wall was. The paper's friction, read as a traction,
-carries concrete up with the cone (reports/verification/wall_friction.md: the
-lifted cone pulls 312 N against the concrete's 132 N), and what it held is
-left as drops when the cone is taken away after its lift. The sensitivity
-case (validation/case_sensitivity.py) shows the mechanism on Mix 1 at 1 m/s
-(1,000 particles, 0.25 s, exploratory quick runs): 37.5 % of the concrete is
-above the cone's initial top with the paper's friction, 16 % with a tenth of
-it, 50 % with ten times it, 20 % with no-slip walls and none with free-slip
-walls. And the same Mix 4 run at 1 m/s with a free-slip cone
-(`walls.cone = "free-slip"`, projection; run once by hand, not by this case)
-ends with 0 of the 150 ends and 0 of the 2,850 other particles stray, the
-highest concrete at 0.063 m. So the check fails on the wall condition, which
-the validation issue has to settle, not on the fibre constraint; the ends are over-represented in
-the drops (4 % against 0.2 % with the projection), which two runs cannot
-separate from chance. (The earlier version of this page, with the stretching
-rate removed from the ends, `"rigid"`, had 3 stray ends in both runs.) These
-runs used the friction law as it was before 2026-12-15, a traction spread over
-the kernel support alone; the law now acts in series with the no-slip viscous
-stress (solver/effects/friction.py), which lowers the quick share above the cone's top
-to 18.6 %, the no-slip wall's. This page has not been re-run with it, nor
-with the unilateral wall contact (solver/step/projection.py), with which that
-quick run carries none: most of what the cone held was its suction.
+**Comparison.** Over all fibres and all steps:
 
-**Tolerances.** The paper's 1e-5 for both methods; the projection is exact, so
-its error is round-off (the check keeps the paper's tolerance). No end may
-leave the concrete and no value may be NaN. The cost ratio and the flow
-difference are reported, not checked.
+- the largest length error after the constraint;
+- the largest error that one step of the flow makes before it;
+- the attempts per step (penalty);
+- the wall time per step of each run;
+- the fraction of fibre ends with fewer than three fluid neighbours within
+  2 r0 at the end (`solver.measure.slump.coherent`: an end that left the
+  concrete).
+
+Between the two methods at 0.15 m/s: the spread at the end and the fluid
+velocities (largest difference over the fluid, relative to the largest speed),
+which say how much the penalty's forces disturb the flow that the fibres only
+mark.
+
+**Tolerances.**
+
+- Length error: the paper's 1e-5 for both methods. The projection is exact,
+  so its error is round-off (the check keeps the paper's tolerance).
+- No end may leave the concrete.
+- No value may be NaN.
+- The cost ratio and the flow difference are reported, not checked.
+
+**What the full level showed** (3,000 particles, 0.3 s; the table below).
+
+- At 0.15 m/s both methods hold the length, with every particle in the
+  concrete: the projection to round-off, the penalty to 9.9e-6 in 6.5
+  attempts per step on average.
+- At 1 m/s, fibre ends stray where the lifted cone's wall was:
+
+  | method | stray fibre ends (of 150) | stray other particles (of 2,850) |
+  |---|---|---|
+  | projection | 6 | 6 |
+  | penalty | 3 | 7 |
+
+- The cause is the wall, not the constraint. The paper's friction, read as a
+  traction, carries concrete up with the cone
+  (reports/verification/wall_friction.md: the lifted cone pulls 312 N against
+  the concrete's 132 N). What it held is left as drops when the cone is taken
+  away after its lift.
+- The sensitivity case (validation/case_sensitivity.py) shows the mechanism
+  on Mix 1 at 1 m/s (1,000 particles, 0.25 s, exploratory quick runs). Share
+  of the concrete above the cone's initial top:
+
+  | cone wall | share above the initial top |
+  |---|---|
+  | the paper's friction | 37.5 % |
+  | a tenth of it | 16 % |
+  | ten times it | 50 % |
+  | no-slip | 20 % |
+  | free-slip | none |
+
+- The same Mix 4 run at 1 m/s with a free-slip cone
+  (`walls.cone = "free-slip"`, projection; run once by hand, not by this
+  case) ends with 0 of the 150 ends and 0 of the 2,850 other particles stray,
+  the highest concrete at 0.063 m.
+- So the check fails on the wall condition, which the validation issue has
+  to settle, not on the fibre constraint. The ends are over-represented in
+  the drops (4 % against 0.2 % with the projection), which two runs cannot
+  separate from chance.
+- With the stretching rate removed from the ends (`"rigid"`), 3 ends were
+  stray in both runs.
+- These runs used an older friction law, a traction spread over the kernel
+  support alone. The law now acts in series with the no-slip viscous stress
+  (solver/effects/friction.py), which lowers the quick share above the cone's
+  top to 18.6 %, the no-slip wall's. This page has not been re-run with it,
+  nor with the unilateral wall contact (solver/step/projection.py), with which
+  that quick run carries none: most of what the cone held was its suction.
 """
 import math
 import time

@@ -17,7 +17,9 @@ height obeys
 
     dh/dt = g / (3 nu) (1/r) d/dr ( r h^3 dh/dr ),
 
-with the volume fixed. **Reference.** Its similarity solution for a constant
+with the volume fixed.
+
+**Reference.** Its similarity solution for a constant
 volume (Huppert 1982, JFM 121; here from the Barenblatt solution of the
 porous-medium equation dh/dtau = lap(h^4), tau = g t / (12 nu), in two
 dimensions):

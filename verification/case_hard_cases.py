@@ -4,59 +4,71 @@
 needs and worse: yield stresses up to tau0 = 1000 Pa (five times the paper's),
 plastic viscosities from 1 to 100 Pa s, the paper's m = 1e5 s (an unyielded
 viscosity eta + m tau0 up to 1e8 Pa s, a contrast of 1e8 with the yielded
-one), a free surface, and runs long enough for the flow to stop. Each hard
-case is a part of this file and its own pytest test (`PARTS`).
+one), a free surface, and runs long enough for the flow to stop.
 
-**Cases.**
+**Problem.** Four hard cases, each a part of this file and its own pytest
+test (`PARTS`):
 
 - `collapse_*`: a free-standing 0.1 x 0.1 x 0.2 m column of a Bingham
   material (rho = 2300 kg/m^3) in the middle of a 0.4 x 0.4 m open tank with
   no-slip walls collapses under gravity. With free sides the stress at its
   base is uniaxial, sqrt(J2) = rho g H / sqrt(3) = 2.6 kPa, above tau0 in all
-  three, so it slumps, then stops where the yield stress holds it. Three materials: tau0 = 1000 Pa with eta = 100 Pa s (the
-  stiffest), tau0 = 1000 Pa with eta = 1 Pa s (the largest viscosity
-  contrast), tau0 = 200 Pa with eta = 100 Pa s (the paper's yield stress,
-  twice Mix 4's viscosity: it flows the furthest).
+  three, so it slumps, then stops where the yield stress holds it. Three
+  materials:
+  - tau0 = 1000 Pa with eta = 100 Pa s (the stiffest);
+  - tau0 = 1000 Pa with eta = 1 Pa s (the largest viscosity contrast);
+  - tau0 = 200 Pa with eta = 100 Pa s (the paper's yield stress, twice
+    Mix 4's viscosity: it flows the furthest).
 - `decay_unforced`: a free 0.1 m cube of the same material (tau0 = 1000 Pa,
   eta = 100 Pa s), no gravity and no wall, set in shear u_x = U cos(pi z / a)
-  with U = 1 m/s (zero net momentum). Nothing forces it: its kinetic energy
-  may only fall, and a Bingham material stops in a finite time (the yield
-  stress dissipates at least tau0 gamma_dot per unit volume, which a shear
-  of 1 m/s over 0.1 m exhausts in about 0.04 s).
+  with U = 1 m/s (zero net momentum).
 
-**Checks, each with its reason.**
+**Reference.** A stability case has no exact solution; physical laws and the
+solver's limits stand in:
+
+- Gravity is conservative and the walls do no work, so in a collapse the
+  mechanical energy E = KE + PE can only fall.
+- Nothing forces the unforced cube: its kinetic energy may only fall, and a
+  Bingham material stops in a finite time (the yield stress dissipates at
+  least tau0 gamma_dot per unit volume, which a shear of 1 m/s over 0.1 m
+  exhausts in about 0.04 s).
+- For the solver's cost: the first half of the same run (the iteration
+  counts may not grow) and the viscous solve's limit,
+  `viscosity.max_iterations`.
+
+**Setup.** Quick (the pytest tests): r0 = 2 cm (225 fluid particles in the
+column), 1 s of collapse, 0.3 s of decay. Full (the page): r0 = 1 cm, 3 s of
+collapse, 0.5 s of decay.
+
+**Comparison.** The table below gives, per run, the step the implicit solve
+took next to the explicit viscous limit of Eq. (13) at the largest effective
+viscosity of the run: the factor is what the implicit solve buys. The Picard
+iterates per step are reported, not bounded. They do grow as a collapse
+decelerates towards its stop, where the shear rate hovers near yield and the
+iteration converges slowly: up to its limit of 30 per step
+(`viscosity.nonlinear_max_iterations`), or until it stalls, five iterates
+without a smaller change (solver/effects/viscosity.py). That is what the
+viscous cost per step in the table and the figure shows.
+
+**Tolerances**, each with its reason:
 
 - No NaN and no blow-up: the run reaches its end time (the solver stops a run
   with a diagnosis otherwise, and the test then fails).
 - No particle lost: every fluid particle stays inside the tank (within r0/2 of
   its walls) or, for the free cube, within one cube size of where it started.
-- No energy growth: gravity is conservative and the walls do no work, so the
-  mechanical energy E = KE + PE can only fall; its largest rise above its
-  running minimum must stay below 1e-3 of the energy the collapse releases
-  (numerical creep of the projection and the relaxation of the density
-  source are the only sources), and in the unforced cube the kinetic energy
-  may not rise by more than 1e-6 of its initial value between any two steps.
+- No energy growth. In a collapse, the largest rise of E above its running
+  minimum must stay below 1e-3 of the energy the collapse releases (numerical
+  creep of the projection and the relaxation of the density source are the
+  only sources). In the unforced cube the kinetic energy may not rise by more
+  than 1e-6 of its initial value between any two steps.
 - It stops: at the end the kinetic energy is below 1e-4 of its peak for the
   collapses (1e-6 of the initial value for the cube).
 - Solver iterations bounded: the pressure PCG count, and the viscous PCG
   count per linear solve (per Picard iterate), of the second half of the run
-  are at most 1.5 times those of the first half (no growth as the material
-  stiffens into its plug: the viscosity contrast does not degrade the viscous CG),
-  and one viscous solve stays far below its limit (`viscosity.max_iterations`
-  = 5000). The Picard iterates per step are reported: they do grow as a
-  collapse decelerates towards its stop, where the shear rate hovers near
-  yield and the iteration converges slowly (up to its limit of 30 per step,
-  `viscosity.nonlinear_max_iterations`, or until it stalls, five iterates
-  without a smaller change: solver/effects/viscosity.py), which is what the viscous
-  cost per step in the table and the figure shows.
-
-**Levels.** Quick (the pytest tests): r0 = 2 cm (225 fluid particles in the
-column), 1 s of collapse, 0.3 s of decay. Full (the page): r0 = 1 cm, 3 s of
-collapse, 0.5 s of decay.
-
-The table below also gives the step the implicit solve took next to the
-explicit viscous limit of Eq. (13) at the largest effective viscosity of the
-run: the factor is what the implicit solve buys.
+  are at most 1.5 times those of the first half. There is no growth as the
+  material stiffens into its plug: the viscosity contrast does not degrade the
+  viscous CG. One viscous solve stays far below its limit
+  (`viscosity.max_iterations` = 5000).
 """
 import math
 

@@ -8,7 +8,7 @@ the corrected gradient differentiates linear fields exactly, on ordered,
 disordered, free-surface and wall-adjacent particle sets, and how far the
 uncorrected kernel is from both.
 
-**Equations.** For particle a with neighbours b, volumes V_b (m^3), W_ab =
+**Problem.** For particle a with neighbours b, volumes V_b (m^3), W_ab =
 W(r_ab, h) with r_ab = abs(x_a - x_b) (1/m^3):
 
     S_a = sum_b V_b W_ab  (self included)            plain zeroth moment, 1 ideally
@@ -18,17 +18,18 @@ W(r_ab, h) with r_ab = abs(x_a - x_b) (1/m^3):
     grad(phi)_a = sum_b V_b (phi_b - phi_a) G_ab                       (difference form, Eq. 19)
 
 with G = grad W (plain), grad W~ (kernel correction only: the solver with
-`kernel.correction = false`) or grad~ W~ (fully corrected, the default). For a
-linear field phi = a.x the difference form gives (sum_b V_b G_ab (x) (x_b -
-x_a)) a, so the fully corrected gradient is a exactly and the others are off by
-their moment matrix minus the identity. Quantities per particle: the
-zeroth-order error abs(S_a - 1) against abs(sum_b V_b W~_ab - 1) (by
-`correction.shepard_interpolate` of ones); the relative gradient error
-abs(grad(phi)_a - a) / abs(a) for the three G; the first moment
-m1_a = sum_b V_b (x_b - x_a) W_ab over h, and its corrected-kernel counterpart
-m1_a / S_a. The first moment is not a check: the corrected kernel is only
-zeroth-order consistent, and a W~ interpolation of phi = a.x is off by
-a.m1_a / S_a; linear consistency is the gradient's job in Eqs. (17)-(19).
+`kernel.correction = false`) or grad~ W~ (fully corrected, the default).
+
+**Reference.** Exact values. W~ sums to one by construction. For a linear
+field phi = a.x the difference form gives (sum_b V_b G_ab (x) (x_b - x_a)) a,
+so the fully corrected gradient is a exactly and the others are off by their
+moment matrix minus the identity. For the plain kernel, the closed-form sums
+of `solver/sph/kernels.py`:
+
+- ordered lattice: abs(S - 1) = 1 - lattice_sum(1.3), and the plain gradient
+  error is 1 - lattice_moment(1.3)/3 (by cubic symmetry M = lattice_moment/3 I);
+- top free-surface layer: abs(S - 1) = 1 - lattice_sum + half_space_sums(0.5),
+  the kernel mass of the lattice sites missing above the face.
 
 **Setup.** r0 = 0.01 m, V = r0^3 (as the solver assigns), h = 1.3 r0 (the
 `resolution.smoothing_ratio` default: about 70 neighbours), `kernel.max_condition`
@@ -50,6 +51,17 @@ dimensionless and independent of r0.
   0.25 r0 (dummy particles stay on the lattice). For contrast the figure also
   shows the same fluid with the walls removed.
 
+**Comparison.** Quantities per particle:
+
+- the zeroth-order error abs(S_a - 1) against abs(sum_b V_b W~_ab - 1) (by
+  `correction.shepard_interpolate` of ones);
+- the relative gradient error abs(grad(phi)_a - a) / abs(a) for the three G;
+- the first moment m1_a = sum_b V_b (x_b - x_a) W_ab over h, and its
+  corrected-kernel counterpart m1_a / S_a. The first moment is not a check:
+  the corrected kernel is only zeroth-order consistent, and a W~ interpolation
+  of phi = a.x is off by a.m1_a / S_a; linear consistency is the gradient's
+  job in Eqs. (17)-(19).
+
 Statistics are over all particles in (a) and (b) and over the particles within
 2 h = 2.6 r0 of the surface (c) or wall (d, fluid only); the figure shows the
 errors down to 6 r0. Because a linear field is not periodic, phi_b - phi_a is
@@ -57,23 +69,23 @@ taken as a.(x_b - x_a) with the minimum-image separation of the neighbour list;
 on particles whose support does not cross the periodic seam the same sum by
 `correction.gradient` is compared with it.
 
-**Tolerances.** Corrected partition of unity: <= 1e-12. W~ sums to one by
-construction; in double precision the ~70-term sums carry about 70 x 1.1e-16 =
-1e-14 of rounding, so 1e-12 leaves two orders of margin, while a wrong formula
-shows at the 1e-3 level (the lattice truncation of S) or above. Corrected
-linear gradient (relative): <= 1e-10, the bound of `solver/tests/test_kernels.py`;
-the rounding is also multiplied by the condition number of M_a, at most 10
-where the correction is applied, i.e. about 1e-13. Particles in fallback
-(condition number of M above 10: M^-1 := I) would be excluded from both
-round-off checks and counted; none fell back in any set. Cross-checks of the
-plain kernel against the closed-form sums of `solver/sph/kernels.py` (the same
-numbers summed two ways, round-off only: <= 1e-12): on the ordered lattice
-abs(S - 1) = 1 - lattice_sum(1.3) and the plain gradient error is
-1 - lattice_moment(1.3)/3 (by cubic symmetry M = lattice_moment/3 I); in the
-top free-surface layer abs(S - 1) = 1 - lattice_sum + half_space_sums(0.5),
-the kernel mass of the lattice sites missing above the face. The physical fact
-the correction exists for: at the free surface (lattice) the plain and the
-kernel-corrected-only gradients are wrong by at least 30 %.
+**Tolerances.**
+
+- Corrected partition of unity: <= 1e-12. In double precision the ~70-term
+  sums carry about 70 x 1.1e-16 = 1e-14 of rounding, so 1e-12 leaves two
+  orders of margin, while a wrong formula shows at the 1e-3 level (the
+  lattice truncation of S) or above.
+- Corrected linear gradient (relative): <= 1e-10, the bound of
+  `solver/tests/test_kernels.py`. The rounding is also multiplied by the
+  condition number of M_a, at most 10 where the correction is applied, i.e.
+  about 1e-13.
+- Particles in fallback (condition number of M above 10: M^-1 := I) would be
+  excluded from both round-off checks and counted; none fell back in any set.
+- Plain kernel against the closed-form sums of the Reference above (the same
+  numbers summed two ways, round-off only): <= 1e-12.
+- The physical fact the correction exists for: at the free surface (lattice)
+  the plain and the kernel-corrected-only gradients are wrong by at least
+  30 %.
 
 **What the runs show** (full level: 1728 particles per bulk lattice, 6912 per
 disorder over four seeds, 432 and 1548 surface particles, 432 and 1552
@@ -86,9 +98,13 @@ wall-adjacent ones).
   below 10, so the round-off checks exclude nothing.
 - Plain kernel, bulk: the lattice sum is 0.274 % low and the plain gradient
   0.652 % off (both exactly the lattice formulas). Disorder makes this
-  per-particle noise: at 0.1 r0 up to 8.0 % in the kernel sum (mean 1.7 %) and
-  8.9 % in the gradient (mean 3.1 %); at 0.25 r0 up to 21 % (mean 4.3 %) and
-  22 % (mean 7.6 %).
+  per-particle noise:
+
+  | jitter | kernel sum error, max (mean) | plain gradient error, max (mean) |
+  |---|---|---|
+  | 0.1 r0 | 8.0 % (1.7 %) | 8.9 % (3.1 %) |
+  | 0.25 r0 | 21 % (4.3 %) | 22 % (7.6 %) |
+
 - Free surface: the top layer (0.5 r0 deep) has S = 0.768 (error 0.232) and a
   plain gradient error of 0.433; the second layer 0.0097 and 0.079; the third
   (2.5 r0 deep) already has the bulk values, as no lattice site above the face

@@ -1,32 +1,43 @@
 """# Velocity smoothing (paper Eq. (21)): what it does to the channel flows
 
-**What it measures.** The `smoothing` effect (`solver/effects/smoothing.py`), the
-paper's Eq. (21) applied to every projected velocity before the position
-update, v <- (1 - s) v + s sum_b V_b v_b W~_ab (corrected kernel, self term
-included, dummy particles carrying the viscous term's ghost velocities), at
-the paper's strength s = 1. The paper smooths "to ensure that the front of the
-SCC flow has a smooth profile"; the question here is what it costs where the
-answer is known: the Poiseuille start-up (`case_poiseuille.py`) and the
-Bingham channel (`case_bingham_channel.py`), run as in those cases with and
-without `"smoothing"` appended to the effects.
+**What it checks.** What the `smoothing` effect (`solver/effects/smoothing.py`)
+costs where the answer is known. The effect is the paper's Eq. (21), at the
+paper's strength s = 1. The flows are the Poiseuille start-up
+(`case_poiseuille.py`) and the Bingham channel (`case_bingham_channel.py`),
+run as in those cases with and without `"smoothing"` appended to the effects.
 
-**The prediction.** On a lattice the corrected kernel keeps constant and
-linear fields and adds s sigma^2 / 2 times the Laplacian of a smooth field,
-sigma^2 = sum_b V_b W~_ab (z_b - z_a)^2 = 0.502 r0^2 the lattice second
-moment at h = 1.3 r0 (`solver/tests/test_smoothing.py` checks it on u = z^2).
-Applied every step of length dt, that is a diffusion of the momentum with
+**Problem.** Eq. (21) is applied to every projected velocity before the
+position update:
+
+    v <- (1 - s) v + s sum_b V_b v_b W~_ab
+
+(corrected kernel, self term included, dummy particles carrying the viscous
+term's ghost velocities). The paper smooths "to ensure that the front of the
+SCC flow has a smooth profile"; the question here is what it costs in the two
+channel flows.
+
+**Reference.** The exact solutions of the two cases, and a modified solution
+from a model of the smoothing as an added viscosity. On a lattice the
+corrected kernel keeps constant and linear fields and adds s sigma^2 / 2 times
+the Laplacian of a smooth field, with sigma^2 = sum_b V_b W~_ab (z_b - z_a)^2
+= 0.502 r0^2 the lattice second moment at h = 1.3 r0
+(`solver/tests/test_smoothing.py` checks it on u = z^2). Applied every step of
+length dt, that is a diffusion of the momentum with
 
     D_s = s sigma^2 / (2 dt)    (m^2/s),
 
 an added kinematic viscosity. To leading order a smoothed run therefore solves
-the same problem with nu_eff = nu + D_s: the modified solution is the exact one
-at nu_eff (Poiseuille: u_mod(z, t) = (nu / nu_eff) u(z, t nu_eff / nu), the
-series rescaled; Bingham: the ideal profile with eta_eff = eta + rho D_s, i.e.
-the exact profile times eta / eta_eff, the plug width unchanged since the
-smoothing leaves a rigid plug alone). D_s is taken from each run's own mean
-step (steps / t).
+the same problem with nu_eff = nu + D_s, and the modified solution is the
+exact one at nu_eff:
 
-How D_s scales with resolution depends on what sets dt:
+- Poiseuille: u_mod(z, t) = (nu / nu_eff) u(z, t nu_eff / nu), the series
+  rescaled;
+- Bingham: the ideal profile with eta_eff = eta + rho D_s, i.e. the exact
+  profile times eta / eta_eff, the plug width unchanged since the smoothing
+  leaves a rigid plug alone.
+
+D_s is taken from each run's own mean step (steps / t). How it scales with
+resolution depends on what sets dt:
 
 - Poiseuille, explicit viscosity: dt = 0.1 r0^2 / nu, so D_s = 0.251 s / 0.1
   nu = 2.51 nu **at every N**. The smoothed flow is that of a fluid 3.5 times
@@ -34,83 +45,104 @@ How D_s scales with resolution depends on what sets dt:
   error of 0.715), and it does not converge as N grows (order 0).
 - Bingham channel, implicit viscosity: dt = `timestep.max` = 0.01 s at every
   N, so D_s = 25.1 r0^2 /s: 0.251, 0.063 and 0.016 times nu at N = 10, 20, 40.
-  The smoothing slows the flow by D_s / (nu + D_s) (20 %, 5.9 %, 1.5 %), an
-  added error of second order that adds to the unsmoothed run's own (33 %,
+  The smoothing slows the flow by D_s / (nu + D_s) (20 %, 5.9 %, 1.5 %). That
+  is an added error of second order, on top of the unsmoothed run's own (33 %,
   6.2 %, 2.1 % in `case_bingham_channel.py`, the flow being too slow there
-  already): the smoothed error should be about 0.46, 0.12 and 0.036, still of
+  already). The smoothed error should be about 0.46, 0.12 and 0.036, still of
   second order, 1.7 times the unsmoothed error at N = 40.
 
-The smoothing is a numerical viscosity whose size is set by the number of
-steps, not only by h: with the paper's explicit Bingham time step (dt of
-order 1e-9 s at mu = eta + m tau0) Eq. (21) every step at s = 1 would be a
-diffusivity of order 1e4 m^2/s, twelve orders above eta / rho of a concrete.
+**Setup.** As in the two cases: L = 1 m, rho = 1 kg/m^3, nu = 1 m^2/s,
+f = 8 m/s^2; Bingham tau0 = 2 Pa, m = 1e5 s, implicit Picard solve. The
+smoothed runs have `effects` = [..., "smoothing"] and s = 1.
 
-**Setup.** As in the two cases (L = 1 m, rho = 1 kg/m^3, nu = 1 m^2/s,
-f = 8 m/s^2; Bingham tau0 = 2 Pa, m = 1e5 s, implicit Picard solve), with
-`effects` = [..., "smoothing"] for the smoothed runs and s = 1. Quick level
-(the pytest test, about 45 s single-threaded): Poiseuille N = 10 and 20 to
-t nu / L^2 = 0.05; Bingham N = 10 to t = 1 s (the N = 10 error is within 0.02
-of its t = 3 s value from t = 0.5 s on). Full level: Poiseuille N = 10, 15, 20
-at t nu / L^2 = 0.05, 0.1, 0.2, 1; Bingham N = 10, 20, 40 at t = 3 s.
+- Quick level (the pytest test, about 45 s single-threaded): Poiseuille N = 10
+  and 20 to t nu / L^2 = 0.05; Bingham N = 10 to t = 1 s (the N = 10 error is
+  within 0.02 of its t = 3 s value from t = 0.5 s on).
+- Full level: Poiseuille N = 10, 15, 20 at t nu / L^2 = 0.05, 0.1, 0.2, 1;
+  Bingham N = 10, 20, 40 at t = 3 s.
 
-**Comparison.** L2 relative errors as in the two cases: against the exact
-solution (unsmoothed and smoothed runs) and against the modified solution
-(smoothed runs). The flow-rate ratio Q_s / Q_u (mean fluid speeds of the
-smoothed and unsmoothed runs at the same N and time) against the model's
-Q_mod / Q_exact. The per-call cost of the smoothing kernel, timed with
-`time.perf_counter` around `correct_velocity` on the prepared N = 20
-Poiseuille state (20 calls after a warm-up), against the mean step of that
-run. Near the wall: one smoothing of the linear shear u = g z on the N = 20
-channel, the change of the first fluid layer over g r0 for the chosen ghost
-treatment and for the two alternatives `solver/effects/smoothing.py` discusses
-(fluid neighbours only, renormalised; dummy particles at their own velocity).
+**Comparison.**
+
+- L2 relative errors as in the two cases: against the exact solution
+  (unsmoothed and smoothed runs) and against the modified solution (smoothed
+  runs).
+- The flow-rate ratio Q_s / Q_u (mean fluid speeds of the smoothed and
+  unsmoothed runs at the same N and time) against the model's Q_mod / Q_exact.
+- The per-call cost of the smoothing kernel, timed with `time.perf_counter`
+  around `correct_velocity` on the prepared N = 20 Poiseuille state (20 calls
+  after a warm-up), against the mean step of that run.
+- Near the wall: one smoothing of the linear shear u = g z on the N = 20
+  channel. The change of the first fluid layer over g r0 is measured for the
+  chosen ghost treatment and for the two alternatives
+  `solver/effects/smoothing.py` discusses (fluid neighbours only,
+  renormalised; dummy particles at their own velocity).
 
 **Tolerances** (set from the model and the two cases' own errors before the
-runs). (1) The smoothed Poiseuille runs against the modified solution, worst
-over times: the bounds the unsmoothed runs meet against the exact solution,
-0.029 at N = 10 (the Poiseuille case's quick bound) and 1 % at N = 20 (its
-issue-3 bound): the smoothed solver solves the modified equation as well as
-the unsmoothed one solves the original. (2) The flow-rate ratio against the
-model, at the last time of each run: relative deviation at most the sum of
-the two runs' L2 errors against their own solutions (unsmoothed against the
-exact, smoothed against the modified one), since the ratio carries the flow-rate
-error of both; the model explains the smoothing's effect to within the
-discretisation error it does not model. (A first version allowed the
-unsmoothed error alone and missed at the quick level, 0.0227 against 0.0216
-at N = 10: the unsmoothed Poiseuille error is almost all a flow-rate offset.)
-(3) Full level, Bingham: the smoothed errors converge with an observed order
-of at least 1.5 over N = 10-40 (D_s ~ r0^2), and the smoothed error at N = 40
-is at most twice the unsmoothed one (predicted 1.7). Everything else is
-reported (info).
+runs):
 
-**What the runs show** (full level, single-threaded, 28 min). The smoothing
-is the added viscosity D_s = s sigma^2 / (2 dt) the model says, to about 1 %
-of the flow. Poiseuille: D_s = 2.51 nu at N = 10, 15 and 20; the smoothed
-steady flow has 0.279-0.283 of the unsmoothed flow rate (predicted 0.285) and
-an L2 error of 0.717, 0.716, 0.718 against the exact solution (predicted
-0.715), order 0.00: it does not converge. Against the modified solution the
-error is 0.1-0.6 % during the start-up (order 2.0 at t nu/L^2 = 0.05) but
-0.4-1.0 % at steady state without converging: between t nu/L^2 = 0.2 and 0.3
-the N = 20 run drops to 0.7 % below the modified flow (0.002 m/s, about twice
-the unsmoothed run's steady offset in m/s, against a flow 3.5 times smaller)
-and stays there. The 1 % bound at N = 20 FAILS by a hair (1.035 %), and so
-does the flow-rate ratio at N = 10 (0.0206 against 0.0196; a bound made of
-L2 errors is not quite one on a flow-rate ratio, which can exceed an L2 error
-of the same offset by sqrt(6/5)). Bingham channel: the smoothed errors are
-0.498, 0.128 and 0.038 at N = 10, 20, 40 (unsmoothed 0.328, 0.062, 0.021;
-predicted about 0.46, 0.12, 0.036), order 1.86 (unsmoothed 1.98), the added
-error of order 1.67, 1.8 times the unsmoothed error at N = 40; the flow-rate
-ratio is 0.743, 0.925, 0.979 against the predicted 0.799, 0.941, 0.985 (the
-deviation, 7 %, 1.7 %, 0.5 %, falls at order 1.8). Near a no-slip wall the
-ghosts keep a linear shear to 2e-15; fluid-only renormalisation would raise
-the first layer by 0.31 g r0 per step, dummies at the wall velocity by
-0.12 g r0. The kernel costs 0.42 ms per call for 1,792 particles (1.2 % of
-a step of the explicit Poiseuille run, 0.3 us per fluid particle).
+1. Poiseuille, the smoothed runs against the modified solution, worst over
+   times: the bounds the unsmoothed runs meet against the exact solution,
+   0.029 at N = 10 (the Poiseuille case's quick bound) and 1 % at N = 20 (its
+   issue-3 bound). The smoothed solver should solve the modified equation as
+   well as the unsmoothed one solves the original.
+2. The flow-rate ratio against the model, at the last time of each run:
+   relative deviation at most the sum of the two runs' L2 errors against their
+   own solutions (unsmoothed against the exact, smoothed against the modified
+   one). The ratio carries the flow-rate error of both runs; the model should
+   explain the smoothing's effect to within the discretisation error it does
+   not model. The unsmoothed error alone is too tight a bound: it missed at the
+   quick level, 0.0227 against 0.0216 at N = 10, because the unsmoothed
+   Poiseuille error is almost all a flow-rate offset.
+3. Full level, Bingham: the smoothed errors converge with an observed order of
+   at least 1.5 over N = 10-40 (D_s ~ r0^2), and the smoothed error at N = 40
+   is at most twice the unsmoothed one (predicted 1.7).
+
+Everything else is reported (info).
+
+**What the runs show** (full level, single-threaded, 28 min). The smoothing is
+the added viscosity D_s = s sigma^2 / (2 dt) the model says, to about 1 % of
+the flow. Two Poiseuille bounds fail by a hair: the 1 % bound at N = 20
+(1.035 %) and the flow-rate ratio at N = 10 (0.0206 against 0.0196).
+
+Poiseuille:
+
+- D_s = 2.51 nu at N = 10, 15 and 20.
+- The smoothed steady flow has 0.279-0.283 of the unsmoothed flow rate
+  (predicted 0.285).
+- Against the exact solution the L2 error is 0.717, 0.716, 0.718 (predicted
+  0.715), order 0.00: it does not converge.
+- Against the modified solution the error is 0.1-0.6 % during the start-up
+  (order 2.0 at t nu/L^2 = 0.05) but 0.4-1.0 % at steady state, without
+  converging. Between t nu/L^2 = 0.2 and 0.3 the N = 20 run drops to 0.7 %
+  below the modified flow and stays there: 0.002 m/s, about twice the
+  unsmoothed run's steady offset in m/s, against a flow 3.5 times smaller.
+- On the flow-rate ratio's miss at N = 10: a bound made of L2 errors is not
+  quite one on a flow-rate ratio, which can exceed an L2 error of the same
+  offset by sqrt(6/5).
+
+Bingham channel:
+
+- The smoothed errors are 0.498, 0.128 and 0.038 at N = 10, 20, 40
+  (unsmoothed 0.328, 0.062, 0.021; predicted about 0.46, 0.12, 0.036).
+- Order 1.86 (unsmoothed 1.98); the added error converges at order 1.67; the
+  smoothed error is 1.8 times the unsmoothed error at N = 40.
+- The flow-rate ratio is 0.743, 0.925, 0.979 against the predicted 0.799,
+  0.941, 0.985 (the deviation, 7 %, 1.7 %, 0.5 %, falls at order 1.8).
+
+Near a no-slip wall the ghosts keep a linear shear to 2e-15; fluid-only
+renormalisation would raise the first layer by 0.31 g r0 per step, dummies at
+the wall velocity by 0.12 g r0. The kernel costs 0.42 ms per call for 1,792
+particles (1.2 % of a step of the explicit Poiseuille run, 0.3 us per fluid
+particle).
 
 So at s = 1 the smoothing is harmless only where dt is large and fixed (the
 implicit Bingham channel: second order, 1.8 times the error at N = 40), and
-dominates the physics where dt ~ r0^2. A smaller s, or an s tied to dt
-(s = dt / tau), would bound D_s; neither is the paper's.
+dominates the physics where dt ~ r0^2. It is a numerical viscosity whose size
+is set by the number of steps, not only by h: with the paper's explicit
+Bingham time step (dt of order 1e-9 s at mu = eta + m tau0) Eq. (21) every
+step at s = 1 would be a diffusivity of order 1e4 m^2/s, twelve orders above
+eta / rho of a concrete. A smaller s, or an s tied to dt (s = dt / tau), would
+bound D_s; neither is the paper's.
 """
 import time
 

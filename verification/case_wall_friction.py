@@ -1,7 +1,13 @@
 """# Wall friction: a slip law that does not change with resolution
 
-**What it checks.** The `friction` wall condition of `solver/effects/friction.py`: a
-traction on the fluid proportional to its slip against the wall,
+**What it checks.** The `friction` wall condition of
+`solver/effects/friction.py`, a Navier slip law whose traction does not
+change with the spacing, in two flows with exact solutions: a plug sliding on
+a friction plate (Part 1) and a Couette flow over a friction plate (Part 2).
+The paper's per-particle law runs next to it in Part 1.
+
+**Problem.** The wall condition is a traction on the fluid proportional to its
+slip against the wall,
 
     t = -c (v - v_w)_t,        c = wall.friction_coefficient (Pa s/m),
 
@@ -10,71 +16,89 @@ length b = mu / c. Discretised, the traction (spread over the particles next
 to the wall by the one-sided kernel surface delta) acts in series with the
 no-slip ghost of the viscous term: where b is far above a spacing it is the
 traction, where b is below a spacing it is the no-slip wall, which a slip law
-never exceeds. The paper (section 6) instead gives a dynamic
-coefficient per particle, c_f = 0.55 N s/m, a force -c_f (v - v_w) on each
-particle in contact with a wall. Per unit wall area that is c_f times the
-contact particles per m^2, about c_f / r0^2: a per-particle law changes its
-traction with the spacing, and a run at half the spacing has four times the
-friction. The traction law maps the paper's value once, at the paper's
-spacing r0 = (5.498e-3 m^3 / 23,581)^(1/3) = 6.155 mm:
+never exceeds.
+
+The paper (section 6) instead gives a dynamic coefficient per particle,
+c_f = 0.55 N s/m, a force -c_f (v - v_w) on each particle in contact with a
+wall. Per unit wall area that is c_f times the contact particles per m^2,
+about c_f / r0^2: a per-particle law changes its traction with the spacing,
+and a run at half the spacing has four times the friction. The traction law
+maps the paper's value once, at the paper's spacing
+r0 = (5.498e-3 m^3 / 23,581)^(1/3) = 6.155 mm:
 
     c = c_f / r0^2 = 0.55 / 6.155e-3^2 = 14,519 Pa s/m   (walls.friction_coefficient's default).
 
-**Part 1: a sliding plug.** A layer of depth H = 50 mm (rho = 1000 kg/m^3),
-periodic along a friction plate, held on it by gravity, sliding at u0 = 0.1
-m/s, with a viscosity (1e4 Pa s) whose slip length mu / c = 10 m is far beyond
-H, so that it moves as a rigid plug. (Without gravity nothing presses the
-layer on the plate: the density relaxation's round-off push lifts it off, the
-pressure's unilateral contact lets it go, and a wall out of contact has no
-friction, solver/step/projection.py.) The traction decelerates it as rho H du/dt = -c u:
+The two flows:
 
-    u(t) = u0 exp(-c t / (rho H)).
+- Part 1, a sliding plug. A layer of depth H, periodic along a friction
+  plate, held on it by gravity, sliding at u0, with a viscosity whose slip
+  length mu / c is far beyond H, so that it moves as a rigid plug. The
+  traction decelerates it as rho H du/dt = -c u. (Without gravity nothing
+  presses the layer on the plate: the density relaxation's round-off push
+  lifts it off, the pressure's unilateral contact lets it go, and a wall out
+  of contact has no friction, solver/step/projection.py.)
+- Part 2, Navier-slip Couette flow. Fluid between a friction plate at z = 0
+  and a no-slip plate at z = L moving at U, steady.
 
-Run to two e-folds (t = 2 rho H / c, c = 1000 Pa s/m) at r0 = H/5, H/10,
-H/20 (quick: H/5, H/10) with two laws: the traction law at fixed c, and the
-paper's per-particle law, which here is c = c_f / r0^2 with c_f chosen so
-that both agree at r0 = H/10. The decay rate is the least-squares slope of
-log u over the run, read as c_eff = -rho H d(log u)/dt.
+**Reference.** The exact solutions:
 
-**Part 2: Navier-slip Couette flow.** Fluid between a friction plate at z = 0
-and a no-slip plate at z = L moving at U, steady:
+    Part 1:   u(t) = u0 exp(-c t / (rho H)),
+    Part 2:   u(z) = U (z + b) / (L + b),      b = mu / c.
 
-    u(z) = U (z + b) / (L + b),      b = mu / c,
+**Setup.**
 
-here L = 1 m, rho = 1 kg/m^3, mu = 1 Pa s, U = 1 m/s, implicit viscosity,
-run to t = 3 L^2 / nu (the slowest transient, tan(lambda L) = -b lambda,
-lambda L = 2.03 for b = L, has decayed to 4e-6), with two walls: a soft one,
-c = 1 Pa s/m (b = L, a slip velocity U/2), at N = 10, 20, 40 particles across
-(quick: 10, 20), and a stiff one, c = 1000 Pa s/m (b = L/1000, a tenth to a
-fortieth of a spacing: the regime of the paper's coefficient for flowing
-concrete, below), at N = 10, 20, 40 (quick: 10), next to the same channel
-with a no-slip lower plate, whose error is the channel's own floor. The slip
-velocity is the intercept of the least-squares line through the particle
-velocities.
+- Part 1: H = 50 mm, rho = 1000 kg/m^3, u0 = 0.1 m/s, a viscosity of
+  1e4 Pa s (slip length mu / c = 10 m), c = 1000 Pa s/m. Run to two e-folds
+  (t = 2 rho H / c) at r0 = H/5, H/10, H/20 (quick: H/5, H/10) with two laws:
+  the traction law at fixed c, and the paper's per-particle law, which here is
+  c = c_f / r0^2 with c_f chosen so that both agree at r0 = H/10.
+- Part 2: L = 1 m, rho = 1 kg/m^3, mu = 1 Pa s, U = 1 m/s, implicit
+  viscosity, run to t = 3 L^2 / nu (the slowest transient, tan(lambda L) =
+  -b lambda, lambda L = 2.03 for b = L, has decayed to 4e-6). Three lower
+  walls:
+  - a soft one, c = 1 Pa s/m (b = L, a slip velocity U/2), at N = 10, 20, 40
+    particles across (quick: 10, 20);
+  - a stiff one, c = 1000 Pa s/m (b = L/1000, a tenth to a fortieth of a
+    spacing: the regime of the paper's coefficient for flowing concrete,
+    below), at N = 10, 20, 40 (quick: 10);
+  - next to it the same channel with a no-slip lower plate, whose error is the
+    channel's own floor.
 
-**Observed.** The plug decays at 0.986 c at every spacing (the deficit
-does not shrink with r0: the shear the friction leaves within the kernel
-support next to the plate). The per-particle law's rate grows as 1/r0^2, by
-14.9 from H/5 to H/20 against 16 for an exactly rigid plug. Both Couette
-flows sit at the no-slip floor (L2 errors of 5e-4 to 8e-4 at every N), where
-an order of convergence is not defined. The traction alone, spread over the
-kernel support without the series no-slip limit (this law until
-2026-12-15), had an L2 error of 1.0 % (b = L, N = 10) converging at order
-1.4, and on the stiff wall 14 % at N = 10 and 6.5 % at N = 20, a dead layer
-1.2 spacings deep held at the wall's velocity (a slip velocity of -0.12 U):
-it pulled harder than no-slip.
+**Comparison.** Part 1: the decay rate is the least-squares slope of log u
+over the run, read as c_eff = -rho H d(log u)/dt. Part 2: the L2 relative
+error of the profile against the exact one, and against the no-slip
+channel's error at the same N. The slip velocity is the intercept of the
+least-squares line through the particle velocities.
 
 **Tolerances** (the 3 % and 2 % bounds set before the first runs, the floor
-criterion when the stiff wall was added). Part 1: the traction law's c_eff within
-3 % of c at every resolution (the friction acts over the kernel support next
-to the wall, so the plug is not exactly rigid there). Part 2: the L2 relative
-error of the profile at most 2 % at the finest N for b = L and at every N for
-b = L/1000, and at most twice the no-slip channel's error at each N where
-both ran: the slip law may not add an error of its own larger than the
-channel's. (An observed order of at least 1 was the criterion while the law's
-error was 1 %; at the floor it is reported, not checked.) The per-particle
-law is reported, not checked: it is expected to change by the square of the
-spacing ratio.
+criterion when the stiff wall was added):
+
+- Part 1: the traction law's c_eff within 3 % of c at every resolution (the
+  friction acts over the kernel support next to the wall, so the plug is not
+  exactly rigid there).
+- Part 2: the L2 relative error of the profile at most 2 % at the finest N
+  for b = L and at every N for b = L/1000; and at most twice the no-slip
+  channel's error at each N where both ran: the slip law may not add an error
+  of its own larger than the channel's. (An observed order of at least 1 was
+  the criterion while the law's error was 1 %; at the floor it is reported,
+  not checked.)
+- The per-particle law is reported, not checked: it is expected to change by
+  the square of the spacing ratio.
+
+**Observed.**
+
+- The plug decays at 0.986 c at every spacing. The deficit does not shrink
+  with r0: it is the shear the friction leaves within the kernel support next
+  to the plate.
+- The per-particle law's rate grows as 1/r0^2, by 14.9 from H/5 to H/20
+  against 16 for an exactly rigid plug.
+- Both Couette flows sit at the no-slip floor (L2 errors of 5e-4 to 8e-4 at
+  every N), where an order of convergence is not defined.
+- The traction alone, spread over the kernel support without the series
+  no-slip limit (the earlier form of this law), had an L2 error of 1.0 %
+  (b = L, N = 10) converging at order 1.4. On the stiff wall it had 14 % at
+  N = 10 and 6.5 % at N = 20, a dead layer 1.2 spacings deep held at the
+  wall's velocity (a slip velocity of -0.12 U): it pulled harder than no-slip.
 """
 import math
 

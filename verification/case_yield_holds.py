@@ -1,16 +1,16 @@
 """# Yield stress holds: a Bingham layer below its yield stress stays put
 
 **What it checks.** That a Papanastasiou-Bingham material (paper Eq. (5),
-`solver/core/rheology.py`) whose stresses are below tau0 everywhere does not flow:
-through the implicit viscous solve at the paper's m = 1e5 s, with a free
-surface, a no-slip dummy-particle bed and the projection, the material creeps
-no faster than the regularisation allows, and it does so at a time step that
-has nothing to do with its effective viscosity (2e7 Pa s).
+`solver/core/rheology.py`) whose stresses are below tau0 everywhere does not
+flow. The path is the implicit viscous solve at the paper's m = 1e5 s, with a
+free surface, a no-slip dummy-particle bed and the projection. The material
+must creep no faster than the regularisation allows, at a time step that has
+nothing to do with its effective viscosity (2e7 Pa s).
 
 **Problem.** A layer of depth h on a bed inclined at an angle theta, periodic
 along and across the slope (x, y), free surface on top: gravity g has the
 components (g sin theta, 0, -g cos theta). The normal component is held by an
-isotropic (hydrostatic) pressure and produces no deviatoric stress; the
+isotropic (hydrostatic) pressure and produces no deviatoric stress. The
 along-slope component produces a shear stress that grows linearly with the
 depth below the surface, s = h - z:
 
@@ -19,19 +19,22 @@ depth below the surface, s = h - z:
 We set tau_b = a tau0 with a < 1: the ideal Bingham material is rigid
 everywhere and stays put.
 
-**The creep the regularisation implies.** The regularised model flows at any
-stress: tau = eta gamma + tau0 (1 - exp(-m gamma)). Its steady creep has the
-shear rate gamma(z) solving that equation with tau = tau_xz(z); without the
-plastic viscosity (eta >= 0 only slows it) gamma_c(tau) = -ln(1 - tau / tau0) / m,
-so that no point of the layer may be faster than
+**Reference** (the creep the regularisation implies). The regularised model
+flows at any stress: tau = eta gamma + tau0 (1 - exp(-m gamma)). Its steady
+creep has the shear rate gamma(z) solving that equation with tau = tau_xz(z).
 
-    U_c = integral_0^h gamma_c(tau_xz(z)) dz = (h / m) [1 + (1 - a) ln(1 - a) / a],
+- The profile: the exact regularised creep u(z) = integral_0^z gamma dz'
+  (eta included, gamma by root finding) is the reference.
+- The speed: without the plastic viscosity (eta >= 0 only slows it)
+  gamma_c(tau) = -ln(1 - tau / tau0) / m, so that no point of the layer may
+  be faster than
 
-1.53e-7 m/s for a = 1/2, h = 5 cm and m = 1e5 s (3.7e-7 m/s for a = 0.9). The
-creep develops over the viscous time rho h^2 / (eta + m tau0), about 3e-7 s:
-the creep profile is steady from the first step. The exact regularised creep
-u(z) = integral_0^z gamma dz' (eta included, gamma by root finding) is the
-reference for the profile.
+      U_c = integral_0^h gamma_c(tau_xz(z)) dz = (h / m) [1 + (1 - a) ln(1 - a) / a],
+
+  1.53e-7 m/s for a = 1/2, h = 5 cm and m = 1e5 s (3.7e-7 m/s for a = 0.9).
+
+The creep develops over the viscous time rho h^2 / (eta + m tau0), about
+3e-7 s: the creep profile is steady from the first step.
 
 **Setup.** rho = 2300 kg/m^3, eta = 10 Pa s, tau0 = 200 Pa (the paper's),
 m = 1e5 s, h = 5 cm, g = 9.81 m/s^2, sin(theta) = a tau0 / (rho g h).
@@ -40,46 +43,58 @@ dummy layers below z = 0, at rest at t = 0 with the hydrostatic pressure
 gradient. A control with the same slope and tau0 = 50 Pa (a = 2: the lower
 half of the layer yields) shows that the same set-up does flow when it should.
 
-**Comparison.** Per fluid particle at the end of the run: u_x against the exact
-regularised creep (L2 relative error), the largest u_x against U_c, the largest
-displacement over the run (pid-matched, periodic images removed) against r0.
+- Quick level: N = 10, a = 1/2, 0.2 s, and the control.
+- Full level: N = 10 and 20, a = 1/2 and 0.9, 1 s, and the control.
+
+**Comparison.** Per fluid particle at the end of the run:
+
+- u_x against the exact regularised creep (L2 relative error);
+- the largest u_x against U_c;
+- the largest displacement over the run (pid-matched, periodic images
+  removed) against r0.
+
 The explicit viscous limit of Eq. (13), dt <= alpha_2 r0^2 rho / mu_max, is
 reported next to the step the implicit solve took.
 
-**Tolerances.** The creep profile is a viscous shear flow resolved by N
-particles; the Newtonian channel cases show an L2 error of 2.2 % at N = 10 and
-0.6 % at N = 20 for the same discretisation. We require the creep profile
-within 5 % (N = 10) and 2 % (N = 20) of the exact regularised creep, the
-largest creep speed below U_c times the same 1 + tolerance (the bound is exact
-up to the discretisation), no particle displaced by more than 1e-3 r0 over the
-run, and the control faster than 1e3 U_c. Quick level: N = 10, a = 1/2, 0.2 s
-and the control. Full level: N = 10 and 20, a = 1/2 and 0.9, 1 s, and the
-control.
+**Tolerances.**
+
+- The creep profile within 5 % (N = 10) and 2 % (N = 20) of the exact
+  regularised creep. The creep profile is a viscous shear flow resolved by N
+  particles; the Newtonian channel cases show an L2 error of 2.2 % at N = 10
+  and 0.6 % at N = 20 for the same discretisation.
+- The largest creep speed below U_c times the same 1 + tolerance (the bound
+  is exact up to the discretisation).
+- No particle displaced by more than 1e-3 r0 over the run.
+- The control faster than 1e3 U_c.
 
 **What the runs show** (full level). The issue's criterion holds everywhere:
-no particle creeps faster than U_c (largest creep speed 0.959-1.000 U_c), no
-particle moves by more than 1.5e-4 r0 in 1 s, and the implicit solve holds the
-layer at dt = 4.5-6.4 ms (the force criterion), 6e7 to 8e8 times the explicit
-viscous limit of Eq. (13), in 140-250 PCG iterations per step for the three
-components and the 5-9 Picard iterations of the viscosity together (30-35
-with the viscosity lagged, one solve per step). The creep profile follows the exact regularised one within 0.28 %
-(N = 10) and 0.06 % (N = 20) at a = 1/2. Close to yield, at a = 0.9, it misses
-our own tolerance at N = 10 narrowly (5.2 % against 5 %) and meets it at
-N = 20 (1.8 % against 2 %; order 1.5).
-There the creep rate at the bed, ln(10) / m, is 3.3 times that at a = 1/2 and
-halves within the fifth of the depth next to the bed (ln 10 to ln 3.6), about
-one kernel support at N = 10: the bend of the profile there is resolved as
-coarsely as the Bingham channel's sheared layer, and the SPH creep comes out
-slightly slow (0.96 and 0.99 U_c), on the safe side of the bound. The
-vertical creep is a fifteenth to a thirtieth of U_c. The control flows at
-5.2 cm/s after 0.5 s, 3.4e5 U_c.
+no particle creeps faster than U_c (largest creep speed 0.959-1.000 U_c), and
+no particle moves by more than 1.5e-4 r0 in 1 s.
+
+- The implicit solve holds the layer at dt = 4.5-6.4 ms (the force
+  criterion), 6e7 to 8e8 times the explicit viscous limit of Eq. (13). That
+  takes 140-250 PCG iterations per step for the three components and the 5-9
+  Picard iterations of the viscosity together (30-35 with the viscosity
+  lagged, one solve per step).
+- At a = 1/2 the creep profile follows the exact regularised one within
+  0.28 % (N = 10) and 0.06 % (N = 20).
+- Close to yield, at a = 0.9, it misses our own tolerance at N = 10 narrowly
+  (5.2 % against 5 %) and meets it at N = 20 (1.8 % against 2 %; order 1.5).
+  There the creep rate at the bed, ln(10) / m, is 3.3 times that at a = 1/2
+  and halves within the fifth of the depth next to the bed (ln 10 to ln 3.6),
+  about one kernel support at N = 10. The bend of the profile there is
+  resolved as coarsely as the Bingham channel's sheared layer, and the SPH
+  creep comes out slightly slow (0.96 and 0.99 U_c), on the safe side of the
+  bound.
+- The vertical creep is a fifteenth to a thirtieth of U_c.
+- The control flows at 5.2 cm/s after 0.5 s, 3.4e5 U_c.
 
 **What this case found.** Until the implicit viscous solve moved after the
-projection (`solver/effects/viscosity.py`, `correct_velocity`), the predictor loaded
-it with gravity: the layer then hung on its viscous normal stresses, the
-pressure came out 0 instead of hydrostatic, the sag counted as shear rate and
-the creep accelerated without bound (its L2 error grew from 2 % at 0.2 s to
-10-19 % at 1 s).
+projection (`solver/effects/viscosity.py`, `correct_velocity`), the predictor
+loaded it with gravity. The layer then hung on its viscous normal stresses,
+the pressure came out 0 instead of hydrostatic, the sag counted as shear rate
+and the creep accelerated without bound (its L2 error grew from 2 % at 0.2 s
+to 10-19 % at 1 s).
 """
 import numpy as np
 from scipy.integrate import cumulative_trapezoid

@@ -62,7 +62,7 @@ wall's pull is the block
 tangential drag plus impermeability, rank two plus rank one: the friction
 law -c (v - v_w)_t acts along the wall only, as it is written. A drag of
 rate k_a in every component, its normal part pulled towards the projected
-velocity's normal component (the earlier discretisation), pinned the plate
+velocity's normal component (the simpler discretisation), pinned the plate
 layer's vertical velocity at the projection's leftover (6 cm/s downwards
 in a settled sheet, removed afterwards by the kinematic condition) and made
 a held sheet's rim creep by the time step's error: 17, 44 and 165 um per

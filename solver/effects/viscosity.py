@@ -430,8 +430,8 @@ class Viscosity(Effect):
         is 0.2 %), and in the creeping Mix 1 flow at 7.0 s it took 15
         iterates a step against 30 and came closer to a reference step
         (benchmarks/journal/2026-12-17-anderson-creeping-flow.md). It is off by default, so the verification
-        references keep plain Picard; the mix scenes declare it since
-        2026-12-18 (validation/scenes/mix1.toml). Inexact iterates
+        references keep plain Picard; the mix scenes declare it
+        (validation/scenes/mix1.toml). Inexact iterates
         (``nonlinear_forcing``, f > 0): iterate k's PCG stops at a relative
         residual of max(``tolerance``, f times the change of iterate k-1), the
         first at f; a change below ``nonlinear_tolerance`` after a looser solve is

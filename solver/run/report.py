@@ -63,7 +63,7 @@ def write(folder, summary):
         "| t (s) | step | wall time (s) | kinetic energy (J) | max speed (m/s) | density error mean / max | max pressure (Pa) |",
         "|---|---|---|---|---|---|---|",
     ]
-    for d in diag:  # step and wall time: recorded per frame since 2026-12-18
+    for d in diag:  # step and wall time per frame: the frames of older runs lack them
         wall = "—" if d.get("wall_time_s") is None else f"{d['wall_time_s']:.1f}"
         lines.append(
             f"| {d['time_s']:.4g} | {d.get('step', '—')} | {wall} | {d['kinetic_energy_J']:.4g} | "

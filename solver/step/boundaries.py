@@ -9,11 +9,11 @@ solve treats free-slip walls as free in every component (no-slip and friction
 walls hold the normal velocity by their ghosts only as far as the lattice's
 extrapolation does). Without a kinematic condition the concrete went through
 the plate:
-- friction (before this condition, 2026-12-13): in the 5,000-particle Mix 1
+- friction (without this condition): in the 5,000-particle Mix 1
   slump a ring of the bottom layer of the unyielded plug (mu = eta + m tau0 =
   2e7 Pa s) sank through the plate's dummy layers at 1-5 cm/s from 0.55 s,
   12 mm deep by 1 s (validation/test_coarse_slump.py);
-- free-slip (the sensitivity study at the paper's resolution, 2026-12-18): at
+- free-slip (the sensitivity study at the paper's resolution): at
   0.3 s 652 particles were below the plate's surface, 62 of them deeper than
   3 mm, the fastest at 7.8 m/s, which set the CFL step to 0.14 ms;
 - no-slip: the ghost holds the normal velocity in the viscous solve, but the
