@@ -70,7 +70,7 @@ from solver.sph import correction
 from solver.effects import Effect, register
 from solver.core.errors import SolverDiverged
 from solver.sph.ghost import MIN_HEIGHT, ghost_beta
-from solver.linalg.sparse import block_pcg, converged, coupled_matmul, coupled_pcg, csr_pattern, matmul
+from solver.linalg.sparse import block_pcg, converged, coupled_matmul, coupled_pcg, csr_pattern, matmul, shifted_block_pcg
 from solver.core.rheology import MODELS, Rheology, shear_rate
 from solver.core.keys import Key, Number, one_of, positive
 
@@ -157,6 +157,17 @@ def assemble_implicit(start, nbr, dx, fv, vol, kind, normal, depth, noslip, v_wa
         for d in range(3):
             rhs[d, i] = b3[d]
     return rows, indptr, indices, data, rhs, weight, normal_weight
+
+
+def axis_wall_shift(weight, normal_weight, normal):
+    """The friction-wall blocks w (I - n n) + w_n n n of the rows as a diagonal per velocity component (n, 3), where
+    every wall row's normal lies along an axis (one nonzero component: the plate, e_z, once the cone has gone), so
+    that the three components do not couple; None where some normal is off the axes (the cone)."""
+    walled = (weight != 0.0) | (normal_weight != 0.0)
+    if np.any(np.count_nonzero(normal[walled], axis=1) != 1):
+        return None
+    n2 = normal * normal
+    return weight[:, None] * (1.0 - n2) + normal_weight[:, None] * n2
 
 
 COARSE_SOLVER = "pinv"  # pyamg's default: a dense pseudo-inverse of the coarsest level (a few rows)
@@ -528,8 +539,9 @@ class Viscosity(Effect):
         into ``out`` (from its values), to the relative residual ``tolerance``.
 
         ``drag`` = (k, k_n, n, v_w) per particle (a friction wall, solver.effects.friction): the drag along the wall and
-        the ghost across it, which couple the three components where n is off an axis; they are solved as one
-        system wherever a row has them.
+        the ghost across it, which couple the three components where n is off an axis: the components are solved
+        as one system where some wall row's n is off the axes, and apart where every one lies along an axis
+        (:meth:`_solve_coupled`).
         ``reuse`` holds a preconditioner's setup from an earlier solve on the same rows (filled when empty).
         Returns the PCG iterations (the three components' sum).
         """
@@ -561,10 +573,15 @@ class Viscosity(Effect):
         return int(iterations.sum())
 
     def _solve_coupled(self, a, wall, b, x0, atol, reuse):
-        """The three components as one system with the rows' friction-wall blocks ``wall`` = (w_t, w_n, n):
-        Jacobi-PCG (solver.linalg.sparse.coupled_pcg), or CG preconditioned by an AMG V-cycle per component on the matrix
-        with the blocks' mean diagonal (2 w_t + w_n) / 3. Returns (x, iterations per component)."""
+        """The three components with the rows' friction-wall blocks ``wall`` = (w_t, w_n, n). Jacobi: where every
+        wall normal lies along an axis, the components apart, in lockstep, each with its wall diagonal
+        (solver.linalg.sparse.shifted_block_pcg; :func:`axis_wall_shift`), else as one system
+        (solver.linalg.sparse.coupled_pcg); AMG: CG preconditioned by an AMG V-cycle per component on the matrix with
+        the blocks' mean diagonal (2 w_t + w_n) / 3. Returns (x, iterations per component)."""
         if self._solve == self._solve_jacobi:
+            shift = axis_wall_shift(*wall)
+            if shift is not None:
+                return shifted_block_pcg(*a, shift, b, x0, atol, self.max_iterations)
             return coupled_pcg(*a, *wall, b, x0, atol, self.max_iterations)
         weight, normal_weight, normal = wall
         import scipy.sparse as sp

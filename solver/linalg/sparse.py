@@ -5,7 +5,12 @@ Both the pressure equation (solver.step.projection) and the implicit viscous sol
 neighbour, with the diagonal stored first in each row. The viscous solve has
 three right-hand sides (the velocity components) for one matrix:
 :func:`block_pcg` runs their Jacobi-PCG recurrences in lockstep, so that each
-product A [x y z] reads the matrix once for the three, all within Numba.
+product A [x y z] reads the matrix once for the three, all within Numba. A
+friction wall adds a 3 x 3 block per row: :func:`coupled_pcg` solves the
+components as one system where it couples them (a normal off the axes), and
+:func:`shifted_block_pcg` in lockstep with a diagonal per component where it
+does not (the plate: 28 % fewer iterations on the late Mix 1 sheet,
+benchmarks/journal/2026-12-25-plate-components-apart.md).
 """
 import numpy as np
 from numba import njit, prange
@@ -363,3 +368,106 @@ def coupled_matmul(indptr, indices, data, weight, normal_weight, normal, x, out)
     """out = A x + (W_t (I - n n) + W_n n n) x for the block x (n, 3) (the operator of :func:`coupled_pcg`)."""
     bounds = np.linspace(0, x.shape[0], min(CHUNKS, x.shape[0]) + 1).astype(np.int64)
     _coupled_product(indptr, indices, data, weight, normal_weight, normal, x, out, bounds)
+
+
+@njit(cache=True, parallel=True)
+def _shifted_product_dots(indptr, indices, data, shift, p, q, bounds):
+    """q = (A + S) p for the block p (n, 3), S the per-column diagonal ``shift`` (n, 3); returns p . q per column."""
+    part = np.zeros((bounds.shape[0] - 1, 3))
+    for c in prange(bounds.shape[0] - 1):
+        d0 = d1 = d2 = 0.0
+        for i in range(bounds[c], bounds[c + 1]):
+            q0, q1, q2 = _row_product(indptr, indices, data, p, i)
+            q0 += shift[i, 0] * p[i, 0]
+            q1 += shift[i, 1] * p[i, 1]
+            q2 += shift[i, 2] * p[i, 2]
+            q[i, 0], q[i, 1], q[i, 2] = q0, q1, q2
+            d0 += p[i, 0] * q0
+            d1 += p[i, 1] * q1
+            d2 += p[i, 2] * q2
+        part[c, 0], part[c, 1], part[c, 2] = d0, d1, d2
+    return part.sum(axis=0)
+
+
+@njit(cache=True, parallel=True)
+def _shifted_advance(x, r, p, q, inverse, alpha, bounds):
+    """As :func:`_advance`, with a preconditioner diagonal per column (``inverse`` (n, 3))."""
+    rr, rz = np.zeros((bounds.shape[0] - 1, 3)), np.zeros((bounds.shape[0] - 1, 3))
+    for b in prange(bounds.shape[0] - 1):
+        rr0 = rr1 = rr2 = rz0 = rz1 = rz2 = 0.0
+        for i in range(bounds[b], bounds[b + 1]):
+            x[i, 0] += alpha[0] * p[i, 0]
+            x[i, 1] += alpha[1] * p[i, 1]
+            x[i, 2] += alpha[2] * p[i, 2]
+            r0 = r[i, 0] - alpha[0] * q[i, 0]
+            r1 = r[i, 1] - alpha[1] * q[i, 1]
+            r2 = r[i, 2] - alpha[2] * q[i, 2]
+            r[i, 0], r[i, 1], r[i, 2] = r0, r1, r2
+            rr0 += r0 * r0
+            rr1 += r1 * r1
+            rr2 += r2 * r2
+            rz0 += r0 * r0 * inverse[i, 0]
+            rz1 += r1 * r1 * inverse[i, 1]
+            rz2 += r2 * r2 * inverse[i, 2]
+        rr[b, 0], rr[b, 1], rr[b, 2] = rr0, rr1, rr2
+        rz[b, 0], rz[b, 1], rz[b, 2] = rz0, rz1, rz2
+    return rr.sum(axis=0), rz.sum(axis=0)
+
+
+@njit(cache=True, parallel=True)
+def _shifted_direction(p, r, inverse, beta):
+    """p = M^-1 r + beta p column by column, M's diagonal per column."""
+    for i in prange(p.shape[0]):
+        for c in range(3):
+            p[i, c] = r[i, c] * inverse[i, c] + beta[c] * p[i, c]
+
+
+@njit(cache=True)
+def shifted_block_pcg(indptr, indices, data, shift, b, x, atol, max_iterations):
+    """Jacobi-PCG on (A + S_c) x_c = b_c for the three columns c of the blocks b, x (n, 3), in lockstep, from x.
+
+    As :func:`block_pcg`, with a diagonal S_c of its own for each column (``shift`` (n, 3), >= 0): a friction wall's
+    block w (I - n n) + w_n n n where every normal n lies along an axis, so that the columns do not couple
+    (the plate once the cone has gone). Each column stops on its own residual, |b_c - (A + S_c) x_c| <= atol, or
+    after ``max_iterations``. Returns (x, iterations per column).
+    """
+    n = b.shape[0]
+    inverse = np.empty((n, 3))
+    for i in range(n):
+        for c in range(3):
+            inverse[i, c] = 1.0 / (data[indptr[i]] + shift[i, c])
+    bounds = np.linspace(0, n, min(CHUNKS, n) + 1).astype(np.int64)
+    r = np.empty_like(b)
+    q = np.empty_like(b)
+    p = np.zeros_like(b)
+    _shifted_product_dots(indptr, indices, data, shift, x, r, bounds)
+    iterations = np.zeros(3, dtype=np.int64)
+    active = np.zeros(3, dtype=np.bool_)
+    rz = np.zeros(3)
+    for c in range(3):
+        norm = 0.0
+        for i in range(n):
+            r[i, c] = b[i, c] - r[i, c]
+            norm += r[i, c] * r[i, c]
+            rz[c] += r[i, c] * r[i, c] * inverse[i, c]
+        active[c] = np.sqrt(norm) > atol
+    if not active.any():
+        return x, iterations
+    _shifted_direction(p, r, inverse, np.zeros(3))
+    alpha, beta = np.zeros(3), np.zeros(3)
+    while True:
+        pq = _shifted_product_dots(indptr, indices, data, shift, p, q, bounds)
+        for c in range(3):
+            alpha[c] = rz[c] / pq[c] if active[c] else 0.0
+        rr, rz_new = _shifted_advance(x, r, p, q, inverse, alpha, bounds)
+        for c in range(3):
+            if active[c]:
+                iterations[c] += 1
+                active[c] = np.sqrt(rr[c]) > atol and iterations[c] < max_iterations
+        if not active.any():
+            return x, iterations
+        for c in range(3):
+            beta[c] = rz_new[c] / rz[c] if active[c] else 0.0
+            if active[c]:
+                rz[c] = rz_new[c]
+        _shifted_direction(p, r, inverse, beta)

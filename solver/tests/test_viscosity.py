@@ -235,6 +235,49 @@ def test_coupled_pcg_solves_the_tangential_wall_block_with_the_components_couple
     assert np.abs(out - (big @ ref.ravel()).reshape(n, 3)).max() <= 1e-10 * np.abs(b).max()
 
 
+def test_a_plate_wall_block_is_solved_component_by_component():
+    """Setup: the plug matrix above plus, on a tenth of its rows, the friction wall's block w_t (I - n n) + w_n n n
+    with n = e_z (the plate once the cone has gone), as in the coupled test. Reference: scipy's sparse direct solve
+    of the assembled 3n x 3n system. Verdict: the block is a diagonal per component (axis_wall_shift), and
+    shifted_block_pcg, each component on its own, solves the system within 1e-8 of the reference's size and each
+    column as scipy's cg on (A + S_c) alone, iteration for iteration; a normal off the axes is not decoupled."""
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+    from scipy.sparse.linalg import spsolve
+    from solver.effects.viscosity import axis_wall_shift
+    from solver.linalg.sparse import shifted_block_pcg
+
+    z = np.arange(14)[None, None, :] * np.ones((14, 14, 14))
+    a = _viscous_matrix(np.where(z < 7, 1e3, 1.0))
+    n = a.shape[0]
+    rng = np.random.default_rng(5)
+    d = a.diagonal().mean()
+    rows = rng.random(n) < 0.1
+    wt, wn = np.where(rows, 7.0 * d, 0.0), np.where(rows, 50.0 * d, 0.0)
+    normal = np.zeros((n, 3))
+    normal[rows, 2] = 1.0
+    blocks = wt[:, None, None] * (np.eye(3) - normal[:, :, None] * normal[:, None, :]) \
+        + wn[:, None, None] * normal[:, :, None] * normal[:, None, :]
+    big = sp.kron(a, sp.eye(3)) + sp.block_diag(list(blocks))
+    b = rng.standard_normal((n, 3))
+    ref = spsolve(big.tocsc(), b.ravel()).reshape(n, 3)
+    shift = axis_wall_shift(wt, wn, normal)
+    assert shift is not None and np.array_equal(shift[:, 0], wt) and np.array_equal(shift[:, 2], wn)
+    atol = 1e-10 * np.linalg.norm(b)
+    x, iterations = shifted_block_pcg(*_diagonal_first(a), shift, b.copy(), np.zeros_like(b), atol, 5000)
+    assert np.abs(x - ref).max() <= 1e-8 * np.abs(ref).max()
+    for c in range(3):
+        ac = (a + sp.diags(shift[:, c])).tocsr()
+        m = spla.LinearOperator(a.shape, lambda r, ac=ac: r / ac.diagonal(), dtype=float)
+        count = [0]
+        _, info = spla.cg(ac, b[:, c], x0=np.zeros(n), rtol=0.0, atol=atol, maxiter=5000, M=m,
+                          callback=lambda _: count.__setitem__(0, count[0] + 1))
+        assert info == 0 and iterations[c] == count[0]
+    tilted = normal.copy()
+    tilted[rows] = [0.6, 0.0, 0.8]
+    assert axis_wall_shift(wt, wn, tilted) is None
+
+
 def test_block_pcg_gives_the_same_bits_on_one_thread_and_on_two():
     """Setup: the plug matrix above, three right-hand sides. Reference: the same solve on one Numba thread.
     Verdict: on two threads the iterations and the solution are identical to the last bit: the
