@@ -2,7 +2,7 @@
 
 Setup: every module of the solver package (tests excepted), parsed, not imported; every ``import`` and
 ``from ... import`` in it, at module level or inside a function (a lazy import is still a dependency).
-Reference: the layer order of solver/__init__.py: core < sph, linalg < measure < effects < step < scene < run.
+Reference: the layer order of solver/__init__.py: core < sph, linalg < measure, sheet < effects < step < scene < run.
 Within a layer a module may import another of the same package, but effects never import one another: adding
 an effect touches no other effect. Verdict: no import to a higher layer and no cycle among modules.
 """
@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 SOLVER = Path(__file__).resolve().parents[1]
-RANK = {"core": 0, "sph": 1, "linalg": 1, "measure": 2, "effects": 3, "step": 4, "scene": 5, "run": 6}
+RANK = {"core": 0, "sph": 1, "linalg": 1, "measure": 2, "sheet": 2, "effects": 3, "step": 4, "scene": 5, "run": 6}
 
 
 def _modules():
