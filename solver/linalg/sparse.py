@@ -145,56 +145,6 @@ def matmul(indptr, indices, data, x, out):
 CHUNKS = 64  # row blocks of the lockstep PCG's reductions: fixed, so that its sums do not depend on the thread count
 
 
-@njit(cache=True, parallel=True)
-def _product_dots(indptr, indices, data, p, q, bounds):
-    """q = A p for the block p (n, 3); returns p . q per column, summed block by block over ``bounds``."""
-    part = np.zeros((bounds.shape[0] - 1, 3))
-    for c in prange(bounds.shape[0] - 1):
-        d0 = d1 = d2 = 0.0
-        for i in range(bounds[c], bounds[c + 1]):
-            q0, q1, q2 = _row_product(indptr, indices, data, p, i)
-            q[i, 0], q[i, 1], q[i, 2] = q0, q1, q2
-            d0 += p[i, 0] * q0
-            d1 += p[i, 1] * q1
-            d2 += p[i, 2] * q2
-        part[c, 0], part[c, 1], part[c, 2] = d0, d1, d2
-    return part.sum(axis=0)
-
-
-@njit(cache=True, parallel=True)
-def _advance(x, r, p, q, inverse, alpha, bounds):
-    """x += alpha p, r -= alpha q column by column (n, 3); returns (|r|^2, r . M^-1 r) per column (M the diagonal),
-    summed block by block over ``bounds`` (in local scalars, as in _row_product)."""
-    rr, rz = np.zeros((bounds.shape[0] - 1, 3)), np.zeros((bounds.shape[0] - 1, 3))
-    for b in prange(bounds.shape[0] - 1):
-        rr0 = rr1 = rr2 = rz0 = rz1 = rz2 = 0.0
-        for i in range(bounds[b], bounds[b + 1]):
-            x[i, 0] += alpha[0] * p[i, 0]
-            x[i, 1] += alpha[1] * p[i, 1]
-            x[i, 2] += alpha[2] * p[i, 2]
-            r0 = r[i, 0] - alpha[0] * q[i, 0]
-            r1 = r[i, 1] - alpha[1] * q[i, 1]
-            r2 = r[i, 2] - alpha[2] * q[i, 2]
-            r[i, 0], r[i, 1], r[i, 2] = r0, r1, r2
-            rr0 += r0 * r0
-            rr1 += r1 * r1
-            rr2 += r2 * r2
-            rz0 += r0 * r0 * inverse[i]
-            rz1 += r1 * r1 * inverse[i]
-            rz2 += r2 * r2 * inverse[i]
-        rr[b, 0], rr[b, 1], rr[b, 2] = rr0, rr1, rr2
-        rz[b, 0], rz[b, 1], rz[b, 2] = rz0, rz1, rz2
-    return rr.sum(axis=0), rz.sum(axis=0)
-
-
-@njit(cache=True, parallel=True)
-def _direction(p, r, inverse, beta):
-    """p = M^-1 r + beta p column by column."""
-    for i in prange(p.shape[0]):
-        for c in range(p.shape[1]):
-            p[i, c] = r[i, c] * inverse[i] + beta[c] * p[i, c]
-
-
 @njit(cache=True)
 def block_pcg(indptr, indices, data, b, x, atol, max_iterations):
     """Jacobi-preconditioned CG on A x_c = b_c for the three columns c of the blocks b, x (n, 3), in lockstep, from x.
@@ -203,53 +153,15 @@ def block_pcg(indptr, indices, data, b, x, atol, max_iterations):
     each row. Column c stops when |b_c - A x_c| <= atol (the recursive
     residual, as scipy's cg tests it) or after ``max_iterations``; a stopped
     column is no longer updated, so that each column's iterates are those of CG
-    on that column alone. The whole recurrence runs here, not from Python: on
+    on that column alone: :func:`shifted_block_pcg` with no shift. The whole recurrence runs in Numba, not Python: on
     the viscous system of the paper-resolution Mix 1 run (about 1,000 lockstep
     iterations a step in its slow flow) a Python loop around the product left
     1.0 ms an iteration above the product's 2.3 ms on an idle machine, this
     0.55 ms (benchmarks/journal/2026-12-17-lockstep-pcg-numba.md). Returns (x, iterations per column).
     """
-    n, k = b.shape
-    if k != 3:
+    if b.shape[1] != 3:
         raise ValueError("block_pcg solves three columns (the velocity components)")
-    inverse = np.empty(n)
-    for i in range(n):
-        inverse[i] = 1.0 / data[indptr[i]]
-    bounds = np.linspace(0, n, min(CHUNKS, n) + 1).astype(np.int64)
-    r = np.empty_like(b)
-    matmul(indptr, indices, data, x, r)
-    iterations = np.zeros(k, dtype=np.int64)
-    active = np.zeros(k, dtype=np.bool_)
-    rz = np.zeros(k)
-    for c in range(k):
-        norm = 0.0
-        for i in range(n):
-            r[i, c] = b[i, c] - r[i, c]
-            norm += r[i, c] * r[i, c]
-            rz[c] += r[i, c] * r[i, c] * inverse[i]
-        active[c] = np.sqrt(norm) > atol
-    if not active.any():
-        return x, iterations
-    p = np.zeros_like(b)
-    _direction(p, r, inverse, np.zeros(k))
-    q = np.empty_like(b)
-    alpha, beta = np.zeros(k), np.zeros(k)
-    while True:
-        pq = _product_dots(indptr, indices, data, p, q, bounds)
-        for c in range(k):
-            alpha[c] = rz[c] / pq[c] if active[c] else 0.0
-        rr, rz_new = _advance(x, r, p, q, inverse, alpha, bounds)
-        for c in range(k):
-            if active[c]:
-                iterations[c] += 1
-                active[c] = np.sqrt(rr[c]) > atol and iterations[c] < max_iterations
-        if not active.any():
-            return x, iterations
-        for c in range(k):
-            beta[c] = rz_new[c] / rz[c] if active[c] else 0.0
-            if active[c]:
-                rz[c] = rz_new[c]
-        _direction(p, r, inverse, beta)
+    return shifted_block_pcg(indptr, indices, data, np.zeros_like(b), b, x, atol, max_iterations)
 
 
 def converged(iterations, residual, tol, max_iterations):
@@ -371,7 +283,7 @@ def coupled_matmul(indptr, indices, data, weight, normal_weight, normal, x, out)
 
 
 @njit(cache=True, parallel=True)
-def _shifted_product_dots(indptr, indices, data, shift, p, q, bounds):
+def _product_dots(indptr, indices, data, shift, p, q, bounds):
     """q = (A + S) p for the block p (n, 3), S the per-column diagonal ``shift`` (n, 3); returns p . q per column."""
     part = np.zeros((bounds.shape[0] - 1, 3))
     for c in prange(bounds.shape[0] - 1):
@@ -390,8 +302,10 @@ def _shifted_product_dots(indptr, indices, data, shift, p, q, bounds):
 
 
 @njit(cache=True, parallel=True)
-def _shifted_advance(x, r, p, q, inverse, alpha, bounds):
-    """As :func:`_advance`, with a preconditioner diagonal per column (``inverse`` (n, 3))."""
+def _advance(x, r, p, q, inverse, alpha, bounds):
+    """x += alpha p, r -= alpha q column by column (n, 3); returns (|r|^2, r . M^-1 r) per column, M the diagonal of
+    each column's operator (``inverse`` (n, 3)), summed block by block over ``bounds`` (in local scalars, as in
+    _row_product)."""
     rr, rz = np.zeros((bounds.shape[0] - 1, 3)), np.zeros((bounds.shape[0] - 1, 3))
     for b in prange(bounds.shape[0] - 1):
         rr0 = rr1 = rr2 = rz0 = rz1 = rz2 = 0.0
@@ -415,7 +329,7 @@ def _shifted_advance(x, r, p, q, inverse, alpha, bounds):
 
 
 @njit(cache=True, parallel=True)
-def _shifted_direction(p, r, inverse, beta):
+def _direction(p, r, inverse, beta):
     """p = M^-1 r + beta p column by column, M's diagonal per column."""
     for i in prange(p.shape[0]):
         for c in range(3):
@@ -440,7 +354,7 @@ def shifted_block_pcg(indptr, indices, data, shift, b, x, atol, max_iterations):
     r = np.empty_like(b)
     q = np.empty_like(b)
     p = np.zeros_like(b)
-    _shifted_product_dots(indptr, indices, data, shift, x, r, bounds)
+    _product_dots(indptr, indices, data, shift, x, r, bounds)
     iterations = np.zeros(3, dtype=np.int64)
     active = np.zeros(3, dtype=np.bool_)
     rz = np.zeros(3)
@@ -453,13 +367,13 @@ def shifted_block_pcg(indptr, indices, data, shift, b, x, atol, max_iterations):
         active[c] = np.sqrt(norm) > atol
     if not active.any():
         return x, iterations
-    _shifted_direction(p, r, inverse, np.zeros(3))
+    _direction(p, r, inverse, np.zeros(3))
     alpha, beta = np.zeros(3), np.zeros(3)
     while True:
-        pq = _shifted_product_dots(indptr, indices, data, shift, p, q, bounds)
+        pq = _product_dots(indptr, indices, data, shift, p, q, bounds)
         for c in range(3):
             alpha[c] = rz[c] / pq[c] if active[c] else 0.0
-        rr, rz_new = _shifted_advance(x, r, p, q, inverse, alpha, bounds)
+        rr, rz_new = _advance(x, r, p, q, inverse, alpha, bounds)
         for c in range(3):
             if active[c]:
                 iterations[c] += 1
@@ -470,4 +384,4 @@ def shifted_block_pcg(indptr, indices, data, shift, b, x, atol, max_iterations):
             beta[c] = rz_new[c] / rz[c] if active[c] else 0.0
             if active[c]:
                 rz[c] = rz_new[c]
-        _shifted_direction(p, r, inverse, beta)
+        _direction(p, r, inverse, beta)
