@@ -184,6 +184,7 @@ class Simulation:
         self.periodic = np.asarray(dom["periodic"], dtype=np.bool_)
         self.dx = spacing(scene)
         self.h = scene["resolution"]["smoothing_ratio"] * self.dx
+        self._check_periodic_length()
         self.rho = scene["material"]["density"]
         rng = np.random.default_rng(scene["resolution"]["seed"])  # one stream: random fill, then what the effects draw
         if fresh:
@@ -223,6 +224,19 @@ class Simulation:
         self.w0 = kernels.w(0.0, self.h)
         if fresh and scene["resolution"]["packing"]:
             self.packing = packing.relax(self, scene["resolution"]["packing"])
+
+    def _check_periodic_length(self):
+        """A periodic direction must hold three cells of the neighbour search (three kernel supports): refuse a shorter
+        one before anything is generated, naming the domain's keys (the search would fail at the first step)."""
+        cell = kernels.SUPPORT * self.h / neighbours.REACH
+        for d in np.nonzero(self.periodic)[0]:
+            length = self.hi[d] - self.lo[d]
+            if int(length // cell) < 3 * neighbours.REACH:
+                raise SceneError(
+                    f"domain.periodic[{d}] = true: the domain is {length:g} m long along {'xyz'[d]} (domain.hi[{d}] - "
+                    f"domain.lo[{d}]); a periodic direction must be at least three kernel supports long, "
+                    f"{3 * neighbours.REACH * cell:g} m at this resolution (h = {self.h:g} m): lengthen it or refine the "
+                    "resolution")
 
     def _initial_state(self, rng):
         sc, dom = self.scene, self.scene["domain"]

@@ -156,6 +156,8 @@ BAD_INPUT = {
     "friction-without-viscosity": (TANK.replace('effects = ["gravity"]', 'effects = ["gravity", "friction"]')
                                    .replace('open = ["top"]', 'open = ["top"]\ncondition = "friction"'), [], None,
                                    ["wall[0].condition", '"friction"', '"viscosity" effect']),
+    "periodic-too-short": (TANK, ["--set", "domain.periodic=[true, false, false]", "--set", "domain.hi=[0.03, 0.15, 0.2]"], None,
+                           ["domain.periodic[0]", "0.08 m long along x", "three kernel supports"]),
     "missing-scene-file": (None, [], None, ["nope.toml", "does not exist"]),
     "invalid-toml": (TANK.replace("density = 1000.0", "density = = 1000.0"), [], None, ["tank.toml", "not valid TOML", "line 8"]),
 }
