@@ -99,18 +99,28 @@ def _profile_error(h, reference, inside):
     return float(np.sqrt(((h - reference)[inside] ** 2).mean()) / reference.max())
 
 
-def newtonian(cells):
-    film = film_model.Film(RHO, ETA)
+def _from_similarity(film, profile, front_of, cells, t_end):
+    """A film started at T0 from its similarity ``profile`` (r, t, V, film) and run to ``t_end``, against it and
+    against ``front_of`` (t, V, film) there."""
     grid = film_model.Grid(0.8, cells)
-    h0 = film_model.huppert_profile(grid.centres, T0, VOLUME, film)
+    h0 = profile(grid.centres, T0, VOLUME, film)
     t = time.perf_counter()
-    sol = film_model.spread(h0, grid, film, np.array([T0, 16.0, T1]))
+    sol = film_model.spread(h0, grid, film, np.array([T0, t_end]))
     wall = time.perf_counter() - t
-    rn = film_model.huppert_front(T1, VOLUME, film)
-    ref = film_model.huppert_profile(grid.centres, T1, VOLUME, film)
+    rn = front_of(t_end, VOLUME, film)
+    ref = profile(grid.centres, t_end, VOLUME, film)
     return {"front": sol.fronts()[-1], "reference front": rn, "profile": _profile_error(sol.h[-1], ref, grid.centres < rn),
             "volume": abs(film_model.volume(sol.h[-1], grid) / film_model.volume(h0, grid) - 1), "wall": wall, "grid": grid,
             "h": sol.h[-1], "ref": ref}
+
+
+def newtonian(cells):
+    return _from_similarity(film_model.Film(RHO, ETA), film_model.huppert_profile, film_model.huppert_front, cells, T1)
+
+
+def sliding(cells):
+    film = film_model.Film(RHO, ETA, 1e9, friction=FRICTION)
+    return _from_similarity(film, film_model.sliding_profile, film_model.sliding_front, cells, T_SLIDE)
 
 
 def bingham(cells):
@@ -133,20 +143,6 @@ def bingham(cells):
             "volume": abs(film_model.volume(sol.h[-1], grid) / VOLUME - 1), "wall": wall, "grid": grid,
             "fronts": dict(zip(times.tolist(), fronts.tolist())), "stopped by": max(moving) if moving else 0.0,
             "stress ratio": float(np.abs(ratio - 1.0).max()),
-            "h": sol.h[-1], "ref": ref}
-
-
-def sliding(cells):
-    film = film_model.Film(RHO, ETA, 1e9, friction=FRICTION)
-    grid = film_model.Grid(0.8, cells)
-    h0 = film_model.sliding_profile(grid.centres, T0, VOLUME, film)
-    t = time.perf_counter()
-    sol = film_model.spread(h0, grid, film, np.array([T0, T_SLIDE]))
-    wall = time.perf_counter() - t
-    rn = film_model.sliding_front(T_SLIDE, VOLUME, film)
-    ref = film_model.sliding_profile(grid.centres, T_SLIDE, VOLUME, film)
-    return {"front": sol.fronts()[-1], "reference front": rn, "profile": _profile_error(sol.h[-1], ref, grid.centres < rn),
-            "volume": abs(film_model.volume(sol.h[-1], grid) / film_model.volume(h0, grid) - 1), "wall": wall, "grid": grid,
             "h": sol.h[-1], "ref": ref}
 
 

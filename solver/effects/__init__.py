@@ -23,12 +23,11 @@ module of the package (those whose name starts with an underscore excepted), so 
 
 Layer: effects import solver.core, solver.sph and solver.linalg, never each other, the step or anything above.
 """
-import importlib
-import pkgutil
 
 import numpy as np
 
 from solver.core.errors import SceneError
+from solver.core.plugins import import_modules
 
 REGISTRY = {}
 
@@ -43,9 +42,7 @@ def register(cls):
 
 def registry():
     """Name -> effect class of every effect of this package, by name."""
-    for info in pkgutil.iter_modules(__path__):
-        if not info.name.startswith("_"):
-            importlib.import_module(f"{__name__}.{info.name}")
+    import_modules(__path__, __name__)
     return dict(sorted(REGISTRY.items()))
 
 

@@ -7,10 +7,10 @@ adding its file; the scene code (solver.scene.schema) never names one.
 
 Layer: templates import solver.core and solver.measure (what their recorders measure), nothing above.
 """
-import importlib
-import pkgutil
 from dataclasses import dataclass
 from typing import Callable
+
+from solver.core.plugins import import_modules
 
 REGISTRY = {}
 
@@ -31,9 +31,7 @@ def register(template):
 
 def registry():
     """Name -> :class:`Template` of every template of this package, by name."""
-    for info in pkgutil.iter_modules(__path__):
-        if not info.name.startswith("_"):
-            importlib.import_module(f"{__name__}.{info.name}")
+    import_modules(__path__, __name__)
     return dict(sorted(REGISTRY.items()))
 
 
