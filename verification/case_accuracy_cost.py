@@ -17,7 +17,8 @@ is a reference solve of the same discrete model at the same N (Picard to
 1e-4, PCG to 1e-8), against which every setting's error is reported.
 
 **Setup.** Run from rest to t = 3 s, the implicit viscous solve with its
-Picard iteration at dt = 10 ms (`timestep.max`).
+Picard iteration at dt = 50 ms (`timestep.max`; the steady error does not
+depend on it: 0.3279 at N = 10, 0.3282 at 10 ms).
 
 | knob | key | full level | quick level (the test) |
 |---|---|---|---|
