@@ -201,6 +201,41 @@ def test_block_pcg_runs_each_column_as_cg_on_it_alone():
         assert np.abs(x[:, c] - ref).max() <= 1e-10 * np.abs(ref).max()
 
 
+def _random_normals(rng, rows, n):
+    """Unit normals off every axis (a cone's wall), drawn for every row."""
+    normal = rng.standard_normal((n, 3))
+    return normal / np.linalg.norm(normal, axis=1)[:, None]
+
+
+def _plate_normals(rng, rows, n):
+    """The plate's normal e_z on the wall rows (nothing drawn)."""
+    normal = np.zeros((n, 3))
+    normal[rows, 2] = 1.0
+    return normal
+
+
+def _plug_with_wall(seed, normals):
+    """The plug matrix above plus, on a tenth of its rows, the friction wall's block w_t (I - n n) + w_n n n (w_t and
+    w_n of the sizes of a drag at k dt = 7 and of an unyielded ghost, n from ``normals``), a right-hand side, and the
+    assembled 3n x 3n system's direct solution: (a, w_t, w_n, n, system, b, solution)."""
+    import scipy.sparse as sp
+    from scipy.sparse.linalg import spsolve
+
+    z = np.arange(14)[None, None, :] * np.ones((14, 14, 14))
+    a = _viscous_matrix(np.where(z < 7, 1e3, 1.0))
+    n = a.shape[0]
+    rng = np.random.default_rng(seed)
+    d = a.diagonal().mean()
+    rows = rng.random(n) < 0.1
+    wt, wn = np.where(rows, 7.0 * d, 0.0), np.where(rows, 50.0 * d, 0.0)
+    normal = normals(rng, rows, n)
+    blocks = wt[:, None, None] * (np.eye(3) - normal[:, :, None] * normal[:, None, :]) \
+        + wn[:, None, None] * normal[:, :, None] * normal[:, None, :]
+    big = sp.kron(a, sp.eye(3)) + sp.block_diag(list(blocks))
+    b = rng.standard_normal((n, 3))
+    return a, wt, wn, normal, big, b, spsolve(big.tocsc(), b.ravel()).reshape(n, 3)
+
+
 def test_coupled_pcg_solves_the_tangential_wall_block_with_the_components_coupled():
     """Setup: the plug matrix above plus, on a tenth of its rows, the friction wall's block
     w_t (I - n n) + w_n n n with n off every axis (a cone's wall), w_t and w_n of the sizes of a
@@ -208,24 +243,10 @@ def test_coupled_pcg_solves_the_tangential_wall_block_with_the_components_couple
     assembled 3n x 3n system. Verdict: solver.linalg.sparse.coupled_pcg's solution within 1e-8 of the
     reference's size (its tolerance 1e-10 of |b|, the system's condition about 1e3), and
     coupled_matmul gives the operator's product to round-off."""
-    import scipy.sparse as sp
-    from scipy.sparse.linalg import spsolve
     from solver.linalg.sparse import coupled_matmul, coupled_pcg
 
-    z = np.arange(14)[None, None, :] * np.ones((14, 14, 14))
-    a = _viscous_matrix(np.where(z < 7, 1e3, 1.0))
+    a, wt, wn, normal, big, b, ref = _plug_with_wall(4, _random_normals)
     n = a.shape[0]
-    rng = np.random.default_rng(4)
-    d = a.diagonal().mean()
-    rows = rng.random(n) < 0.1
-    wt, wn = np.where(rows, 7.0 * d, 0.0), np.where(rows, 50.0 * d, 0.0)
-    normal = rng.standard_normal((n, 3))
-    normal /= np.linalg.norm(normal, axis=1)[:, None]
-    blocks = wt[:, None, None] * (np.eye(3) - normal[:, :, None] * normal[:, None, :]) \
-        + wn[:, None, None] * normal[:, :, None] * normal[:, None, :]
-    big = sp.kron(a, sp.eye(3)) + sp.block_diag(list(blocks))
-    b = rng.standard_normal((n, 3))
-    ref = spsolve(big.tocsc(), b.ravel()).reshape(n, 3)
     csr = _diagonal_first(a)
     x, iterations = coupled_pcg(*csr, wt, wn, normal, b.copy(), np.zeros_like(b), 1e-10 * np.linalg.norm(b), 5000)
     assert 0 < iterations[0] < 5000 and (iterations == iterations[0]).all()
@@ -243,24 +264,12 @@ def test_a_plate_wall_block_is_solved_component_by_component():
     column as scipy's cg on (A + S_c) alone, iteration for iteration; a normal off the axes is not decoupled."""
     import scipy.sparse as sp
     import scipy.sparse.linalg as spla
-    from scipy.sparse.linalg import spsolve
     from solver.effects.viscosity import axis_wall_shift
     from solver.linalg.sparse import shifted_block_pcg
 
-    z = np.arange(14)[None, None, :] * np.ones((14, 14, 14))
-    a = _viscous_matrix(np.where(z < 7, 1e3, 1.0))
+    a, wt, wn, normal, big, b, ref = _plug_with_wall(5, _plate_normals)
+    rows = wt > 0.0
     n = a.shape[0]
-    rng = np.random.default_rng(5)
-    d = a.diagonal().mean()
-    rows = rng.random(n) < 0.1
-    wt, wn = np.where(rows, 7.0 * d, 0.0), np.where(rows, 50.0 * d, 0.0)
-    normal = np.zeros((n, 3))
-    normal[rows, 2] = 1.0
-    blocks = wt[:, None, None] * (np.eye(3) - normal[:, :, None] * normal[:, None, :]) \
-        + wn[:, None, None] * normal[:, :, None] * normal[:, None, :]
-    big = sp.kron(a, sp.eye(3)) + sp.block_diag(list(blocks))
-    b = rng.standard_normal((n, 3))
-    ref = spsolve(big.tocsc(), b.ravel()).reshape(n, 3)
     shift = axis_wall_shift(wt, wn, normal)
     assert shift is not None and np.array_equal(shift[:, 0], wt) and np.array_equal(shift[:, 2], wn)
     atol = 1e-10 * np.linalg.norm(b)
