@@ -68,7 +68,8 @@ from pathlib import Path
 
 from solver.run import io
 from solver import scene as scenes
-from solver.run.runner import CHECKPOINT, MODEL_REVISION, SUMMARY, RunFailed, Runner, same_inputs, same_physics
+from solver.run.runner import (CHECKPOINT, MODEL_REVISION, SUMMARY, RunFailed, Runner, ends_by, latest_start, same_inputs,
+                               same_physics)
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = ROOT / "validation" / "scenes"
@@ -216,10 +217,11 @@ def run_one(scene_file, overrides, folder, threads=None, after=None):
 def _longest_before(scene, candidates):
     """Of ``candidates``, (key, stored scene as JSON, the time in s it ends at) each, the key of the one a run of the
     resolved ``scene`` goes on from: the same physics (solver.run.runner.same_physics: all but when it stops and what it
-    writes), ending before this one's end; of several, the longest. None if there is none."""
-    best = None
+    writes), ending before this one's end and no later than the latest state it may start from (a hand-over's time:
+    solver.run.runner.latest_start); of several, the longest. None if there is none."""
+    best, latest = None, min(scene["run"]["end_time"], latest_start(scene))
     for key, stored, ends in candidates:
-        if ends < scene["run"]["end_time"] and same_physics(scene, stored) and (best is None or ends > best[1]):
+        if ends <= latest and ends < scene["run"]["end_time"] and same_physics(scene, stored) and (best is None or ends > best[1]):
             best = key, ends
     return None if best is None else best[0]
 
@@ -249,7 +251,7 @@ def _goes_on_from(folder, scenes_of, pending):
     the new run in ``folder`` will go on from once it has finished, by :func:`_earlier`'s rule; None if none."""
     if status(folder) != "new":
         return None
-    return _longest_before(scenes_of[folder], ((other, scenes_of[other], scenes_of[other]["run"]["end_time"])
+    return _longest_before(scenes_of[folder], ((other, scenes_of[other], ends_by(scenes_of[other]))
                                                for other in pending if other != folder and _stem(other) == _stem(folder)))
 
 
@@ -306,7 +308,7 @@ def execute(runs, level, scheduler=None, workers=None, fresh=False, say=print, s
         t0 = time.perf_counter()
         futures, of_folder = {}, {}
         scenes_of = {f: json.loads(json.dumps(todo[f].resolved(), default=str)) for f in pending}  # as a summary has it
-        for f in sorted(pending, key=lambda f: scenes_of[f]["run"]["end_time"]):  # the run another goes on from first
+        for f in sorted(pending, key=lambda f: ends_by(scenes_of[f])):  # the run another goes on from first
             first = _goes_on_from(f, scenes_of, pending)
             of_folder[f] = client.submit(run_one, str(SCENES / todo[f].scene), list(todo[f].overrides), str(f), threads,
                                          of_folder.get(first), key=f"run-{f.name}", pure=False)

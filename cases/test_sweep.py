@@ -8,9 +8,11 @@ from pathlib import Path
 
 import pytest
 
-from solver.run.runner import SUMMARY
+from solver import scene as scenes
+from solver.run.runner import SUMMARY, _jsonable
 from cases import sweep
 
+MIX1 = Path(__file__).resolve().parents[1] / "validation" / "scenes" / "mix1.toml"
 TINY = ("resolution.spacing=0.025", "run.end_time=0.05", "output.every=0.025")
 
 
@@ -203,3 +205,14 @@ def test_a_record_stands_in_for_a_run_the_store_lacks(tmp_path, monkeypatch):
     shorter = dict(json.loads(record.read_text()), status=sweep.UNFINISHED, time_s=0.025)
     sweep.keep(shorter, Path(ran["folder"]).name, "quick", archive)
     assert json.loads(record.read_text())["status"] == "finished"
+
+
+def test_a_hand_over_run_goes_on_only_from_a_run_that_ended_before_it():
+    """cases/sweep.py's choice of the run to go on from: of a pure 3D run to 17 s and one to 2.5 s, a run handing over
+    at 3 s goes on from the 2.5-s one, and from neither where only the 17-s run is stored; at a depth, from none."""
+    sc = scenes.load(MIX1, ["run.handover_time=3", "run.end_time=300"])
+    stored = _jsonable(scenes.load(MIX1))
+    assert sweep._longest_before(sc, [("17 s", stored, 17.0), ("2.5 s", stored, 2.5)]) == "2.5 s"
+    assert sweep._longest_before(sc, [("17 s", stored, 17.0)]) is None
+    deep = scenes.load(MIX1, ["run.handover_depth=3", "run.end_time=300"])
+    assert sweep._longest_before(deep, [("2.5 s", stored, 2.5)]) is None

@@ -1,11 +1,11 @@
 """# The late Mix 1 sheet handed over to the depth-averaged model
 
-**What it checks.** Whether the depth-averaged sheet of `solver/sheet/lubrication.py`
-(verified on reports/verification/thin_sheet.md) carries the 3D run's late flow
-on: the Mix 1 figure run's state at 9.0 s averaged onto a thickness h(r) and
-spread by the sheet model, against the same 3D run continued (issue 51, a
-first hand-over time; the scene key that declares a hand-over is not built
-yet).
+**What it checks.** Whether a slump run handed over to the depth-averaged
+sheet (`run.handover_time`, solver/sheet/handover.py; the film of
+solver/sheet/lubrication.py, verified on reports/verification/thin_sheet.md)
+carries the 3D run's late flow on: the Mix 1 figure run's state at a
+hand-over time averaged onto a thickness h(r) and spread by the film to the
+stop rule, against the same 3D run continued (issue 51).
 
 **Problem.** The slump of Mix 1 at the paper's resolution (validation/scenes/mix1.toml,
 23,581 particles, lift 0.15 m/s, the paper's friction plate c = 1.45e4 Pa s/m,
@@ -15,116 +15,170 @@ across and 23 mm deep on average, a plug sliding on the plate
 
 **Reference.** The 3D run itself: its record
 `reports/validation/runs/full/mix1-3039d4df6586.json` (the figure run under
-the current model revision, recorded to 15.47 s), from which the hand-over
-state was taken (`benchmarks/fixtures/creep-run-23581.npz`: its fluid at
-9.007 s, one step after its checkpoint at 9.0 s, `benchmarks/creep.py`).
-No closed form stands in: the sliding plug's Barenblatt spread is the sheet
-model's own limit.
+the current model revision, recorded to 15.46 s). Its state at 9.007 s is the
+fixture `benchmarks/creep-run-23581.npz` (its fluid one step after its
+checkpoint at 9.0 s, benchmarks/creep.py). No closed form stands in: the
+sliding plug's Barenblatt spread is the film's own limit.
 
-**Setup.** The fixture's fluid particles (each with its volume) are averaged
-onto 700 cells of 1 mm on 0 < r < 0.7 m: the volume within radius r,
+**Setup.** Two parts. (1) The fixture, at both levels (seconds): the slump
+recorder holds the record's series to 9.0 s and the fixture's sample; the
+hand-over recorder, made from mix1.toml with `run.handover_time = 9`, spreads
+it on. (2) At the full level, three runs of mix1.toml from t = 0 with
+`run.handover_time` = 2, 5 and 10 s, `run.until_stopped = true` (120 s a cap),
+each a full run of the solver that hands over as a user's would; a later one
+goes on from the earlier's checkpoint at its hand-over (cases/sweep.py). The
+hand-over averages the fluid particles (each with its volume) onto cells of
+1 mm on 0 < r < 0.5 m (the plate's half-width): the volume within radius r,
 smoothed over one particle spacing (6.15 mm), differenced over each cell's
-annulus. The sheet model takes the scene's density, plastic viscosity, yield
-stress (exact Bingham, no regularisation) and the plate's friction
-coefficient, and runs from the hand-over to 40 s. Quick and full levels are
-the same (a few seconds).
+annulus. The film takes the scene's density, plastic viscosity, yield stress
+(exact Bingham, no regularisation) and the plate's friction coefficient.
 
-**Comparison.** The sheet's diameter is twice its front (the outer face of
-the last cell thicker than 1e-3 of its largest thickness); the 3D run's is
-EN 12350-8's (the mean of two perpendicular diameters). Compared at the
-record's samples 10, 12 and 15.47 s: the diameters, and the growth since
-the hand-over of each, whose ratio is the sheet's speed against the run's.
+**Comparison.** The 3D run's diameter is EN 12350-8's (the mean of two
+perpendicular diameters of the outermost particles); the film's is twice
+its front (the outer face of the last cell thicker than 1e-3 of its largest),
+less its excess at the hand-over (the smoothed film ends about half a spacing
+beyond the outermost particles' centres), so that both are measured alike.
+Compared at the record's samples 10, 12 and 15.46 s: the diameters, and the
+growth since the hand-over, whose ratio is the film's speed against the
+run's; then each hand-over's final spread and stop time under the stop rule
+(the mean front's speed below 1 mm/s over 0.5 s).
 
-**Tolerances.** The volume carried over to 1e-4 (what the smoothing at the
-axis and the edge may lose). The issue's bar: the sheet's diameter within
-2 % of the 3D run's at the latest time both reach (15.47 s here, not the
-issue's 17 s: the record ends there).
+**Tolerances.** The volume carried over to 1e-9 (it is exact but for
+round-off). The issue's bar: the film's diameter within 2 % of the 3D run's at
+the latest time both reach (15.46 s here, not the issue's 17 s: the record
+ends there). The 3D part of each hand-over run against the record at its
+hand-over time within 0.5 %: the same scene and model, but the record was
+taken before the plate's viscous system was solved component by component,
+which moved a 3,000-particle spread by 0.11 mm at 1.5 s
+(benchmarks/journal/2026-12-25-plate-components-apart.md); a creeping flow
+of 23,581 particles may carry such a difference further.
 
-**What the runs show.** The sheet meets the issue's bar at 15.47 s with
-little to spare: 652 against 639.5 mm, +1.95 %. Half of it is there at the
-hand-over, where the two fronts are defined differently (606 against
-599.9 mm: the averaged sheet ends half a spacing beyond the outermost
-particles' centres). The rest is speed: from 12 s on the sheet's diameter
-grows 1.10-1.16 times as fast as the run's (in its first second it adjusts
-from the averaged state and grows at 0.57 of the run's). The run's late
-sheet is slower than a lubrication film, as its front is slower than the
-sliding plug's closed form (0.85 of its speed at 17 s,
-reports/validation/final_spread.md): what the 3D model resists the stretch
-with, and the film does not, is not yet known (issue 50's question). So the
-sheet reproduces the spread within 2 % over 6.5 s but forecasts a faster
-late flow than the 3D model: 756 mm at 40 s, still moving at 1.7 mm/s.
+**What the runs show.** WRITTEN AFTER THE RUNS.
 """
 import json
-import math
 from pathlib import Path
 
 import numpy as np
 
+from cases import sweep
 from cases.framework import Result
-from solver.sheet import lubrication as sheet
+from solver import scene as scenes
+from solver.measure.slump import SlumpRecorder
+from solver.scene.templates.abrams import plate_half_width
+from solver.sheet import handover
+from validation import slumpcase
 
 ROOT = Path(__file__).resolve().parents[1]
 FIXTURE = ROOT / "benchmarks" / "fixtures" / "creep-run-23581.npz"
 RECORD = ROOT / "reports" / "validation" / "runs" / "full" / "mix1-3039d4df6586.json"
-CELLS, R_MAX = 700, 0.7  # 1 mm cells
 COMPARE = (10.0, 12.0, 15.47)  # s: samples of the record after the hand-over
-T_END = 40.0
+HANDOVER_TIMES = (2.0, 5.0, 10.0)  # s: the issue's hand-overs, each run on to the stop by the sheet
+BAR = 0.02  # the issue's: the handed-over spread within 2 % of the 3D run's
+REPRODUCED = 0.005  # the 3D part of a hand-over run against the record at the hand-over (see Tolerances)
 
 
-def averaged(x, vol, grid, spacing):
-    """h per cell (m) of particles at x (N, 3) m of volumes vol (m^3): the volume within each radius, smoothed over
-    one spacing (m), differenced over the cells' annuli (the axis is the plate's centre)."""
-    r = np.hypot(x[:, 0], x[:, 1])
-    order = np.argsort(r)
-    rs, cum = r[order], np.cumsum(vol[order])
-    edges = np.arange(grid.cells + 1) * grid.dr
-    shifts = np.linspace(-0.5, 0.5, 11) * spacing
-    inside = np.mean([np.interp(np.clip(edges + s, 0.0, None), rs, cum, left=0.0) for s in shifts], axis=0)
-    return np.diff(inside) / (math.pi * np.diff(edges**2))
+def handover_run(t):
+    """Mix 1 as the figure run (mix1.toml), handed over at ``t`` s and run to the stop (120 s a cap); a frame every
+    0.5 s, so that its checkpoint lies on the hand-over and a later hand-over goes on from it (cases/sweep.py)."""
+    return sweep.Run(f"mix1_handover_{t:g}s", "mix1.toml", (f"run.handover_time={t:g}", "run.until_stopped=true",
+                                                           "run.end_time=120", "output.every=0.5"))
+
+
+def RUNS(level):
+    """The hand-overs at 2, 5 and 10 s at the full level; none at the quick level (its page is the fixture's)."""
+    return [handover_run(t) for t in HANDOVER_TIMES] if level == "full" else []
 
 
 def _sample(record, t):
+    """(time, EN diameter in m) of the record's spread sample nearest ``t`` (s)."""
     times = np.asarray(record["spread"]["t"])
     k = int(np.argmin(np.abs(times - t)))
     return float(times[k]), float(record["spread"]["diameter_m"][k])
 
 
+def _at(series, t):
+    """The diameter (m) of a sheet series at its sample nearest ``t`` (s)."""
+    k = int(np.argmin(np.abs(np.asarray(series["t"]) - t)))
+    return float(series["diameter_m"][k])
+
+
+def fixture_handover(record):
+    """The hand-over of the fixture's state (the figure run's fluid at 9.007 s) as a run at that time would make it:
+    the slump recorder's sample of the state, then the hand-over recorder run to the stop. Returns its entry."""
+    sc = scenes.load(ROOT / "validation" / "scenes" / "mix1.toml", ["run.handover_time=9.0", "run.until_stopped=true",
+                                                                     "run.end_time=120"])
+    data = np.load(FIXTURE)
+    x, vol, t0 = np.asarray(data["x"], float), np.asarray(data["vol"], float), float(data["t"])
+    slump = SlumpRecorder(threshold=sc["slump"]["stop_speed"], plate_half_width=plate_half_width(sc))
+    sp, k = record["spread"], int(np.searchsorted(record["spread"]["t"], t0 - 1e-9))
+    # the record's series before the fixture (the stop rule reads it on), then the fixture's own sample
+    slump.restore({"t": sp["t"][:k], "front": sp["front_radius_m"][:k], "stop_time": None, "detected_at": None,
+                   "started": True, "samples": [[sp["diameter_m"][i], sp["d1_m"][i], sp["d2_m"][i], 0.0, sp["front_radius_m"][i],
+                                                 sp["front_max_m"][i], sp["front_roughness_m"][i], 0] for i in range(k)]},
+                  x, record["spacing_m"])
+    slump.record(t0, x, record["spacing_m"])
+    h = handover.HandOver(slump, handover.film_of(sc), plate_half_width(sc), sc["run"]["handover_cell"],
+                          sc["run"]["handover_sample_every"], sc["run"]["end_time"], True, at_time=t0)
+    return h.hand_over(t0, x, vol, record["spacing_m"])
+
+
 def run(level):
     res = Result("sheet_handover", level)
-    data, record = np.load(FIXTURE), json.loads(RECORD.read_text())
-    sc = record["scene"]
-    film = sheet.Film(sc["material"]["density"], sc["material"]["plastic_viscosity"], sc["material"]["yield_stress"],
-                      friction=sc["walls"]["friction_coefficient"])
-    grid = sheet.Grid(R_MAX, CELLS)
-    vol = np.asarray(data["vol"], float)
-    h0 = averaged(np.asarray(data["x"], float), vol, grid, record["spacing_m"])
-    t0 = float(data["t"])
-    _, d0 = _sample(record, t0)
-    times = np.array([t0, *COMPARE, 17.0, 20.0, 30.0, T_END])
-    sol = sheet.spread(h0, grid, film, times)
-    diameters = 2.0 * sol.fronts()
-    res.check("volume carried over: abs(sheet / particles - 1)", abs(sheet.volume(h0, grid) / vol.sum() - 1), 1e-4)
-    lines = [f"Handed over at t = {t0:.3f} s: the sheet {1e3 * diameters[0]:.0f} mm across (the run's EN diameter "
-             f"{1e3 * d0:.1f} mm), {1e3 * h0.max():.1f} mm at its thickest, "
-             f"{1e3 * sheet.volume(h0, grid) / (math.pi * (diameters[0] / 2) ** 2):.1f} mm deep on average.", "",
+    record = json.loads(RECORD.read_text())
+    h = fixture_handover(record)
+    t0, d0 = h["time_s"], h["sheet"]["diameter_m"][0]
+    res.check("volume carried over at 9.0 s: abs(sheet / particles - 1)", abs(h["volume_error"]), 1e-9)
+    lines = [f"**The fixture's hand-over** at t = {t0:.3f} s: mean depth {1e3 * h['mean_depth_m']:.1f} mm "
+             f"({h['mean_depth_spacings']:.2f} spacings), aspect ratio {h['aspect_ratio']:.3f}, Reynolds number "
+             f"{h['reynolds']:.2g}; the film ends {1e3 * h['front_offset_m']:.1f} mm beyond the 3D run's mean front "
+             f"(taken off its series); the EN diameter there {1e3 * d0:.1f} mm.", "",
              "| t (s) | sheet D (mm) | 3D run D (mm) | sheet / run - 1 | growth since the hand-over, sheet / run |",
              "|---|---|---|---|---|"]
-    for t, d in zip(times, diameters):
-        if t == t0 or t not in COMPARE:
-            continue
+    for t in COMPARE:
         t3, d3 = _sample(record, t)
-        growth = (d - diameters[0]) / (d3 - d0)
-        lines.append(f"| {t:g} | {1e3 * d:.0f} | {1e3 * d3:.1f} | {d / d3 - 1:+.2%} | {growth:.2f} |")
+        d = _at(h["sheet"], t3)
+        lines.append(f"| {t3:g} | {1e3 * d:.1f} | {1e3 * d3:.1f} | {d / d3 - 1:+.2%} | {(d - d0) / (d3 - d0):.2f} |")
     last_t, last_d = _sample(record, COMPARE[-1])
-    d_last = diameters[list(times).index(COMPARE[-1])]
-    res.check(f"sheet diameter / 3D run's - 1 at {last_t:.2f} s", abs(d_last / last_d - 1), 0.02)
-    res.check(f"growth of the diameter since the hand-over, {t0:.1f}-{last_t:.2f} s: sheet / 3D run",
-              (d_last - diameters[0]) / (last_d - d0))
-    lines += ["", "The sheet on alone: " + ", ".join(f"{1e3 * d:.0f} mm at {t:g} s" for t, d in zip(times, diameters) if t > COMPARE[-1])
-              + f"; its front's speed from 30 to 40 s {1e3 * (diameters[-1] - diameters[-2]) / 2 / (times[-1] - times[-2]):.2f} mm/s "
-              "(on the friction plate the plug has no static hold: it slows as Barenblatt's t^(1/6), never stops)."]
+    d_last = _at(h["sheet"], last_t)
+    res.check(f"hand-over at 9.0 s: sheet diameter / 3D run's - 1 at {last_t:.2f} s", abs(d_last / last_d - 1), BAR)
+    res.check(f"hand-over at 9.0 s: growth of the diameter, {t0:.1f}-{last_t:.2f} s, sheet / 3D run",
+              (d_last - d0) / (last_d - d0))
+    stop = h["stop_time_s"]
+    lines += ["", f"On alone to the stop rule's 1 mm/s: {1e3 * h['sheet']['diameter_m'][-1]:.0f} mm, "
+              + (f"the front below 1 mm/s from {stop:.1f} s" if stop is not None else f"still moving at {h['end_s']:.0f} s")
+              + f" ({h['wall_time_s']:.1f} s of wall for the sheet)."]
+    res.check("hand-over at 9.0 s: final spread, the sheet to the stop rule (m)", h["sheet"]["diameter_m"][-1])
+    res.check("hand-over at 9.0 s: stop time (s)", stop)
     res.markdown("\n".join(lines))
-    for t, d in zip(times, diameters):
-        if t > COMPARE[-1]:
-            res.check(f"sheet diameter at {t:g} s (m)", d)
+    if level == "full":
+        _runs(res, record, level)
     return res
+
+
+def _runs(res, record, level):
+    """The hand-over runs from t = 0 (RUNS) against the record: the table of the page's second part."""
+    runs = slumpcase.stored_results(res, RUNS(level), level, frames=False)
+    lines = ["**The hand-over runs** (Mix 1 from t = 0, mix1.toml, handed over at the time in the first column and "
+             "run to the stop rule):", "",
+             "| hand-over (s) | mean depth (mm, spacings) | h / R | Re | 3D D there, run / record - 1 | "
+             "D at 15.47 s (mm): sheet, 3D record | sheet / 3D - 1 | final spread (mm) | stop (s) | wall: 3D, sheet (s) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    last_t, last_d = _sample(record, COMPARE[-1])
+    for t in HANDOVER_TIMES:
+        s = runs.get(handover_run(t).label)
+        if s is None or s.get("handover", {}).get("time_s") is None:
+            continue
+        h = s["handover"]
+        _, d_rec = _sample(record, h["time_s"])
+        d_run = s["spread"]["diameter_m"][-1]
+        d = _at(h["sheet"], last_t)
+        res.check(f"hand-over at {t:g} s: the 3D part's diameter there / the record's - 1", abs(d_run / d_rec - 1), REPRODUCED)
+        res.check(f"hand-over at {t:g} s: sheet diameter / 3D run's - 1 at {last_t:.2f} s", abs(d / last_d - 1), BAR)
+        res.check(f"hand-over at {t:g} s: final spread (m)", s["final_spread_m"])
+        res.check(f"hand-over at {t:g} s: stop time (s)", s["stop_time_s"])
+        stop = "—" if s["stop_time_s"] is None else f"{s['stop_time_s']:.1f}"
+        lines.append(f"| {h['time_s']:g} | {1e3 * h['mean_depth_m']:.1f}, {h['mean_depth_spacings']:.2f} | {h['aspect_ratio']:.3f} | "
+                     f"{h['reynolds']:.2g} | {d_run / d_rec - 1:+.2%} | {1e3 * d:.1f}, {1e3 * last_d:.1f} | {d / last_d - 1:+.2%} | "
+                     f"{1e3 * s['final_spread_m']:.0f} | {stop} | "
+                     f"{s['wall_time_s']:.0f}, {h['wall_time_s']:.1f} |")
+    res.markdown("\n".join(lines))

@@ -31,6 +31,17 @@ class Recorder:
         """The flow has stopped and stayed stopped: a run to the stop ends here."""
         return False
 
+    @property
+    def latest_start(self):
+        """The latest simulated time (s) of a state that a run may go on from (another run's checkpoint,
+        cases/sweep.py): inf, any, unless what the recorder does depends on seeing the run from earlier."""
+        return math.inf
+
+    @property
+    def ends_by(self):
+        """The simulated time (s) by which the recorder ends the run, where that is known beforehand (inf: not)."""
+        return math.inf
+
     def next_due(self):
         """Simulated time (s) of the next sample; the run shortens its step to land on it (inf: none)."""
         return math.inf

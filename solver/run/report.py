@@ -5,7 +5,8 @@ particle counts, the cost (steps, wall time, time step and PCG statistics), the
 diagnostics per frame, and a figure of kinetic energy, maximum speed and
 density error against time. A slump-flow run adds its test's readings (t500,
 the spread at the end, whether and when the flow stopped) and its spread
-against time.
+against time; one handed over to the depth-averaged sheet (solver.sheet.handover)
+adds the hand-over and the sheet's spread.
 """
 import matplotlib
 
@@ -32,7 +33,11 @@ def write(folder, summary):
         ax.grid(alpha=0.3)
     if spread:
         ax = axes[3]
-        ax.plot(spread["t"], [1000 * d for d in spread["diameter_m"]])
+        ax.plot(spread["t"], [1000 * d for d in spread["diameter_m"]], label="3D run")
+        handed = _handover(summary)
+        if handed:  # the depth-averaged sheet after the hand-over (solver.sheet.handover)
+            ax.plot(handed["sheet"]["t"], [1000 * d for d in handed["sheet"]["diameter_m"]], ls="--", label="depth-averaged sheet")
+            ax.legend(fontsize=8)
         ax.axhline(500, color="0.5", lw=0.8, ls="--")  # t500's circle
         ax.set_xlabel("t (s)")
         ax.set_ylabel("spread, EN 12350-8 diameter (mm)")
@@ -90,6 +95,25 @@ def _slump_rows(s):
         f"| spread at the end, EN 12350-8's mean of two diameters | {1000 * s['final_spread_m']:.0f} mm"
         + (f" ({1000 * d1:.0f} and {1000 * d2:.0f} mm)" if d1 is not None and d2 is not None else "") + " |",
         f"| the flow stopped | {stop} |",
+    ] + _handover_rows(s)
+
+
+def _handover(summary):
+    """The hand-over entry of a run that handed its flow over to the depth-averaged sheet, or None."""
+    handed = summary.get("handover")
+    return handed if handed and handed.get("time_s") is not None else None
+
+
+def _handover_rows(s):
+    h = _handover(s)
+    if h is None:
+        return []
+    re = "—" if h["reynolds"] is None else f"{h['reynolds']:.2g}"
+    return [
+        f"| handed over to the depth-averaged sheet | at {h['time_s']:.4g} s: mean depth {1000 * h['mean_depth_m']:.1f} mm "
+        f"({h['mean_depth_spacings']:.2f} spacings), aspect ratio {h['aspect_ratio']:.3f}, Reynolds number {re} |",
+        f"| the sheet | {h['cells']} cells of {1000 * h['cell_m']:.3g} mm, to {h['end_s']:.4g} s, {h['wall_time_s']:.1f} s of wall; "
+        f"its front less {1000 * h['front_offset_m']:.1f} mm (its excess at the hand-over) |",
     ]
 
 

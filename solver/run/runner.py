@@ -270,11 +270,11 @@ class Runner:
         self.sim.max_acceleration = max_acceleration
         self.stats, self.diagnostics, self.frames = stats, diagnostics, frames
         self.checkpoint_time = t
+        for r in self.recorders:  # before anything is written: a recorder may refuse the checkpoint (a hand-over before it)
+            r.resume(meta.get(r.name), self.sim.state, self.sim.dx)
         self.series.truncate(self.frames)
         if not (self.out / WALLS).exists():  # a run from before the still walls had a file of their own, or copied without it
             self._write_walls()
-        for r in self.recorders:
-            r.resume(meta[r.name], self.sim.state, self.sim.dx)
 
     def _write_walls(self):
         """The still walls, once, as a one-step series at the current time (none: no file)."""
@@ -438,7 +438,7 @@ class Runner:
 
     def _progress(self, info, wall, t_start):
         sim = self.sim
-        end = self.scene["run"]["end_time"]
+        end = min([self.scene["run"]["end_time"], *(r.ends_by for r in self.recorders)])  # a hand-over at a time ends it there
         done = (sim.t - t_start) / max(end - t_start, 1e-300)
         eta = wall * (1 - done) / done if done > 0 else math.inf
         extra = "".join(f"  {k} {v:.3g}" for k, v in info.effects.items())
@@ -450,6 +450,18 @@ class Runner:
             + (f"ETA <= {eta:.0f} s" if self.until_stopped else f"ETA {eta:.0f} s"),
             file=self.stream, flush=True,
         )
+
+
+def latest_start(scene):
+    """The latest simulated time (s) of a state that a run of the resolved ``scene`` may go on from (the earliest of
+    its recorders' ``latest_start``: a hand-over at 5 s cannot go on from a state at 17 s); inf: any."""
+    return min((r.latest_start for r in recorders(scene)), default=math.inf)
+
+
+def ends_by(scene):
+    """The simulated time (s) at which a run of the resolved ``scene`` ends at the latest, as far as known beforehand:
+    run.end_time, or a recorder's earlier end (a hand-over at a time)."""
+    return min([scene["run"]["end_time"], *(r.ends_by for r in recorders(scene))])
 
 
 def _physics(scene):

@@ -210,6 +210,7 @@ def resolve(raw):
                                  "move the region into the domain or enlarge it")
     if scene["output"]["every"] is None:
         scene["output"]["every"] = scene["run"]["end_time"] / 20.0
+    templates.check(scene)
     return scene
 
 
@@ -239,6 +240,9 @@ _UNUSED_WHEN = (
     ("run.until_stopped", lambda sc: not any(r.detects_stop for r in templates.recorders(sc)),
      "the scene's template records no stop of the flow (none without a template); a template whose recorder detects "
      'it does (template = "slump")'),
+    *((f"run.{name}", lambda sc: not any(r.name == "handover" for r in templates.recorders(sc)),
+       "the run hands nothing over: a slump scene (template = \"slump\") does where it declares run.handover_time or run.handover_depth")
+      for name in ("handover_time", "handover_depth", "handover_cell", "handover_sample_every")),
 )
 
 

@@ -2,8 +2,11 @@
 
 Once a slump is a sheet a few centimetres thick on a plate a metre wide, the 3D particle model spends most of a
 run on a flow that a lubrication model describes with one radial coordinate (Balmforth, Craster and co-workers;
-issue 51). :mod:`solver.sheet.lubrication` is that model for a Bingham film on a no-slip plate, with its closed
-forms (Huppert's similarity solution, Roussel & Coussot's pancake); the step and the run know nothing of it.
+issue 51). :mod:`solver.sheet.lubrication` is that model for a Bingham film on a no-slip or friction plate, with
+its closed forms (Huppert's similarity solution, Roussel & Coussot's pancake, Barenblatt's sliding plug);
+:mod:`solver.sheet.handover` hands a slump's 3D run over to it, as a recorder that the slump template declares
+(``run.handover_time``, ``run.handover_depth``). The step knows nothing of either.
 
-Layer: imports numpy and scipy only (no other solver package), like solver.measure; nothing in the solver imports it.
+Layer: imports solver.core and solver.measure (the recorder protocol, the slump's spread and stop rule), numpy and
+scipy; of the solver, only the scene templates import it.
 """

@@ -28,13 +28,16 @@ tables: they are made from the keys below.
 The domain spans the plate and, above it, the cone lifted until it clears the
 concrete. A run records the spread, t500 and the stop with solver.measure.slump's
 recorder, which the template declares (``slump.sample_every``, ``slump.stop_speed``,
-the plate's edge).
+the plate's edge), and, where the scene declares ``run.handover_time`` or
+``run.handover_depth``, the hand-over of the late flow to the depth-averaged sheet
+(solver.sheet.handover), which continues that recorder's series.
 """
 import math
 
 from solver.core.keys import Key, OneOf, nonnegative, positive
 from solver.core.errors import SceneError
 from solver.measure.slump import SlumpRecorder
+from solver.sheet.handover import HandOver, film_of
 from solver.scene.templates import Template, register
 
 PAPER_SPACING = (5.498e-3 / 23581) ** (1.0 / 3.0)  # m: the paper's resolution, 233.15 mm^3 per particle
@@ -56,6 +59,12 @@ KEYS = (
         "slump template: traction per unit slip velocity of friction walls (paper: 0.55 N s/m per particle = 1.45e4 Pa s/m)"),
     Key("slump", "sample_every", positive, 0.02, "s", "slump template: simulated time between spread measurements (solver.measure.slump)"),
     Key("slump", "stop_speed", positive, 1e-3, "m/s", "slump template: the flow has stopped when the mean front radius grows slower than this"),
+    Key("run", "handover_time", positive, None, "s",
+        "slump template: end the 3D run at this time and spread the concrete on as a depth-averaged film to its stop or run.end_time (solver.sheet.handover; default: no hand-over)"),
+    Key("run", "handover_depth", positive, None, "-",
+        "slump template: hand over (as run.handover_time) once the mean depth, the fluid's volume over the disc of the spread, is at most this many particle spacings"),
+    Key("run", "handover_cell", positive, 1e-3, "m", "slump template: radial cell width of the depth-averaged film after a hand-over"),
+    Key("run", "handover_sample_every", positive, 0.1, "s", "slump template: simulated time between the film's spread samples after a hand-over"),
 )
 
 
@@ -114,8 +123,39 @@ def plate_half_width(raw_or_scene):
 def recorders(scene):
     """The slump-flow test's measurements for a run of the resolved ``scene``: the spread sampled every
     ``slump.sample_every``, the stop at ``slump.stop_speed``, the plate's edge."""
-    return [SlumpRecorder(threshold=scene["slump"]["stop_speed"], plate_half_width=plate_half_width(scene),
-                          sample_every=scene["slump"]["sample_every"])]
+    slump = SlumpRecorder(threshold=scene["slump"]["stop_speed"], plate_half_width=plate_half_width(scene),
+                          sample_every=scene["slump"]["sample_every"])
+    handover = _handover(scene)
+    if handover is None:
+        return [slump]
+    film, cleared = handover
+    run = scene["run"]
+    # after the slump recorder, whose series it continues (its summary entries then override the slump's final spread)
+    return [slump, HandOver(slump, film, plate_half_width(scene), run["handover_cell"], run["handover_sample_every"],
+                            run["end_time"], run["until_stopped"], at_time=run["handover_time"], at_depth=run["handover_depth"],
+                            not_before=cleared)]
 
 
-SLUMP = register(Template("slump", KEYS, expand, recorders))
+def _handover(scene):
+    """(the film, the time by which the cone has gone, s) of a resolved scene that declares a hand-over, None if it
+    declares none; SceneError where it cannot be made."""
+    run = scene["run"]
+    if run["handover_time"] is None and run["handover_depth"] is None:
+        return None
+    if run["handover_time"] is not None and run["handover_depth"] is not None:
+        raise SceneError(f"run.handover_time = {run['handover_time']:g} and run.handover_depth = {run['handover_depth']:g}: "
+                         "give one criterion of the hand-over, not both")
+    lift = scene["cone"]["lift_height"] if scene["cone"]["lift_height"] is not None else scene["cone"]["height"]
+    cleared = lift / scene["cone"]["lift_speed"]
+    if run["handover_time"] is not None and run["handover_time"] < cleared:
+        raise SceneError(f"run.handover_time = {run['handover_time']:g}: before the cone is taken away (at {cleared:g} s at the latest: "
+                         f"cone.lift_height / cone.lift_speed); the depth-averaged sheet has no cone: hand over at {cleared:g} s or later")
+    return film_of(scene), cleared
+
+
+def check(scene):
+    """What the resolved ``scene`` asks of the template beyond each key's own range: a hand-over it can make."""
+    _handover(scene)
+
+
+SLUMP = register(Template("slump", KEYS, expand, recorders, check))
