@@ -24,7 +24,7 @@ sliding plug's Barenblatt spread is the film's own limit.
 recorder holds the record's series to 9.0 s and the fixture's sample; the
 hand-over recorder, made from mix1.toml with `run.handover_time = 9`, spreads
 it on. (2) At the full level, three runs of mix1.toml from t = 0 with
-`run.handover_time` = 2, 5 and 10 s, `run.until_stopped = true` (120 s a cap),
+`run.handover_time` = 2, 5 and 10 s, `run.until_stopped = true` (600 s a cap),
 each a full run of the solver that hands over as a user's would; a later one
 goes on from the earlier's checkpoint at its hand-over (cases/sweep.py). The
 hand-over averages the fluid particles (each with its volume) onto cells of
@@ -35,7 +35,7 @@ annulus. The film takes the scene's density, plastic viscosity, yield stress
 
 **Comparison.** The 3D run's diameter is EN 12350-8's (the mean of two
 perpendicular diameters of the outermost particles); the film's is twice
-its front (the outer face of the last cell thicker than 1e-3 of its largest),
+its front (where its thickness falls to 1e-3 of its largest, between cells),
 less its excess at the hand-over (the smoothed film ends about half a spacing
 beyond the outermost particles' centres), so that both are measured alike.
 Compared at the record's samples 10, 12 and 15.46 s: the diameters, and the
@@ -77,11 +77,15 @@ BAR = 0.02  # the issue's: the handed-over spread within 2 % of the 3D run's
 REPRODUCED = 0.005  # the 3D part of a hand-over run against the record at the hand-over (see Tolerances)
 
 
+SHEET_CAP = 600.0  # s: run.end_time of the hand-over runs; the sheet costs seconds, and on the friction plate it
+# reaches the stop rule's 1 mm/s after 90-150 s (a 120-s cap, the 3D run to stop's, ended the 2-s hand-over at 900 mm)
+
+
 def handover_run(t):
-    """Mix 1 as the figure run (mix1.toml), handed over at ``t`` s and run to the stop (120 s a cap); a frame every
+    """Mix 1 as the figure run (mix1.toml), handed over at ``t`` s and run to the stop (SHEET_CAP a cap); a frame every
     0.5 s, so that its checkpoint lies on the hand-over and a later hand-over goes on from it (cases/sweep.py)."""
     return sweep.Run(f"mix1_handover_{t:g}s", "mix1.toml", (f"run.handover_time={t:g}", "run.until_stopped=true",
-                                                           "run.end_time=120", "output.every=0.5"))
+                                                           f"run.end_time={SHEET_CAP:g}", "output.every=0.5"))
 
 
 def RUNS(level):
@@ -106,7 +110,7 @@ def fixture_handover(record):
     """The hand-over of the fixture's state (the figure run's fluid at 9.007 s) as a run at that time would make it:
     the slump recorder's sample of the state, then the hand-over recorder run to the stop. Returns its entry."""
     sc = scenes.load(ROOT / "validation" / "scenes" / "mix1.toml", ["run.handover_time=9.0", "run.until_stopped=true",
-                                                                     "run.end_time=120"])
+                                                                     f"run.end_time={SHEET_CAP:g}"])
     data = np.load(FIXTURE)
     x, vol, t0 = np.asarray(data["x"], float), np.asarray(data["vol"], float), float(data["t"])
     slump = SlumpRecorder(threshold=sc["slump"]["stop_speed"], plate_half_width=plate_half_width(sc))

@@ -14,7 +14,7 @@ At the hand-over:
    round-off. The film model is first order in time, so no velocity is carried: the film's
    flux follows from h alone.
 2. the film takes the scene's density, plastic viscosity and yield stress (Bingham, exact: no regularisation;
-   a Newtonian scene has tau0 = 0), and the plate's condition, ``walls.base``: no-slip, or the paper's friction
+   a Newtonian scene has tau0 = 0; a Herschel-Bulkley scene's consistency and flow index), and the plate's condition, ``walls.base``: no-slip, or the paper's friction
    with ``walls.friction_coefficient``. A free-slip plate carries no shear and the film model has none to
    offer: its plug would need an extensional model (issue 50), and the scene is refused.
 3. the film's front is its end (:func:`solver.sheet.lubrication.front`); the 3D run's is the mean front radius
@@ -66,16 +66,14 @@ def film_of(scene):
     if "viscosity" not in scene["effects"]:
         raise SceneError(f'{where}: the depth-averaged sheet needs the material\'s viscosity; the scene declares no "viscosity" effect')
     model = scene["viscosity"]["model"]
-    if model not in ("bingham", "newtonian"):
-        raise SceneError(f'{where} with viscosity.model = "{model}": the depth-averaged sheet (solver.sheet.lubrication) is '
-                         'Bingham\'s or Newtonian; use viscosity.model = "bingham" or "newtonian", or no hand-over')
     base = scene["walls"]["base"]
     if base == "free-slip":
         raise SceneError(f'{where} with walls.base = "free-slip": a film on a free-slip plate carries no shear and needs an '
                          'extensional model, which the sheet does not have; use walls.base = "no-slip" or "friction"')
     m = scene["material"]
-    return sheet.Film(m["density"], m["plastic_viscosity"], m["yield_stress"] if model == "bingham" else 0.0,
-                      friction=scene["walls"]["friction_coefficient"] if base == "friction" else math.inf)
+    return sheet.Film(m["density"], m["plastic_viscosity"], 0.0 if model == "newtonian" else m["yield_stress"],
+                      friction=scene["walls"]["friction_coefficient"] if base == "friction" else math.inf,
+                      flow_index=m["flow_index"] if model == "herschel-bulkley" else 1.0)
 
 
 class HandOver(Recorder):
@@ -177,6 +175,7 @@ class HandOver(Recorder):
             "reynolds": None if speed is None else film.density * speed * depth / film.plastic_viscosity,
             "front_speed_m_s": speed,
             "film": {"density": film.density, "plastic_viscosity": film.plastic_viscosity, "yield_stress": film.yield_stress,
+                     "flow_index": film.flow_index,
                      "friction_coefficient": film.friction if math.isfinite(film.friction) else None,
                      "base": "friction" if math.isfinite(film.friction) else "no-slip"},
             "cells": grid.cells, "cell_m": grid.dr, "r_max_m": grid.r_max,
@@ -208,19 +207,32 @@ class HandOver(Recorder):
             return f"  hand-over below {self.at_depth:g} spacings"
         return ""
 
+    @property
+    def inputs(self):
+        """What the sheet's result depends on besides the 3D state: a checkpoint's result is kept only under the same."""
+        f = self.film
+        return {"criterion": self.criterion, "end_time_s": self.end_time, "until_stopped": self.until_stopped,
+                "cells": self.grid.cells, "r_max_m": self.grid.r_max, "sample_every_s": self.sample_every,
+                "film": [f.density, f.plastic_viscosity, f.yield_stress, f.friction if math.isfinite(f.friction) else None,
+                         f.flow_index],
+                "stop": [self.slump.threshold, self.slump.window]}
+
     def state(self):
-        return {"criterion": self.criterion, "result": self.result}
+        return {"inputs": self.inputs, "result": self.result}
 
     def resume(self, state, particles, dx):
-        """Continue from the checkpoint's state, or start afresh where its criterion was another (a run extended
-        with a hand-over, cases/sweep.py); a time criterion before the checkpoint cannot be kept."""
-        if state is not None and state.get("criterion") == self.criterion:
+        """Continue from the checkpoint's state where it was made with the same inputs; else start afresh (a run
+        extended with a hand-over or with another end time, cases/sweep.py), handing over at once where the
+        checkpoint lies at the hand-over time. A time criterion before the checkpoint cannot be kept."""
+        if state is not None and state.get("inputs") == self.inputs:
             self.result = state["result"]
             return
         t = self.slump.t[-1] if self.slump.t else 0.0
         if self.at_time is not None and t > self.at_time * (1 + 1e-12):
             raise SceneError(f"run.handover_time = {self.at_time:g}: before the checkpoint's time, t = {t:.6g} s; a run "
                              "hands over at or after the state it goes on from")
+        if self.at_time is not None and t >= self.at_time * (1 - 1e-12):
+            self.measure(t, particles, dx)  # the checkpoint is the hand-over's state: the run steps no further
 
     def summary(self):
         """The "handover" entry; after the hand-over, the run's final spread, stop and (where the 3D run had not

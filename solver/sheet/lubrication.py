@@ -1,4 +1,4 @@
-"""An axisymmetric Bingham film on a plate in the lubrication limit: h(r, t) by finite volumes, implicit in time.
+"""An axisymmetric Bingham or Herschel-Bulkley film on a plate in the lubrication limit: h(r, t) by finite volumes, implicit in time.
 
 The model (Liu & Mei 1989; Balmforth, Craster, Rust & Sassi 2006). A film of thickness h << its radius, density
 rho, plastic viscosity eta and yield stress tau0 spreads under its own weight G = rho g on a no-slip plate, its
@@ -9,7 +9,14 @@ radial flux per unit circumference and the conservation of volume are
 
     q = sign(s) G |s| Y^2 (3 h - Y) / (6 eta),        dh/dt + (1/r) d(r q)/dr = 0,
 
-which for tau0 = 0 (Y = h) is the Newtonian film's q = G s h^3 / (3 eta). On the paper's friction plate
+which for tau0 = 0 (Y = h) is the Newtonian film's q = G s h^3 / (3 eta). A Herschel-Bulkley film,
+tau = tau0 + K gamma_dot^n (``Film.flow_index`` n, ``plastic_viscosity`` the consistency K), shears at
+((G |s| (Y - z)) / K)^(1/n) in the same layer:
+
+    q = sign(s) (G |s| / K)^(1/n) n / (n + 1) Y^((n + 1) / n) (h - Y + Y (n + 1) / (2 n + 1)),
+
+Bingham's at n = 1; for tau0 = 0 a power-law film, whose release spreads as t^(n / (3 n + 5))
+(:func:`powerlaw_front`). On the paper's friction plate
 (a traction c u_b against the base's slip u_b, solver.effects.friction) the base carries the film's whole
 weight gradient, c u_b = G s h, and the film slides on it as well: q gains u_b h = G s h^2 / c. A plug
 (Y = 0) then slides as the porous-medium equation dh/dt = (G / (3 c)) lap(h^3), whose point release is
@@ -22,8 +29,8 @@ Discretisation. Cells of width dr on 0 < r < r_max, h at their centres; the flux
 mean thickness and the slope between them (second order where h is smooth), none through the axis or the outer
 wall; the method of lines integrated by scipy's BDF with the tridiagonal Jacobian's pattern (the film's
 diffusivity G h^3 / (3 eta) makes an explicit step of dr^2 3 eta / (G h^3) impractically small: 1e-7 s for a
-0.3 m column at dr = 1 mm). The front is where the film ends: the outer face of the last cell holding more than
-``FRONT_FRACTION`` of the film's largest thickness.
+0.3 m column at dr = 1 mm). The front is where the film ends: where its thickness falls to ``FRONT_FRACTION`` of
+its largest, interpolated between cell centres (:func:`front`).
 
 What it neglects: inertia and the vertical structure beyond the film assumption (the slope and the aspect ratio
 h / R must be small); in a slump it holds once the sheet is thin, not during the lift.
@@ -46,10 +53,11 @@ class Film:
     plate's friction coefficient (Pa s/m; inf: no-slip)."""
 
     density: float
-    plastic_viscosity: float
+    plastic_viscosity: float  # Pa s^n: the consistency K of a Herschel-Bulkley film (flow_index n), eta where n = 1
     yield_stress: float = 0.0
     friction: float = math.inf  # Pa s/m: the plate's traction per unit slip, c; inf a no-slip plate
     gravity: float = G_EARTH
+    flow_index: float = 1.0  # n of tau = tau0 + K gamma_dot^n (1: Bingham)
 
     @property
     def weight(self):
@@ -91,7 +99,12 @@ def face_flux(h, dr, film):
         y[yields] = hf[yields] - tau0 / gs[yields]
     else:
         y = hf
-    q = g * s * y * y * (3.0 * hf - y) / (6.0 * eta)
+    n = film.flow_index
+    if n == 1.0:
+        q = g * s * y * y * (3.0 * hf - y) / (6.0 * eta)
+    else:  # the sheared layer's rate ((G |s| (Y - z)) / K)^(1/n), integrated twice, and the plug above it
+        q = (np.sign(s) * (g * np.abs(s) / eta) ** (1.0 / n) * n / (n + 1.0) * y ** ((n + 1.0) / n)
+             * (y * (n + 1.0) / (2.0 * n + 1.0) + hf - y))
     if math.isfinite(film.friction):
         q += g * s * hf * hf / film.friction  # the base's slip u_b = G s h / c, carrying the whole film
     return q
@@ -111,9 +124,18 @@ def volume(h, grid):
 
 
 def front(h, grid):
-    """The film's front radius (m): the outer face of the last cell thicker than FRONT_FRACTION of the largest."""
-    wet = np.nonzero(h > FRONT_FRACTION * h.max())[0]
-    return float((wet[-1] + 1) * grid.dr) if len(wet) else 0.0
+    """The film's front radius (m): where its thickness falls to FRONT_FRACTION of the largest, linearly between the
+    centres of the last cell above that and the next (continuous in time as h is: the stop rule reads its speed over
+    half a second, which a front moving by whole cells, 1 mm, would quantise to 0 or 2 mm/s); the outer wall's face
+    where the last cell is above it."""
+    c = FRONT_FRACTION * h.max()
+    wet = np.nonzero(h > c)[0]
+    if not len(wet):
+        return 0.0
+    k = wet[-1]
+    if k == grid.cells - 1:
+        return float(grid.r_max)
+    return float((k + 0.5 + (h[k] - c) / (h[k] - h[k + 1])) * grid.dr)
 
 
 @dataclass
@@ -155,6 +177,35 @@ def huppert_profile(r, t, vol, film):
     rn = huppert_front(t, vol, film)
     h0 = 4.0 * vol / (3.0 * math.pi * rn * rn)
     return h0 * np.cbrt(np.clip(1.0 - (np.asarray(r) / rn) ** 2, 0.0, None))
+
+
+def _powerlaw_c(t, film):
+    """c of the power-law current's profile h^(n+2) = (n+2)/(n+1) c^n (R^(n+1) - r^(n+1)) at time t (s)."""
+    n = film.flow_index
+    return n / (3.0 * n + 5.0) * (2.0 * n + 1.0) / (n * t) * (film.plastic_viscosity / film.weight) ** (1.0 / n)
+
+
+def powerlaw_front(t, vol, film):
+    """The front (m) at time t (s) of a power-law current (tau0 = 0, index n, consistency K) of volume ``vol`` (m^3)
+    released at a point at t = 0. Its depth-averaged speed is the similarity's, u = alpha r / t with
+    alpha = n / (3 n + 5), so q = alpha r h / t; with the power-law flux this integrates to
+    h^(n+2) = (n + 2) / (n + 1) c^n (R^(n+1) - r^(n+1)), c = alpha (2 n + 1) / (n t) (K / G)^(1/n), and the volume
+    V = 2 pi ((n + 2) / (n + 1) c^n)^(1/(n+2)) R^((3 n + 5) / (n + 2)) B(2 / (n + 1), (n + 3) / (n + 2)) / (n + 1)
+    gives R. At n = 1 it is Huppert's (:func:`huppert_front`)."""
+    from scipy.special import beta
+
+    n = film.flow_index
+    integral = beta(2.0 / (n + 1.0), (n + 3.0) / (n + 2.0)) / (n + 1.0)
+    coefficient = 2.0 * math.pi * ((n + 2.0) / (n + 1.0) * _powerlaw_c(t, film) ** n) ** (1.0 / (n + 2.0)) * integral
+    return (vol / coefficient) ** ((n + 2.0) / (3.0 * n + 5.0))
+
+
+def powerlaw_profile(r, t, vol, film):
+    """The power-law current's h (m) at radii ``r`` (m) and time t (s) (:func:`powerlaw_front`)."""
+    n = film.flow_index
+    big_r = powerlaw_front(t, vol, film)
+    inside = np.clip(big_r ** (n + 1.0) - np.asarray(r, float) ** (n + 1.0), 0.0, None)
+    return ((n + 2.0) / (n + 1.0) * _powerlaw_c(t, film) ** n * inside) ** (1.0 / (n + 2.0))
 
 
 def pancake_radius(vol, film):

@@ -51,11 +51,15 @@ def test_the_film_takes_the_scene_material_and_plate(base, friction):
     assert film.friction == friction
 
 
+def test_a_herschel_bulkley_scene_gives_its_film_the_flow_index():
+    sc = scene.load(MIX1, ["run.handover_time=3", 'viscosity.model="herschel-bulkley"', "material.flow_index=1.4"])
+    assert handover.film_of(sc).flow_index == 1.4
+
+
 @pytest.mark.parametrize("overrides, fragments", [
     (["run.handover_time=1"], ["run.handover_time = 1", "cone", "2 s"]),
     (["run.handover_time=3", "run.handover_depth=2"], ["run.handover_time = 3", "run.handover_depth = 2", "one criterion"]),
     (["run.handover_time=3", 'walls.base="free-slip"'], ["run.handover_time", '"free-slip"', "extensional"]),
-    (["run.handover_time=3", 'viscosity.model="herschel-bulkley"'], ["run.handover_time", '"herschel-bulkley"', '"bingham"']),
 ])
 def test_a_hand_over_the_sheet_cannot_take_is_refused_at_load(overrides, fragments):
     with pytest.raises(SceneError) as err:
@@ -115,3 +119,17 @@ def test_a_checkpoint_later_than_the_hand_over_time_is_refused(runs, tmp_path):
     with pytest.raises(SceneError, match="run.handover_time = 0.4"):
         Runner(scene.load(MIX1, SMALL + ["run.handover_time=0.4", "run.end_time=300"]), folder, resume=True)
     assert {f.name: f.stat().st_mtime_ns for f in folder.iterdir()} == before
+
+
+def test_a_run_resumed_at_its_hand_over_time_hands_over_at_once(runs, tmp_path):
+    """The run without a hand-over, checkpointed at 0.5 s, resumed as one that hands over at 0.5 s (what cases/sweep.py
+    does to extend a run): no step is taken, and the sheet is the one of the run that handed over itself."""
+    import shutil
+
+    folder = tmp_path / "extended"
+    shutil.copytree(runs["pure"]["folder"], folder)
+    Runner(scene.load(MIX1, SMALL + HANDED), folder, resume=True, stream=open("/dev/null", "w")).run()
+    extended = json.loads((folder / SUMMARY).read_text())
+    assert extended["steps"] == runs["pure"]["steps"]
+    assert extended["handover"]["sheet"] == runs["handed"]["handover"]["sheet"]
+    assert extended["final_spread_m"] == runs["handed"]["final_spread_m"]
