@@ -42,7 +42,10 @@ once.
 - Full level: those eight runs, and Mix 1's run to stop (slumpcase.TO_STOP:
   the 0.15 m/s figure run continued with run.until_stopped, the headline
   benchmark's; set against a plug sliding on the friction plate in
-  `case_final_spread.py`), which gives Mix 1's final spread and stop time.
+  `case_final_spread.py`), which gives Mix 1's final spread and stop time;
+  and the same run handed over to the depth-averaged sheet at 2, 5 and 10 s
+  (`case_sheet_handover.py`), whose final spreads and stop times are the
+  film's.
 - Quick level: 1,000 particles, 0.25 s (validation/slumpcase.py). It
   reaches none of the paper's numbers; it reports the table.
 
@@ -244,7 +247,7 @@ column compares machines and their sharing as much as runs.
 import math
 
 from cases import sweep
-from . import case_mix1_flow, case_mix2_flow, case_mix3_flow, case_mix4_flow, mixes, slumpcase
+from . import case_mix1_flow, case_mix2_flow, case_mix3_flow, case_mix4_flow, case_sheet_handover, mixes, slumpcase
 
 FIGURE_CASES = (case_mix1_flow, case_mix2_flow, case_mix3_flow, case_mix4_flow)
 T500_READING = 0.5  # s: Table 1 prints t500 of Mixes 2-4 to the second
@@ -255,7 +258,10 @@ PAPER_COST = {"plain": 40 * 3600 / 2.2, "fibres": 65 * 3600 / 3.0}  # s of wall 
 
 
 def RUNS(level):
-    return [r for case in FIGURE_CASES for r in case.RUNS(level)] + ([slumpcase.TO_STOP] if level == "full" else [])
+    """The figure runs, and at the full level Mix 1's run to stop in 3D and the runs to stop handed over to the
+    depth-averaged sheet (case_sheet_handover.py)."""
+    return ([r for case in FIGURE_CASES for r in case.RUNS(level)] + ([slumpcase.TO_STOP] if level == "full" else [])
+            + case_sheet_handover.RUNS(level))
 
 
 def _cost(mix):
@@ -277,6 +283,7 @@ def run(level):
              "paper at 17 s (mm) | final spread (mm) | Table 1 spread (mm) | stopped at (s) | wall time per simulated s | the paper's |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     to_stop = summaries.pop(slumpcase.TO_STOP.label, None)
+    handed = {r.label: summaries.pop(r.label) for r in case_sheet_handover.RUNS(level) if r.label in summaries}
     for label, s in summaries.items():
         mix = label.split("-")[0]
         m = table1[mix]
@@ -307,7 +314,30 @@ def run(level):
     res.markdown("## The table\n\n" + "\n".join(lines))
     if to_stop is not None:
         res.markdown(_to_stop(res, to_stop, table1["mix1"]))
+    if handed:
+        res.markdown(_handed_over(res, handed, table1["mix1"]))
     return res
+
+
+def _handed_over(res, runs, m):
+    """Mix 1's runs to stop handed over to the depth-averaged sheet (label -> summary; ``m`` Table 1's Mix 1): their rows
+    on ``res``, and the paragraph with their table."""
+    lines = ["**Mix 1 to the stop, handed over to the depth-averaged sheet** (`run.handover_time`; each run is the "
+             "figure run to its hand-over, then the film of solver/sheet/lubrication.py to the stop rule; "
+             "[sheet_handover](sheet_handover.md) validates it against the 3D run):", "",
+             "| run | hand-over (s) | t500 (s) | final spread (mm) | Table 1 (mm) | stopped at (s) | wall time: 3D, sheet |",
+             "|---|---|---|---|---|---|---|"]
+    for label, s in runs.items():
+        h = s.get("handover") or {}
+        if h.get("time_s") is None:
+            continue  # not handed over yet (--stored)
+        lines.append(f"| {label} | {h['time_s']:g} | {slumpcase.seconds(s.get('t500_s'))} | {1000 * s['final_spread_m']:.0f} | "
+                     f"{m.spread_mm:g} | {slumpcase.seconds(s.get('stop_time_s'))} | {s['wall_time_s'] / 60:.0f} min, {h['wall_time_s']:.0f} s |")
+        if s["stopped"]:
+            res.check(f"{label}: abs(final spread minus Table 1's {m.spread_mm:g} mm) (m)", abs(s["final_spread_m"] - m.spread),
+                      EN_DIAMETERS)
+            res.check(f"{label}: stop time (s)", s["stop_time_s"])
+    return "\n".join(lines)
 
 
 def _to_stop(res, s, m):

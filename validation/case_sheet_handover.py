@@ -63,7 +63,7 @@ import numpy as np
 from cases import sweep
 from cases.framework import Result
 from solver import scene as scenes
-from solver.measure.slump import SlumpRecorder
+from solver.measure.slump import STOP_WINDOW, SlumpRecorder, detect_stop
 from solver.scene.templates.abrams import plate_half_width
 from solver.sheet import handover
 from validation import slumpcase
@@ -106,7 +106,10 @@ def _at(series, t):
     return float(series["diameter_m"][k])
 
 
-def fixture_handover(record):
+THRESHOLDS = (2e-3, 1e-3, 0.5e-3)  # m/s: the stop rule's speeds read off the sheet (slump.stop_speed = 1 mm/s)
+
+
+def fixture_handover(record, until_stopped=True):
     """The hand-over of the fixture's state (the figure run's fluid at 9.007 s) as a run at that time would make it:
     the slump recorder's sample of the state, then the hand-over recorder run to the stop. Returns its entry."""
     sc = scenes.load(ROOT / "validation" / "scenes" / "mix1.toml", ["run.handover_time=9.0", "run.until_stopped=true",
@@ -122,7 +125,7 @@ def fixture_handover(record):
                   x, record["spacing_m"])
     slump.record(t0, x, record["spacing_m"])
     h = handover.HandOver(slump, handover.film_of(sc), plate_half_width(sc), sc["run"]["handover_cell"],
-                          sc["run"]["handover_sample_every"], sc["run"]["end_time"], True, at_time=t0)
+                          sc["run"]["handover_sample_every"], sc["run"]["end_time"], until_stopped, at_time=t0)
     return h.hand_over(t0, x, vol, record["spacing_m"])
 
 
@@ -131,7 +134,8 @@ def run(level):
     record = json.loads(RECORD.read_text())
     h = fixture_handover(record)
     t0, d0 = h["time_s"], h["sheet"]["diameter_m"][0]
-    res.check("volume carried over at 9.0 s: abs(sheet / particles - 1)", abs(h["volume_error"]), 1e-9)
+    res.check("volume carried over at 9.0 s: abs(sheet / particles - 1)", abs(h["volume_error_start"]), 1e-9)
+    res.check("volume at the sheet's end: abs(sheet / particles - 1)", abs(h["volume_error"]), 1e-9)
     lines = [f"**The fixture's hand-over** at t = {t0:.3f} s: mean depth {1e3 * h['mean_depth_m']:.1f} mm "
              f"({h['mean_depth_spacings']:.2f} spacings), aspect ratio {h['aspect_ratio']:.3f}, Reynolds number "
              f"{h['reynolds']:.2g}; the film ends {1e3 * h['front_offset_m']:.1f} mm beyond the 3D run's mean front "
@@ -154,9 +158,30 @@ def run(level):
     res.check("hand-over at 9.0 s: final spread, the sheet to the stop rule (m)", h["sheet"]["diameter_m"][-1])
     res.check("hand-over at 9.0 s: stop time (s)", stop)
     res.markdown("\n".join(lines))
+    res.markdown(_stop_rule(res, fixture_handover(record, until_stopped=False), record))
     if level == "full":
         _runs(res, record, level)
     return res
+
+
+def _stop_rule(res, h, record):
+    """What the stop rule decides on the paper's friction plate: the fixture's sheet run to SHEET_CAP (or the plate's
+    edge), its stop read at each of THRESHOLDS (markdown)."""
+    sp = record["spread"]
+    k = int(np.searchsorted(sp["t"], h["time_s"] - 1e-9))
+    t = sp["t"][:k] + h["sheet"]["t"]
+    r = sp["front_radius_m"][:k] + h["sheet"]["front_radius_m"]
+    lines = ["**What the stop rule decides.** On the friction plate a sliding plug has no static hold: its front only "
+             f"slows. The same sheet run on to {h['end_s']:.0f} s"
+             + (f" (it reached the plate's edge at {h['left_plate_s']:.0f} s)" if h["left_plate_s"] is not None else "")
+             + ", its stop read at three speeds of the rule (the mean front's speed over 0.5 s):", "",
+             "| stop speed (mm/s) | stop time (s) | final spread (mm) |", "|---|---|---|"]
+    for speed in THRESHOLDS:
+        stop, _ = detect_stop(t, r, speed, STOP_WINDOW, 0.0)
+        d = None if stop is None else _at(h["sheet"], stop)
+        lines.append(f"| {1e3 * speed:g} | {'—' if stop is None else f'{stop:.0f}'} | {'—' if d is None else f'{1e3 * d:.0f}'} |")
+        res.check(f"stop rule at {1e3 * speed:g} mm/s, the sheet from 9.0 s: final spread (m)", d)
+    return "\n".join(lines)
 
 
 def _runs(res, record, level):

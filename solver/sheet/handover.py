@@ -19,9 +19,12 @@ At the hand-over:
    offer: its plug would need an extensional model (issue 50), and the scene is refused.
 3. the film's front is its end (:func:`solver.sheet.lubrication.front`); the 3D run's is the mean front radius
    of the outermost particles' centres (solver.measure.slump). The smoothed film ends about half a spacing
-   beyond them, so the sheet's series are continued from the 3D run's at the hand-over: its front radius and
-   diameter less their excess there (``front_offset_m``, ``diameter_offset_m`` in the summary), so that the
-   stop rule reads one continuous series and the final spread is measured as the 3D run measures it.
+   beyond them, and its edge, a ramp a spacing wide, relaxes to the film's own within its first sample (0.1 s).
+   So the sheet's series are continued from the 3D run's: its front radius and diameter less their excess at
+   the first sample over the 3D run's carried on at its last speed (``front_offset_m``, ``diameter_offset_m``
+   in the summary), so that the stop rule reads one continuous series and the final spread is measured as the
+   3D run measures it; a run to the stop ends the series once its stop has held a further window, as the 3D
+   run ends.
 4. the stop rule of the slump recorder (the mean front radius's speed over its window below
    ``slump.stop_speed``, solver.measure.slump.detect_stop) reads the 3D series followed by the sheet's, sampled
    every ``run.handover_sample_every``; a run to the stop (``run.until_stopped``) ends the sheet once that
@@ -48,14 +51,16 @@ CHUNK = 10.0  # s of sheet integrated between two looks at the stop rule
 
 def thickness(x, vol, grid, spacing, centre=(0.0, 0.0)):
     """h per cell (m) of ``grid`` from particles at x (N, 3) m of volumes vol (m^3): the volume within each radius
-    about ``centre`` (m), smoothed over one ``spacing`` (m), differenced over the cells' annuli."""
+    about ``centre`` (m), smoothed over one ``spacing`` (m) (over the radius itself nearer the axis), differenced
+    over the cells' annuli."""
     r = np.hypot(x[:, 0] - centre[0], x[:, 1] - centre[1])
     order = np.argsort(r)
     rs, cum = r[order], np.cumsum(vol[order])
     edges = np.arange(grid.cells + 1) * grid.dr
-    shifts = np.linspace(-0.5, 0.5, 11) * spacing
-    inside = np.mean([np.interp(np.clip(edges + s, 0.0, None), rs, cum, left=0.0) for s in shifts], axis=0)
-    inside[0] = 0.0  # nothing lies within radius 0: what the smoothing puts there goes to the first cell
+    # the smoothing narrows to the radius itself near the axis: nothing lies within radius 0, and a width that did
+    # not narrow would give the first cells the volume of a spacing around the axis (108 mm in a 1-mm cell of Mix 1)
+    width = np.minimum(spacing, edges)
+    inside = np.mean([np.interp(edges + s * width, rs, cum, left=0.0) for s in np.linspace(-0.5, 0.5, 11)], axis=0)
     return np.diff(inside) / (math.pi * np.diff(edges**2))
 
 
@@ -147,11 +152,10 @@ class HandOver(Recorder):
         slump, grid, film = self.slump, self.grid, self.film
         depth = float(vol.sum()) / (math.pi * (0.5 * slump.samples[-1].diameter) ** 2)
         h = thickness(x, vol, grid, dx, slump.centre)
-        front0 = sheet.front(h, grid)
-        last = slump.samples[-1]
-        off_r, off_d = front0 - last.front_radius, 2.0 * front0 - last.diameter
-        speed = slump.front_speed()
-        ts, fronts, stop, left, evaluations = [t0], [front0], (None, None), None, 0
+        h_start = h
+        last, speed = slump.samples[-1], slump.front_speed()
+        ts, fronts, profiles, stop, left, evaluations = [t0], [sheet.front(h, grid, film.front_power)], [h], (None, None), None, 0
+        off_r = off_d = None
         t = t0
         while t < self.end_time * (1 - 1e-12):
             n = max(int(math.ceil((min(t + CHUNK, self.end_time) - t) / self.sample_every - 1e-9)), 1)
@@ -161,14 +165,26 @@ class HandOver(Recorder):
             h, t = sol.h[-1], float(times[-1])
             ts.extend(float(s) for s in times[1:])
             fronts.extend(sol.fronts()[1:].tolist())
+            profiles.extend(sol.h[1:])
+            if off_r is None:
+                # the film's first sample stands in for its start: the averaged edge, a ramp a spacing wide, relaxes
+                # to the film's own edge within it (10 mm in 0.1 s at 9 s); the 3D front carried on at its last speed
+                moved = (speed or 0.0) * (ts[1] - t0)
+                off_r, off_d = fronts[1] - last.front_radius - moved, 2.0 * (fronts[1] - moved) - last.diameter
             stop = detect_stop(slump.t + ts[1:], slump.front + [f - off_r for f in fronts[1:]], slump.threshold,
                                slump.window, slump.lift_start)
             if fronts[-1] >= grid.r_max - 2 * grid.dr:
                 left = float(ts[-1])
                 break
             if self.until_stopped and stop[0] is not None and ts[-1] - stop[1] >= slump.window:
+                # as the 3D run would: it ends once its stop has held a further window
+                keep = int(np.searchsorted(ts, stop[1] + slump.window - 1e-9)) + 1
+                ts, fronts, profiles = ts[:keep], fronts[:keep], profiles[:keep]
+                h = profiles[-1]
                 break
         fronts = np.asarray(fronts)
+        radius, diameter = fronts - off_r, 2.0 * fronts - off_d
+        radius[0], diameter[0] = last.front_radius, last.diameter  # the hand-over's instant: the 3D run's own sample
         self.result = {
             "time_s": float(t0), "criterion": self.criterion,
             "mean_depth_m": depth, "mean_depth_spacings": depth / dx, "aspect_ratio": depth / last.front_radius,
@@ -180,9 +196,9 @@ class HandOver(Recorder):
                      "base": "friction" if math.isfinite(film.friction) else "no-slip"},
             "cells": grid.cells, "cell_m": grid.dr, "r_max_m": grid.r_max,
             "volume_m3": float(vol.sum()), "volume_error": sheet.volume(h, grid) / float(vol.sum()) - 1.0,
+            "volume_error_start": sheet.volume(h_start, grid) / float(vol.sum()) - 1.0,
             "front_offset_m": off_r, "diameter_offset_m": off_d,
-            "sheet": {"t": ts, "front_radius_m": (fronts - off_r).tolist(), "diameter_m": (2.0 * fronts - off_d).tolist(),
-                      "film_front_m": fronts.tolist()},
+            "sheet": {"t": ts, "front_radius_m": radius.tolist(), "diameter_m": diameter.tolist(), "film_front_m": fronts.tolist()},
             "final_profile": {"r_m": grid.centres.tolist(), "h_m": h.tolist()},
             "stop_time_s": stop[0], "stop_detected_at_s": stop[1], "left_plate_s": left,
             "end_s": float(ts[-1]), "evaluations": int(evaluations), "wall_time_s": time.perf_counter() - wall,

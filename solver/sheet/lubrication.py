@@ -29,8 +29,8 @@ Discretisation. Cells of width dr on 0 < r < r_max, h at their centres; the flux
 mean thickness and the slope between them (second order where h is smooth), none through the axis or the outer
 wall; the method of lines integrated by scipy's BDF with the tridiagonal Jacobian's pattern (the film's
 diffusivity G h^3 / (3 eta) makes an explicit step of dr^2 3 eta / (G h^3) impractically small: 1e-7 s for a
-0.3 m column at dr = 1 mm). The front is where the film ends: where its thickness falls to ``FRONT_FRACTION`` of
-its largest, interpolated between cell centres (:func:`front`).
+0.3 m column at dr = 1 mm). The front is where the film ends, extrapolated from the cells behind it
+(:func:`front`).
 
 What it neglects: inertia and the vertical structure beyond the film assumption (the slope and the aspect ratio
 h / R must be small); in a slump it holds once the sheet is thin, not during the lift.
@@ -44,7 +44,7 @@ from scipy.integrate import solve_ivp
 from scipy.sparse import diags
 
 G_EARTH = 9.81  # m/s^2
-FRONT_FRACTION = 1e-3  # the film's end: thinner than this fraction of its largest (the integrator leaves traces of 1e-6 ahead)
+FRONT_FRACTION = 0.2  # the cells that place the front (:func:`front`): at least this fraction of the largest thickness
 
 
 @dataclass(frozen=True)
@@ -63,6 +63,13 @@ class Film:
     def weight(self):
         """G = rho g (N/m^3)."""
         return self.density * self.gravity
+
+    @property
+    def front_power(self):
+        """p such that h^p vanishes linearly at the front (:func:`front`): n + 2 for a power-law film on a no-slip
+        plate (h^(n+2) ~ R^(n+1) - r^(n+1), :func:`powerlaw_front`), 2 where a yield stress holds the edge or the
+        plate's slip carries it (the pancake, Barenblatt's plug)."""
+        return self.flow_index + 2.0 if self.yield_stress == 0.0 and not math.isfinite(self.friction) else 2.0
 
 
 @dataclass
@@ -123,11 +130,15 @@ def volume(h, grid):
     return float(2.0 * math.pi * (grid.centres * h).sum() * grid.dr)
 
 
-def front(h, grid):
-    """The film's front radius (m): where its thickness falls to FRONT_FRACTION of the largest, linearly between the
-    centres of the last cell above that and the next (continuous in time as h is: the stop rule reads its speed over
-    half a second, which a front moving by whole cells, 1 mm, would quantise to 0 or 2 mm/s); the outer wall's face
-    where the last cell is above it."""
+def front(h, grid, power=2.0):
+    """The film's front radius (m): h^power extrapolated linearly to zero from the centres of the last two cells
+    thicker than FRONT_FRACTION of the largest thickness; the outer wall's face where the last cell is that thick.
+
+    Exact where h^power vanishes linearly at the front (``Film.front_power``: 2 for a sliding plug and the stopped
+    pancake, 3 for a Newtonian current on a no-slip plate). The front moves smoothly as h does: the thin cells ahead fill in turn, so a front read where they cross a
+    fixed thickness moves by jerks, and the stop rule's speed over half a second scattered from 0.1 to 2 mm/s
+    about a mean of 0.8 (the Mix 1 sheet from 9 s, 1-mm cells); read so, it falls smoothly.
+    """
     c = FRONT_FRACTION * h.max()
     wet = np.nonzero(h > c)[0]
     if not len(wet):
@@ -135,7 +146,10 @@ def front(h, grid):
     k = wet[-1]
     if k == grid.cells - 1:
         return float(grid.r_max)
-    return float((k + 0.5 + (h[k] - c) / (h[k] - h[k + 1])) * grid.dr)
+    if k == 0:
+        return float(grid.dr)
+    a, b = h[k - 1] ** power, h[k] ** power
+    return float(min((k + 0.5) * grid.dr + b * grid.dr / max(a - b, 1e-300), grid.r_max))
 
 
 @dataclass
@@ -144,9 +158,11 @@ class Solution:
     h: np.ndarray  # (times, cells) m
     grid: Grid
     steps: int  # the integrator's steps
+    film: Film = None
 
     def fronts(self):
-        return np.array([front(h, self.grid) for h in self.h])
+        power = self.film.front_power if self.film is not None else 2.0
+        return np.array([front(h, self.grid, power) for h in self.h])
 
 
 def spread(h0, grid, film, times, rtol=1e-6):
@@ -158,7 +174,7 @@ def spread(h0, grid, film, times, rtol=1e-6):
                     t_eval=times, jac_sparsity=pattern, rtol=rtol, atol=1e-9 * scale)
     if sol.status != 0:
         raise RuntimeError(f"the film's integration failed: {sol.message}")
-    return Solution(np.asarray(sol.t), sol.y.T.copy(), grid, int(sol.nfev))
+    return Solution(np.asarray(sol.t), sol.y.T.copy(), grid, int(sol.nfev), film)
 
 
 # Closed forms

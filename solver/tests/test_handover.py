@@ -97,13 +97,13 @@ def test_the_3d_part_is_the_run_without_a_hand_over(runs):
 
 def test_the_sheet_spreads_on_from_the_3d_run(runs):
     """Verdict: the volume carried over to round-off; the sheet's series starts at the 3D run's last diameter (the
-    film's excess there taken off) and its front never recedes (a film spreading under its weight); a run to the
-    stop ends the sheet once its front is below the stop speed, and the final spread is the sheet's."""
+    3D run's own sample), and the film spreads on; a run to the stop ends the sheet once its front is below the stop
+    speed, and the final spread is the sheet's."""
     h, pure = runs["handed"]["handover"], runs["pure"]
-    assert abs(h["volume_error"]) < 1e-9
+    assert abs(h["volume_error_start"]) < 1e-12 and abs(h["volume_error"]) < 1e-9
     assert h["time_s"] == pytest.approx(0.5)
     assert h["sheet"]["diameter_m"][0] == pytest.approx(pure["spread"]["diameter_m"][-1], abs=1e-12)
-    assert np.all(np.diff(h["sheet"]["film_front_m"]) >= 0.0)
+    assert h["sheet"]["diameter_m"][-1] > h["sheet"]["diameter_m"][0]
     assert runs["handed"]["stopped"] and runs["handed"]["final_spread_m"] == h["sheet"]["diameter_m"][-1]
     assert "handed over at t = 0.5 s" in runs["handed"]["diagnosis"]
 
