@@ -338,7 +338,12 @@ def page(runs):
                 against = (f"to 2.2 s {to_paper[1]:,.0f} s: 40 h {PAPER_S['mix1_paper_run'] / to_paper[1]:.0f} times faster" if to_paper
                            else "40 h to 2.2 s; this run's cost to 2.2 s is not recorded (its frames there predate the record)")
             stopped = "—" if e.get("stopped") is None else (f"yes, at {e['stop_time_s']:.2f} s" if e["stopped"] else "no")
-            lines.append(f"| {key} | {e['simulated_s']:.2f} | {wall:,.0f} s ({wall / 3600:.2f} h) | {e['steps']:,} | "
+            handed = e.get("handover")
+            simulated = (f"{e['simulated_s']:.2f} in 3D, then the sheet to {handed['sheet_end_s']:.0f}" if handed
+                         else f"{e['simulated_s']:.2f}")
+            if handed:
+                against = f"the 3D part {handed['three_d_wall_time_s']:,.0f} s, the sheet {handed['sheet_wall_time_s']:.1f} s"
+            lines.append(f"| {key} | {simulated} | {wall:,.0f} s ({wall / 3600:.2f} h) | {e['steps']:,} | "
                          f"{1e3 * e['dt_s']['mean']:.2f} | {e['pcg_iterations']['mean']:.0f} | {_f(e.get('t500_s'), '.2f')} | "
                          f"{_f(1e3 * e['final_spread_m'] if e.get('final_spread_m') is not None else None, '.0f')} | {stopped} | {against} | "
                          f"{_model(e)} | {_cite(run)} |")

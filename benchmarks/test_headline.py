@@ -21,6 +21,11 @@ and mix4.toml as they read when they run:
                         (solver.run.runner). Its wall time is the figure run's plus the
                         rest to the stop, and an interrupted run resumes in the
                         store, which outlives a session where runs/ is kept.
+  test_mix1_handover_*  Mix 1 from t = 0 handed over to the depth-averaged sheet at
+                        2, 5 and 10 s and run to the stop (run.handover_time,
+                        validation/case_sheet_handover.py, whose store runs they
+                        are): the run to stop of the hybrid model; its wall time is
+                        the 3D part's plus the sheet's.
   test_mix1_figure_run  the validation figure run of Mix 1 (validation/slumpcase.py:
                         0.15 m/s, to the paper's 17 s), shared with make validate:
                         read where stored, run or resumed here where not. Its cost
@@ -48,7 +53,7 @@ from benchmarks.page import PAPER_S
 from solver import scene
 from solver.run.runner import CHECKPOINT, MODEL_REVISION, SUMMARY, Runner
 from cases import sweep
-from validation import slumpcase
+from validation import case_sheet_handover, slumpcase
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = ROOT / "validation" / "scenes"
@@ -59,6 +64,8 @@ RUNS = {  # name: (scene file, overrides)
 }
 STORE_RUNS = {  # name: sweep.Run of the validation store, which extends them (sweep.run_one)
     slumpcase.TO_STOP.label: slumpcase.TO_STOP,
+    # the run to stop handed over to the depth-averaged sheet (validation/case_sheet_handover.py), at each time
+    **{r.label: r for r in case_sheet_handover.RUNS("full")},
 }
 FIGURE_RUN = "mix1_figure_run"
 
@@ -97,8 +104,9 @@ def _figure_run():
 def _headline(name):
     if name == FIGURE_RUN:
         return _figure_run()
-    if name in STORE_RUNS:
+    if name == slumpcase.TO_STOP.label:
         _figure_run()
+    if name in STORE_RUNS:
         return _store_run(STORE_RUNS[name])
     return _run(name)
 
@@ -107,7 +115,9 @@ def _headline(name):
 def test_headline(benchmark, name):
     OUT.mkdir(parents=True, exist_ok=True)
     summary = benchmark.pedantic(_headline, args=(name,), rounds=1, iterations=1)
-    wall = summary["wall_time_s"]
+    handed = (summary.get("handover") or {}).get("time_s") is not None
+    sheet = summary["handover"] if handed else None
+    wall = summary["wall_time_s"] + (sheet["wall_time_s"] if handed else 0.0)  # a hand-over run: the 3D part and the sheet
     benchmark.extra_info.update({
         "scene": RUNS[name][0] if name in RUNS else STORE_RUNS[name].scene if name in STORE_RUNS else "mix1.toml",
         "overrides": summary.get("overrides", RUNS[name][1] if name in RUNS else None),
@@ -125,6 +135,8 @@ def test_headline(benchmark, name):
         "time_split_s": summary.get("time_split_s", {}),
         "t500_s": summary.get("t500_s"), "final_spread_m": summary.get("final_spread_m"),
         "stopped": summary.get("stopped"), "stop_time_s": summary.get("stop_time_s"),
+        "handover": None if not handed else {"time_s": sheet["time_s"], "sheet_end_s": sheet["end_s"],
+                                             "sheet_wall_time_s": sheet["wall_time_s"], "three_d_wall_time_s": summary["wall_time_s"]},
         "threads": {k: os.environ.get(k) for k in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS")},
         "machine": f"{platform.machine()}, {os.cpu_count()} CPUs",
     })

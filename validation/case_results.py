@@ -337,6 +337,11 @@ def _handed_over(res, runs, m):
             res.check(f"{label}: abs(final spread minus Table 1's {m.spread_mm:g} mm) (m)", abs(s["final_spread_m"] - m.spread),
                       EN_DIAMETERS)
             res.check(f"{label}: stop time (s)", s["stop_time_s"])
+    lines += ["", "Their final spread is the sliding plug's where the stop rule's 1 mm/s stops it, whatever the hand-over "
+              "time (on the friction plate the film forgets its start), and it moves with the rule's speed: 721, 830 and "
+              "952 mm at 2, 1 and 0.5 mm/s from 9 s ([sheet_handover](sheet_handover.md)). Its nearness to Table 1 rests "
+              "on that speed, and the film spreads faster than the 3D run (the same page: 1.4-1.5 times late in the "
+              "flow), whose own stop lies lower (final_spread.md's forecast)."]
     return "\n".join(lines)
 
 
