@@ -225,14 +225,41 @@ def position_divergence(start, nbr, r, fv, o, vol):
 
 
 @njit(cache=True, parallel=True)
-def scan_covered(start, nbr, dx, fv, kind, o, candidate, h, vol, sure):
+def outward_normals(start, nbr, dx, fv, o, which):
+    """Unit outward normal n_a = m_a / |m_a|, m_a = sum_b o_b F_ab (x_a - x_b), of the particles ``which``
+    (zero elsewhere, and where m_a = 0: a full, symmetric support has no outward direction).
+
+    m_a is the kernel-weighted mean of the directions to the neighbours, reversed: in a support cut by a plane
+    it points away from the cut, along the plane's normal (exactly so on a lattice whose layers are parallel to
+    it; solver/tests/test_free_surface.py measures it on disordered and curved surfaces). o is the wetness
+    (1 for fluid): a dry wall does not count as fluid.
+    """
+    n = start.shape[0] - 1
+    out = np.zeros((n, 3))
+    for a in prange(n):
+        if not which[a]:
+            continue
+        m0, m1, m2 = 0.0, 0.0, 0.0
+        for k in range(start[a], start[a + 1]):
+            w = o[nbr[k]] * fv[k]
+            m0 += w * dx[k, 0]
+            m1 += w * dx[k, 1]
+            m2 += w * dx[k, 2]
+        norm = np.sqrt(m0 * m0 + m1 * m1 + m2 * m2)
+        if norm > 0.0:
+            out[a, 0], out[a, 1], out[a, 2] = m0 / norm, m1 / norm, m2 / norm
+    return out
+
+
+@njit(cache=True, parallel=True)
+def scan_covered(start, nbr, dx, fv, kind, o, candidate, normal, h, vol, sure):
     """True for the candidates that the scan region (Marrone et al. 2010) shows to be covered by fluid.
 
     M_a = vol sum_b o_b F_ab (x_a - x_b) (x_a - x_b)^T (``vol`` = r0^3, m^3) is
     the identity in a full support; a candidate whose smallest eigenvalue is at
     most ``sure`` is free surface without a scan (a drop, a strand: no outward
     direction is defined). For the others, the outward normal
-    n_a = sum_b o_b F_ab (x_a - x_b), normalised, and the region is the cone of
+    n_a (``normal``, :func:`outward_normals`), and the region is the cone of
     half-angle 45 degrees about n_a out to sqrt(2) h, and beyond that the ball of
     radius h about x_a + h n_a (h the smoothing length, m).
     """
@@ -243,19 +270,17 @@ def scan_covered(start, nbr, dx, fv, kind, o, candidate, h, vol, sure):
     for a in prange(n):
         if not candidate[a]:
             continue
-        m = np.zeros(3)
+        m = normal[a]
+        if m[0] == 0.0 and m[1] == 0.0 and m[2] == 0.0:
+            continue
         mat = np.zeros((3, 3))
         for k in range(start[a], start[a + 1]):
-            w = o[nbr[k]] * fv[k]
+            w = vol * o[nbr[k]] * fv[k]
             for i in range(3):
-                m[i] += w * dx[k, i]
                 for j in range(3):
-                    mat[i, j] += vol * w * dx[k, i] * dx[k, j]
-        norm = np.sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2])
-        if norm == 0.0 or np.linalg.eigvalsh(mat)[0] <= sure:
+                    mat[i, j] += w * dx[k, i] * dx[k, j]
+        if np.linalg.eigvalsh(mat)[0] <= sure:
             continue
-        for d in range(3):
-            m[d] /= norm
         for k in range(start[a], start[a + 1]):
             if kind[nbr[k]] != 0:
                 continue
@@ -426,13 +451,21 @@ class Projection:
         self._full = kernels.lattice_sum(smoothing_ratio)
         self._full_f = kernels.lattice_f_sum(smoothing_ratio)
 
+    def _wetness(self, state, shepard, dx):
+        return wetness(state.kind, shepard, self._full, np.interp(state.depth / dx, self._depths, self._wet, right=0.0))
+
+    def surface_normals(self, state, nb, fv, shepard, dx, which):
+        """Unit outward normals (:func:`outward_normals`) of the particles ``which`` (a mask), zero elsewhere."""
+        return outward_normals(nb.start, nb.nbr, nb.dx, fv, self._wetness(state, shepard, dx), which)
+
     def free_surface(self, state, nb, fv, shepard, dx):
         """Boolean mask of free-surface fluid particles: candidates of div r that are a drop or strand or whose scan region is empty (dx: the initial spacing, m)."""
-        wet = np.interp(state.depth / dx, self._depths, self._wet, right=0.0)
-        o = wetness(state.kind, shepard, self._full, wet)
+        o = self._wetness(state, shepard, dx)
         divr = position_divergence(nb.start, nb.nbr, nb.r, fv, o, dx**3)
         candidate = (divr < self.surface_limit) & (state.kind == 0)
-        return candidate & ~scan_covered(nb.start, nb.nbr, nb.dx, fv, state.kind, o, candidate, self.smoothing_ratio * dx, dx**3, SURELY_SURFACE)
+        normal = outward_normals(nb.start, nb.nbr, nb.dx, fv, o, candidate)
+        return candidate & ~scan_covered(nb.start, nb.nbr, nb.dx, fv, state.kind, o, candidate, normal, self.smoothing_ratio * dx,
+                                         dx**3, SURELY_SURFACE)
 
     def solve(self, state, nb, fv, gw, shepard, div, vstar, dt, surface, dx, body, relax_time, contact=None):
         """Pressure (into state.p) and the corrected velocity for v*; returns (v, info).

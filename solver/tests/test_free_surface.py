@@ -16,6 +16,13 @@ drop's shell exactly. Over the gaps the criterion alone flags 20 of the 64
 bottom particles, the scan none; it keeps 57 of the 64 top particles (a top
 particle right over a gap sees the gap as its outside). Of the spray's 202
 particles 198 are surface.
+
+The outward normal of the surface particles (solver.step.projection.outward_normals,
+the scan's direction and what a surface stress condition needs): exact on a
+lattice sheet; on a disordered one it tilts with the jitter (a mean of 3.1 and
+6.1 degrees at 0.1 and 0.2 r0); on a lattice ball of radius 5 r0 it is off the
+radial direction by 6.6 degrees on average (the staircase of a lattice ball),
+10.7 jittered.
 """
 import numpy as np
 import pytest
@@ -133,3 +140,63 @@ def test_a_spray_is_free_surface():
     surface = sim.projection.free_surface(st, sim.ctx.nb, sim.ctx.fv, sim.ctx.shepard, sim.dx)
     # Measured 198 of 202; without the eigenvalue stage the scan finds a neighbour in front of a third (135 of 202).
     assert surface.sum() >= 0.95 * (st.kind == 0).sum()
+
+
+def _normals(sim, which):
+    st, ctx = sim.state, sim.ctx
+    return sim.projection.surface_normals(st, ctx.nb, ctx.fv, ctx.shepard, sim.dx, which)
+
+
+def _surface(sim):
+    st, ctx = sim.state, sim.ctx
+    return sim.projection.free_surface(st, ctx.nb, ctx.fv, ctx.shepard, sim.dx)
+
+
+def _degrees(cosines):
+    return np.degrees(np.arccos(np.clip(cosines, -1.0, 1.0)))
+
+
+def test_the_surface_normal_of_a_lattice_sheet_is_exact():
+    """The top layer of a lattice sheet three deep: the outward normal is the plate's, to round-off."""
+    sim = sheet(3)
+    s = _surface(sim)
+    n = _normals(sim, s)
+    assert s.sum() == PERIOD**2
+    assert np.abs(n[s] - [0.0, 0.0, 1.0]).max() < 1e-12
+    assert not n[~s].any()  # only the particles asked for
+
+
+def test_the_surface_normal_on_a_disordered_sheet_tilts_with_the_disorder():
+    """Positions jittered by up to 0.1 and 0.2 r0: the top layer's normal tilts by the local slope of the surface
+    its particles make, which grows with the jitter. Measured: a mean angle from the vertical of 3.1 and 6.1
+    degrees (largest 5.9 and 12.2); asserted within 1.6 times that, and growing in proportion to the jitter
+    (a ratio of 1.5 to 2.5 for twice the jitter)."""
+    means = []
+    for jitter, bound in ((0.1, 5.0), (0.2, 10.0)):
+        sim = sheet(3, jitter=jitter)
+        s = _surface(sim)
+        angle = _degrees(_normals(sim, s)[s, 2])
+        assert angle.mean() < bound
+        means.append(angle.mean())
+    assert 1.5 < means[1] / means[0] < 2.5
+
+
+@pytest.mark.parametrize("jitter, bound", [(0.0, 10.0), (0.2, 15.0)])
+def test_the_surface_normal_of_a_drop_is_radial(jitter, bound):
+    """A ball of radius 5 r0 cut from a lattice (jittered by up to 0.2 r0 once): its surface particles' normals
+    against the radial direction. A lattice ball's surface is a staircase, whose local normal is not radial:
+    measured a mean angle of 6.6 degrees on the lattice (largest 10.1), 10.7 jittered (largest 32, at the
+    staircase's edges); asserted within 1.5 times that."""
+    sim = cube_in_air(12)
+    st = sim.state
+    fluid = st.kind == 0
+    centre = 6 * R0
+    rng = np.random.default_rng(5)
+    st.x[fluid] += rng.uniform(-jitter, jitter, size=(int(fluid.sum()), 3)) * R0
+    st.keep(~fluid | (np.linalg.norm(st.x - centre, axis=1) < 5.0 * R0))
+    sim.prepare()
+    st = sim.state
+    s = _surface(sim)
+    radial = (st.x - centre) / np.linalg.norm(st.x - centre, axis=1)[:, None]
+    angle = _degrees((_normals(sim, s) * radial).sum(axis=1)[s])
+    assert s.sum() > 200 and angle.mean() < bound
