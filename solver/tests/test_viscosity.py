@@ -498,3 +498,39 @@ def test_picard_from_the_previous_velocity_starts_its_first_solve_there(tmp_path
     # differ by it along z
     assert np.allclose(starts["previous"][:, 2], 0.0, atol=1e-12)
     assert np.allclose(starts["projected"][:, 2], -9.81e-3, rtol=1e-6)
+
+
+def test_the_one_sided_viscous_sum_is_a_surface_traction():
+    """The paper's free surface in the viscous operator, measured (issue 50).
+
+    Setup: a lattice sheet four layers deep on a free-slip plate (solver/tests/test_free_surface.py's), the
+    planar extension u = eps x, w = -eps z imposed, mu = 1 Pa s. Reference: a linear field has no viscous
+    force, div(2 mu d) = 0; a consistent operator gives zero in every layer. Comparison: the pair Laplacian of
+    the explicit update, summed over the layers next to each face of the sheet. Verdict: the interior pairs
+    cancel, but the sum cut off by the surface (and by the plate, whose free-slip ghosts carry nothing) leaves a
+    force per unit area of exactly -mu dw/dn on each face (measured 0.91 + 0.09 times mu eps over the two top
+    layers' spacings, to 1e-3): the one-sided sum acts as a surface traction of mu eps, pulling the top
+    up and the bottom down against the thinning. A traction-free surface must not have it.
+    """
+    from solver.effects.viscosity import explicit_increment
+    from solver.sph.ghost import MIN_HEIGHT
+    from solver.tests.test_free_surface import PERIOD, layer_of, sheet
+
+    r0 = 0.01
+    eps, mu = 1.0, 1.0
+    sim = sheet(4)
+    st, nb = sim.state, sim.ctx.nb
+    fluid = st.kind == FLUID
+    centre = PERIOD * r0 / 2
+    v = np.zeros_like(st.x)
+    v[fluid, 0] = eps * (st.x[fluid, 0] - centre)
+    v[fluid, 2] = -eps * st.x[fluid, 2]
+    out = np.zeros_like(v)
+    explicit_increment(nb.start, nb.nbr, nb.dx, sim.ctx.fv, st.vol, st.kind, st.normal, st.depth, np.zeros(len(st)), v,
+                       np.full(len(st), mu), sim.projection.kappa, 1.0, MIN_HEIGHT * r0, out)
+    layer = layer_of(sim)
+    away = np.abs(st.x[:, 0] - centre) < 1.5 * r0  # supports that do not reach the periodic seam, where u jumps
+    per_area = [r0 * out[fluid & (layer == i) & away].mean(axis=0) for i in range(4)]  # force per unit area of a layer
+    assert np.abs(np.array(per_area)[:, :2]).max() < 1e-9 * mu * eps
+    assert per_area[2][2] + per_area[3][2] == pytest.approx(mu * eps, rel=1e-3)
+    assert per_area[0][2] + per_area[1][2] == pytest.approx(-mu * eps, rel=1e-3)
