@@ -26,6 +26,8 @@ and mix4.toml as they read when they run:
                         validation/case_sheet_handover.py, whose store runs they
                         are): the run to stop of the hybrid model; its wall time is
                         the 3D part's plus the sheet's.
+  test_mix{2,3,4}_handover_2s  Mixes 2-4 (mix2-4.toml) handed over at 2 s and run to the
+                        stop the same way.
   test_mix1_figure_run  the validation figure run of Mix 1 (validation/slumpcase.py:
                         0.15 m/s, to the paper's 17 s), shared with make validate:
                         read where stored, run or resumed here where not. Its cost
@@ -66,6 +68,8 @@ STORE_RUNS = {  # name: sweep.Run of the validation store, which extends them (s
     slumpcase.TO_STOP.label: slumpcase.TO_STOP,
     # the run to stop handed over to the depth-averaged sheet (validation/case_sheet_handover.py), at each time
     **{r.label: r for r in case_sheet_handover.RUNS("full")},
+    # Mixes 2-4 the same way, handed over at 2 s (issue 51: the hybrid's cost for each mix)
+    **{r.label: r for r in (case_sheet_handover.handover_run(2.0, f"mix{m}.toml") for m in (2, 3, 4))},
 }
 FIGURE_RUN = "mix1_figure_run"
 

@@ -119,11 +119,12 @@ SHEET_CAP = 600.0  # s: run.end_time of the hand-over runs; the sheet costs seco
 # reaches the stop rule's 1 mm/s after 90-150 s (a 120-s cap, the 3D run to stop's, ended the 2-s hand-over at 900 mm)
 
 
-def handover_run(t):
-    """Mix 1 as the figure run (mix1.toml), handed over at ``t`` s and run to the stop (SHEET_CAP a cap); a frame every
-    0.5 s, so that its checkpoint lies on the hand-over and a later hand-over goes on from it (cases/sweep.py)."""
-    return sweep.Run(f"mix1_handover_{t:g}s", "mix1.toml", (f"run.handover_time={t:g}", "run.until_stopped=true",
-                                                           f"run.end_time={SHEET_CAP:g}", "output.every=0.5"))
+def handover_run(t, scene="mix1.toml"):
+    """A mix as its figure run (``scene``, Mix 1's by default), handed over at ``t`` s and run to the stop (SHEET_CAP a
+    cap); a frame every 0.5 s, so that its checkpoint lies on the hand-over and a later hand-over goes on from it
+    (cases/sweep.py)."""
+    return sweep.Run(f"{Path(scene).stem}_handover_{t:g}s", scene, (f"run.handover_time={t:g}", "run.until_stopped=true",
+                                                                    f"run.end_time={SHEET_CAP:g}", "output.every=0.5"))
 
 
 def RUNS(level):
