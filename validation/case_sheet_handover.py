@@ -67,14 +67,21 @@ hand-over the film's front grows 1.4-1.5 times as fast as the run's (9 s:
 slower than the sliding plug's closed form, and ever more so as it thins
 (its front at 1.00 of that speed at 5 s, 0.85 at 17 s, 0.73 at 40 s:
 reports/validation/final_spread.md), and the film is that closed form's
-equation: it carries no stress in the plane of the sheet. A plug stretched
-at yield does: an in-plane stress of order tau0 over the depth against the
-weight's thrust G h over the depth, a ratio tau0 / (G h) of 0.38 at the
-22 mm of 5 s, 0.43 at 19.4 mm (9 s) and 0.65 at the 12.8 mm of 40 s. That
-is the size and the trend of the gap, and the likely reason; it is not yet
-shown (the film with a membrane yield stress, a shallow-shelf equation for
-the plug's radial speed, is the next step, beside the free-surface
-condition of issue 50, which decides what normal stress the 3D plug feels).
+equation: its pressure is hydrostatic and it carries no stress in the
+plane of the sheet. The 3D sheet's stress is not: in the fixture the
+pressure's vertical gradient is 0.81-0.91 of rho g (the table below), so
+the pressure carries that share of the weight, and the plug's viscous
+stress, at yield throughout (tau = mu gamma_dot = 201 Pa, tau0 + eta
+gamma_dot), the rest. The one-sided viscous sum at the sheet's faces is a
+traction mu |dw/dz| (verification/journal/2026-12-25-free-surface-traction.md,
+measured on a lattice sheet), of order tau0 for a plug at yield. Stresses
+of order tau0 over the depth, against the weight's thrust G h over the
+depth, are in a ratio tau0 / (G h) of 0.38 at the 22 mm of 5 s, 0.43 at
+19.4 mm (9 s) and 0.65 at the 12.8 mm of 40 s: the size and the trend of
+the gap, and the likely reason. It is not yet shown that they account for
+it (a film with the plug's membrane stress, a shallow-shelf equation for
+its radial speed, is the next step, with the free-surface condition of
+issue 50, which decides what normal stress the 3D plug feels).
 
 What the hand-over time does not change is the final spread: 831 and
 829 mm handed over at 2 and 5 s, 831 mm from the fixture at 9 s,
@@ -168,6 +175,35 @@ def fixture_handover(record, until_stopped=True):
     return h.hand_over(t0, x, vol, record["spacing_m"])
 
 
+ANNULUS = 0.02  # m: the annuli of the fixture's vertical balance (load_share), out to LOAD_SHARE_R
+LOAD_SHARE_R = 0.26  # m: inside the front (about 300 mm at 9 s), where the sheet is three spacings deep or more
+
+
+def load_share():
+    """The vertical balance of the fixture's sheet (the figure run at 9.007 s): per annulus of ``ANNULUS`` out to
+    ``LOAD_SHARE_R``, (inner radius m, the pressure's vertical gradient over rho g, the stress scale mu gamma_dot
+    (Pa) median). The gradient is a least-squares line through the pressures of the particles below the free
+    surface; 1 where the pressure alone carries the weight, as in the film."""
+    from benchmarks import creep  # the fixture's loader: the scene and the fill it was made with
+
+    sim = creep.load_run()
+    sim.prepare()
+    st, ctx = sim.state, sim.ctx
+    surface = sim.projection.free_surface(st, ctx.nb, ctx.fv, ctx.shepard, sim.dx)
+    viscosity = next(e for e in sim.effects if e.name == "viscosity")
+    mu, rate = viscosity._viscosity(ctx, st.v)
+    fluid = st.kind == 0
+    r = np.hypot(st.x[:, 0], st.x[:, 1])
+    weight = sim.rho * float(np.linalg.norm(sim.body_acceleration))
+    rows = []
+    for lo in np.arange(0.0, LOAD_SHARE_R - 1e-9, ANNULUS):
+        ring = fluid & (r >= lo) & (r < lo + ANNULUS)
+        below = ring & ~surface
+        slope = np.polyfit(st.x[below, 2], st.p[below], 1)[0]
+        rows.append((float(lo), float(-slope / weight), float(np.median(mu[ring] * rate[ring]))))
+    return rows
+
+
 def run(level):
     res = Result("sheet_handover", level)
     record = json.loads(RECORD.read_text())
@@ -185,6 +221,16 @@ def run(level):
         t3, d3 = _sample(record, t)
         d = _at(h["sheet"], t3)
         lines.append(f"| {t3:g} | {1e3 * d:.1f} | {1e3 * d3:.1f} | {d / d3 - 1:+.2%} | {(d - d0) / (d3 - d0):.2f} |")
+    share = load_share()
+    slopes = [row[1] for row in share]
+    lines += ["", "**Who carries the weight in the 3D sheet** at 9.007 s (the fixture): per annulus, the pressure's "
+              "vertical gradient against rho g (a line through the pressures below the free surface) and the "
+              "median viscous stress tau = mu gamma_dot, which is the yield stress's plus eta gamma_dot: the sheet "
+              "is at yield throughout. The film's pressure is hydrostatic, a gradient of 1.", "",
+              "| r (mm) | dp/dz / (rho g) | tau = mu gamma_dot (Pa) |", "|---|---|---|"]
+    lines += [f"| {1e3 * lo:.0f}-{1e3 * (lo + ANNULUS):.0f} | {k:.3f} | {tau:.0f} |" for lo, k, tau in share]
+    res.check(f"fixture at 9.0 s: the pressure's vertical gradient / (rho g), median over the annuli to {1e3 * LOAD_SHARE_R:.0f} mm",
+              float(np.median(slopes)))
     last_t, last_d = _sample(record, COMPARE[-1])
     d_last = _at(h["sheet"], last_t)
     res.check(f"hand-over at 9.0 s: sheet diameter / 3D run's - 1 at {last_t:.2f} s (the issue's bar, {BAR:.0%}: see the text)",
