@@ -340,8 +340,8 @@ def _handed_over(res, runs, m):
     lines += ["", "Their final spread is the sliding plug's where the stop rule's 1 mm/s stops it, whatever the hand-over "
               "time (on the friction plate the film forgets its start), and it moves with the rule's speed: 721, 830 and "
               "952 mm at 2, 1 and 0.5 mm/s from 9 s ([sheet_handover](sheet_handover.md)). Its nearness to Table 1 rests "
-              "on that speed, and the film spreads faster than the 3D run (the same page: 1.4-1.5 times late in the "
-              "flow), whose own stop lies lower (final_spread.md's forecast)."]
+              "on that speed, and the film spreads faster than the 3D run (the same page: its diameter grows 1.2-1.5 "
+              "times as much after the hand-over, the more the later), whose own stop lies lower (final_spread.md's forecast)."]
     return "\n".join(lines)
 
 

@@ -61,9 +61,11 @@ of 23,581 particles may carry such a difference further.
 volume to 1e-12, the 3D part of each run within 0.05 % of the record at its
 hand-over), but the film spreads faster than the 3D run, and none of the
 hand-overs meets the issue's 2 % bar at 15.46 s: +4.0 % handed over at 2 s,
-+3.4 % at 5 s, +2.9 % at 9 s (the 10-s run: the table below). From half a second after the
-hand-over the film's front grows 1.4-1.5 times as fast as the run's (9 s:
-28.5 mm from 9.1 to 15.46 s against the run's 18.8 mm). The run itself is
++3.4 % at 5 s, +2.9 % at 9 s (the fixture), +2.6 % at 10 s. From the
+hand-over to 15.46 s the film's diameter grows 1.23, 1.30 and 1.53 times as
+much as the run's handed over at 2, 5 and 10 s (1.47 from the fixture at
+9 s: 28.5 mm from 9.1 to 15.46 s against the run's 18.8 mm): the later the
+hand-over, the thinner the sheet and the larger the ratio. The run itself is
 slower than the sliding plug's closed form, and ever more so as it thins
 (its front at 1.00 of that speed at 5 s, 0.85 at 17 s, 0.73 at 40 s:
 reports/validation/final_spread.md), and the film is that closed form's
@@ -79,13 +81,15 @@ of order tau0 over the depth, against the weight's thrust G h over the
 depth, are in a ratio tau0 / (G h) of 0.38 at the 22 mm of 5 s, 0.43 at
 19.4 mm (9 s) and 0.65 at the 12.8 mm of 40 s: the size and the trend of
 the gap, and the likely reason. It is not yet shown that they account for
-it (a film with the plug's membrane stress, a shallow-shelf equation for
-its radial speed, is the next step, with the free-surface condition of
-issue 50, which decides what normal stress the 3D plug feels).
+it: the sheet with the plug's membrane stresses (solver/sheet/membrane.py,
+the shallow-shelf equations under a traction-free surface) meets its
+Newtonian closed forms, but its Bingham iteration does not yet converge,
+and the 3D plug's normal stress at its surface is the free-surface
+condition of issue 50.
 
-What the hand-over time does not change is the final spread: 831 and
-829 mm handed over at 2 and 5 s, 831 mm from the fixture at 9 s,
-each stopped by the rule near 68 s, where the sliding plug's closed form
+What the hand-over time does not change is the final spread: 831, 829 and
+831 mm handed over at 2, 5 and 10 s, 831 mm from the fixture at 9 s,
+each stopped by the rule at 67.5-68.9 s, where the sliding plug's closed form
 stops at 818 mm (final_spread.md). On the friction plate the film forgets its
 start: the sliding plug's spread tends to Barenblatt's, set by the volume,
 the weight and c alone, and the rule stops it where that spread's speed,
@@ -96,9 +100,11 @@ final spread without a rule that says when to stop looking. The 3D run's
 own, slower front (its forecast: a stop near 54 s at about 770 mm,
 final_spread.md) lies below all of them, by the gap above.
 
-The cost: the run handed over at 5 s took 37 minutes of wall time for its
-3D part (the record's figure run: 31 minutes to 5 s) and 1.6 s for the
-sheet, against a forecast of about 4 hours for the 3D run to its stop.
+The cost: the 3D part to 2 s took 1,069 s of wall time, to 5 s 2,070 s
+(34 minutes; the record's figure run, alone on the machine, 31 minutes),
+to 10 s 6,138 s (run beside the test suite, which slowed it about two-fold),
+and the sheet 1.2-1.6 s each, against a forecast of about 5 hours for the 3D
+run to its stop (benchmarks/creeping_flow.md).
 """
 import json
 from pathlib import Path
