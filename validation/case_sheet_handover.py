@@ -98,7 +98,13 @@ plug's at the stop speed, and the stop speed decides it (the table above:
 721, 830 and 952 mm at 2, 1 and 0.5 mm/s): on the paper's plate there is no
 final spread without a rule that says when to stop looking. The 3D run's
 own, slower front (its forecast: a stop near 54 s at about 770 mm,
-final_spread.md) lies below all of them, by the gap above.
+final_spread.md) lies below all of them, by the gap above. Nor does the
+mix change it much: Mixes 2, 3 and 4 handed over at 2 s the same way
+(benchmarks/test_headline.py, their records under reports/validation/runs/full/)
+stop at 824, 809 and 816 mm, within 22 mm of one another and of Mix 1's
+831 mm, where Table 1's spreads are 760, 910, 850 and 805 mm: on the
+paper's plate, under this stop rule, the final spread hardly sees the
+rheology.
 
 The cost: the 3D part to 2 s took 1,069 s of wall time, to 5 s 2,070 s
 (34 minutes; the record's figure run, alone on the machine, 31 minutes),
