@@ -206,14 +206,6 @@ class Solution:
     iterations: int  # Picard iterations over all steps
     volume_error: float  # relative volume set to zero in the cells thinner than DRY
 
-    def edge(self, fraction=0.5):
-        """Per time, the radius (m) of the outer face of the last cell thicker than ``fraction`` of the largest."""
-        out = []
-        for h in self.h:
-            wet = np.nonzero(h > fraction * h.max())[0]
-            out.append(0.0 if not len(wet) else (wet[-1] + 1) * self.grid.dr)
-        return np.array(out)
-
 
 def spread(h0, grid, sheet, times, dt_max=1.0, dt_min=1e-6):
     """Step the sheet from the thicknesses ``h0`` (m, per cell) at times[0] to each of ``times`` (s)."""

@@ -73,7 +73,7 @@ def candidates(sim):
 
 def surface_by_layer(sim, layers):
     st = sim.state
-    surface = sim.projection.free_surface(st, sim.ctx.nb, sim.ctx.fv, sim.ctx.shepard, sim.dx)
+    surface = _surface(sim)
     layer = np.where(st.kind == 0, layer_of(sim), -1)
     return [int(surface[layer == i].sum()) for i in range(layers)], [int(candidates(sim)[layer == i].sum()) for i in range(layers)], [int((layer == i).sum()) for i in range(layers)]
 
@@ -120,7 +120,7 @@ def test_a_drop_is_all_surface():
     sim = cube_in_air(5)
     sim.prepare()
     st = sim.state
-    surface = sim.projection.free_surface(st, sim.ctx.nb, sim.ctx.fv, sim.ctx.shepard, sim.dx)
+    surface = _surface(sim)
     # 125 particles: the 98 of the cube's outer shell, none inside it
     fluid = st.kind == 0
     inner = fluid & np.all(np.abs(st.x - 2.5 * R0) < 1.5 * R0, axis=1)
@@ -137,7 +137,7 @@ def test_a_spray_is_free_surface():
     st.keep(~fluid | (rng.random(len(st)) < 0.2))
     sim.prepare()
     st = sim.state
-    surface = sim.projection.free_surface(st, sim.ctx.nb, sim.ctx.fv, sim.ctx.shepard, sim.dx)
+    surface = _surface(sim)
     # Measured 198 of 202; without the eigenvalue stage the scan finds a neighbour in front of a third (135 of 202).
     assert surface.sum() >= 0.95 * (st.kind == 0).sum()
 
